@@ -1,0 +1,439 @@
+"""Exact kinematics of omnidirectional robots with any wheels and any layout.
+
+Every wheel imposes one velocity constraint along its roller axis
+(``docs/theory/kinematics.md`` (K1)–(K3)); stacked, they form the body-frame
+wheel Jacobian ``J_B`` (n × 3) of (K4)::
+
+    φ̇ = J_B ν,    ν = (vx, vy, ω) the body-frame twist of G.
+
+``J_B`` does not depend on the pose, so one :class:`KinematicModel` per robot
+serves every state; its arrays are computed once and read-only.
+
+Shapes: twists ``(..., 3)``, wheel rates ``(..., n)``; leading axes are batches.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from mecanum._validation import as_float_array
+from mecanum.errors import ConfigError, SingularConfigurationError
+from mecanum.frames import world_to_body
+from mecanum.geometry import RobotSpec
+
+__all__ = [
+    "ForwardResult",
+    "KinematicModel",
+    "LayoutReport",
+    "forward_kinematics",
+    "inverse_kinematics",
+    "inverse_kinematics_world",
+    "least_squares_forward",
+    "wheel_jacobian",
+]
+
+#: A known set whose scaled Jacobian has a condition number above this is singular:
+#: the solution would lose more than ~10 of the 16 significant digits of float64.
+SINGULAR_CONDITION = 1e10
+
+
+def wheel_jacobian(robot: RobotSpec) -> np.ndarray:
+    """The body-frame wheel Jacobian J_B of ``docs/theory/kinematics.md`` (K4).
+
+    Row i maps the twist (vx [m/s], vy [m/s], ω [rad/s]) of G to wheel i's rate
+    [rad/s]. With θ_i = h_i + δ_i (heading plus roller angle),
+
+    .. math:: J_{B,i} = \\frac{1}{R_i \\sin δ_i}
+              \\left[\\sin θ_i,\\; -\\cos θ_i,\\; -x_i \\cos θ_i - y_i \\sin θ_i\\right]
+
+    Returns
+    -------
+    ndarray, shape (n, 3)
+        A new, writable array.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> (wheel_jacobian(preset("thesis")) * 0.01).round(12)   # R = 0.01 m, l + d = 0.15 m
+    array([[ 1.  , -1.  , -0.15],
+           [ 1.  ,  1.  ,  0.15],
+           [ 1.  ,  1.  , -0.15],
+           [ 1.  , -1.  ,  0.15]])
+    """
+    rows = []
+    for w in robot.wheels:
+        theta = w.heading + w.roller_angle
+        s, c = math.sin(theta), math.cos(theta)
+        scale = 1.0 / (w.radius * math.sin(w.roller_angle))
+        rows.append((s * scale, -c * scale, (-w.x * c - w.y * s) * scale))
+    return np.array(rows, dtype=float)
+
+
+@dataclass(frozen=True, slots=True)
+class ForwardResult:
+    """The motion that given wheel rates produce.
+
+    Attributes
+    ----------
+    twist_body : ndarray, shape (..., 3)
+        (vx [m/s], vy [m/s], ω [rad/s]) of G in the body frame.
+    rates : ndarray, shape (..., n)
+        All wheel rates [rad/s] of that twist, ``J_B ν``; the unknown wheels' rates
+        are the solution, the known wheels' are the fitted values.
+    residual : ndarray, shape (..., k)
+        Given minus fitted rates of the known wheels [rad/s]. Zero (to round-off)
+        when the known set is square; with more known wheels than degrees of
+        freedom it is the slip / actuator-conflict signal of (K7).
+    known : tuple of int
+        0-based indices of the known wheels.
+    """
+
+    twist_body: np.ndarray
+    rates: np.ndarray
+    residual: np.ndarray
+    known: tuple[int, ...]
+
+
+@dataclass(frozen=True, slots=True)
+class LayoutReport:
+    """What a layout can do, from the rank and conditioning of J_B ((K10)).
+
+    Attributes
+    ----------
+    n_wheels : int
+    rank : int
+        Number of independent body motions the wheels control (3 for a layout that
+        moves in every direction).
+    singular_values : tuple of float
+        Of the scaled Jacobian ``J_B diag(L, L, 1)`` (L: ``length_scale``) [1].
+    condition_number : float
+        Ratio of largest to smallest singular value; ``inf`` when rank < 3.
+    length_scale : float
+        L, the RMS distance of the wheels from G [m], used to compare m/s with rad/s.
+    uncontrolled : tuple of tuple of float
+        Body twists (unit vectors of the scaled twist) that turn no wheel: the robot can
+        move so without the wheels noticing; empty for rank 3.
+    compatibility : ndarray, shape (n − rank, n)
+        Rows w with w·φ̇ = 0 for every rigid motion ((K8)); orthonormal.
+    """
+
+    n_wheels: int
+    rank: int
+    singular_values: tuple[float, ...]
+    condition_number: float
+    length_scale: float
+    uncontrolled: tuple[tuple[float, ...], ...]
+    compatibility: np.ndarray
+
+    @property
+    def dof(self) -> int:
+        """Number of wheel rates that can be chosen freely (= rank)."""
+        return self.rank
+
+    def describe(self) -> str:
+        """The report in words.
+
+        Examples
+        --------
+        >>> from mecanum.geometry import preset
+        >>> print(KinematicModel(preset("thesis")).report().describe().splitlines()[0])
+        4 wheels, 3 degrees of freedom: the wheels control forward, sideways and turning motion.
+        """
+        lines = []
+        if self.rank == 3:
+            lines.append(f"{self.n_wheels} wheels, 3 degrees of freedom: the wheels control "
+                         "forward, sideways and turning motion.")
+        else:
+            lines.append(f"{self.n_wheels} wheels, only {self.rank} degree(s) of freedom: "
+                         "the layout cannot produce every planar motion.")
+            for v in self.uncontrolled:
+                lines.append("  uncontrolled (turns no wheel, so no wheel can drive or stop it): "
+                             + _describe_twist(v, self.length_scale))
+        lines.append(f"  condition number {self.condition_number:.4g} (1 is ideal; large means "
+                     "some motions need much larger wheel rates than others)")
+        n_rel = self.compatibility.shape[0]
+        if n_rel:
+            lines.append(f"  {n_rel} compatibility relation(s) among the wheel rates, "
+                         "zero for every rigid motion (their violation is slip):")
+            for w in self.compatibility:
+                lines.append("    " + _describe_relation(w))
+        return "\n".join(lines)
+
+
+def _describe_twist(v: Sequence[float], length_scale: float) -> str:
+    vx, vy, w = v[0] * length_scale, v[1] * length_scale, v[2]
+    if abs(w) < 1e-9 * math.hypot(v[0], v[1]):
+        ux, uy = vx / math.hypot(vx, vy), vy / math.hypot(vx, vy)
+        if ux < -1e-12 or (abs(ux) <= 1e-12 and uy < 0):
+            ux, uy = -ux, -uy
+        return f"translation along ({ux + 0.0:.3g}, {uy + 0.0:.3g}) of the body frame"
+    return f"rotation about the point ({-vy / w:.4g}, {vx / w:.4g}) m of the body frame"
+
+
+def _describe_relation(w: np.ndarray) -> str:
+    scale = max(abs(w), key=abs)
+    coef = w / scale
+    terms = []
+    for i, c in enumerate(coef):
+        if abs(c) < 1e-12:
+            continue
+        sign = "-" if c < 0 else "+"
+        mag = "" if abs(abs(c) - 1) < 1e-12 else f"{abs(c):.6g}·"
+        terms.append(f"{sign} {mag}φ̇{i + 1}")
+    text = " ".join(terms).lstrip("+ ")
+    return f"{text} = 0"
+
+
+class KinematicModel:
+    """The kinematics of one robot: J_B and what follows from it, computed once.
+
+    Parameters
+    ----------
+    robot : RobotSpec
+
+    Notes
+    -----
+    Construct with ``KinematicModel.of(robot)`` to share one model per spec (specs
+    are hashable). The arrays are read-only.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> model = KinematicModel.of(preset("thesis"))
+    >>> model.inverse([0.1, 0.0, 0.0]).round(9)          # 0.1 m/s forward, R = 0.01 m
+    array([10., 10., 10., 10.])
+    >>> model.forward([10.0, 10.0, 10.0], known=(0, 1, 2)).twist_body.round(12) + 0.0
+    array([0.1, 0. , 0. ])
+    """
+
+    def __init__(self, robot: RobotSpec) -> None:
+        if not isinstance(robot, RobotSpec):
+            raise ConfigError(f"robot must be a RobotSpec, got {type(robot).__name__}")
+        self.robot = robot
+        J = wheel_jacobian(robot)
+        J.setflags(write=False)
+        self.jacobian = J
+        self.n_wheels = robot.n_wheels
+        self.length_scale = float(np.sqrt(np.mean([w.x**2 + w.y**2 for w in robot.wheels])))
+        self._scale = np.array([self.length_scale, self.length_scale, 1.0])
+        # Plain-float rows for the single-call fast path (no numpy call overhead).
+        self._rows = tuple(tuple(float(v) for v in row) for row in J)
+        self._solvers: dict[tuple[int, ...], np.ndarray] = {}
+        self._report: LayoutReport | None = None
+
+    @staticmethod
+    @lru_cache(maxsize=64)
+    def of(robot: RobotSpec) -> KinematicModel:
+        """The shared model of ``robot`` (cached per spec)."""
+        return KinematicModel(robot)
+
+    # -- inverse ---------------------------------------------------------------------------
+    def inverse(self, twist_body) -> np.ndarray:
+        """Wheel rates [rad/s] of a body twist, (K4).
+
+        Parameters
+        ----------
+        twist_body : array_like, shape (..., 3)
+            (vx [m/s], vy [m/s], ω [rad/s]) of G in the body frame.
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+        """
+        nu = as_float_array("twist_body", twist_body, 3)
+        J = self.jacobian
+        # Three fused multiply-adds per wheel beat a (…,3)@(3,n) matmul for n ≈ 4.
+        return nu[..., 0, None] * J[:, 0] + nu[..., 1, None] * J[:, 1] + nu[..., 2, None] * J[:, 2]
+
+    def inverse_world(self, velocity_world, psi) -> np.ndarray:
+        """Wheel rates [rad/s] of world-frame velocities at heading ψ, (K5).
+
+        Parameters
+        ----------
+        velocity_world : array_like, shape (..., 3)
+            (ẋ [m/s], ẏ [m/s], ψ̇ [rad/s]) of G in the world frame.
+        psi : array_like, shape (...)
+            Heading ψ [rad].
+
+        Returns
+        -------
+        ndarray, shape (..., n)
+        """
+        return self.inverse(world_to_body(velocity_world, psi))
+
+    def rates_of(self, vx: float, vy: float, omega: float) -> tuple[float, ...]:
+        """Wheel rates of one body twist, in plain floats: the single-call fast path.
+
+        Same as :meth:`inverse` for one twist, without numpy's per-call overhead.
+
+        Examples
+        --------
+        >>> from mecanum.geometry import preset
+        >>> [round(r, 9) for r in KinematicModel.of(preset("thesis")).rates_of(0.0, 0.1, 0.0)]
+        [-10.0, 10.0, 10.0, -10.0]
+        """
+        return tuple(a * vx + b * vy + c * omega for a, b, c in self._rows)
+
+    # -- forward ---------------------------------------------------------------------------
+    def _check_known(self, known: Sequence[int] | None) -> tuple[int, ...]:
+        if known is None:
+            return tuple(range(min(3, self.n_wheels)))
+        idx = tuple(int(k) for k in known)
+        bad = [k + 1 for k in idx if not 0 <= k < self.n_wheels]
+        if bad:
+            raise ConfigError(f"known wheels {bad} do not exist; the robot has wheels "
+                              f"1..{self.n_wheels}")
+        if len(set(idx)) != len(idx):
+            raise ConfigError(f"known wheels {[k + 1 for k in idx]} repeat a wheel")
+        return idx
+
+    def solver(self, known: Sequence[int] | None = None) -> np.ndarray:
+        """The matrix P (3 × k) with ν = P φ̇_K for the known wheels K ((K6), (K7)).
+
+        The (least-squares) inverse of J_B[K], computed once per known set.
+
+        Raises
+        ------
+        SingularConfigurationError
+            When the known wheels do not determine the motion, naming the set and the
+            motion they cannot see.
+        """
+        idx = self._check_known(known)
+        cached = self._solvers.get(idx)
+        if cached is not None:
+            return cached
+        names = "{" + ", ".join(str(k + 1) for k in idx) + "}"
+        if len(idx) < 3:
+            raise SingularConfigurationError(
+                f"known wheels {names}: {len(idx)} wheel rate(s) cannot determine a planar "
+                "motion (3 degrees of freedom); give at least 3")
+        A = self.jacobian[list(idx)] * self._scale
+        u, s, vt = np.linalg.svd(A, full_matrices=False)
+        cond = s[0] / s[-1] if s[-1] > 0 else math.inf
+        if cond > SINGULAR_CONDITION:
+            v = vt[-1]
+            raise SingularConfigurationError(
+                f"known wheels {names} cannot determine the motion: a "
+                f"{_describe_twist(v, self.length_scale)} turns none of them "
+                f"(condition number {cond:.3g})")
+        P = (vt.T / s) @ u.T * self._scale[:, None]
+        P.setflags(write=False)
+        self._solvers[idx] = P
+        return P
+
+    def forward(self, rates_known, known: Sequence[int] | None = None) -> ForwardResult:
+        """Body twist and all wheel rates from the rates of the known wheels, (K6)/(K7).
+
+        Parameters
+        ----------
+        rates_known : array_like, shape (..., k)
+            Rates [rad/s] of the known wheels, in the order of ``known``.
+        known : sequence of int, optional
+            0-based indices of the known wheels; default the first three. Three
+            wheels give the exact solution; more give the least-squares twist with
+            the residual exposed.
+
+        Returns
+        -------
+        ForwardResult
+
+        Raises
+        ------
+        SingularConfigurationError
+            When the known set cannot determine the motion.
+        """
+        idx = self._check_known(known)
+        P = self.solver(idx)
+        r = as_float_array("rates_known", rates_known, len(idx))
+        nu = np.einsum("ij,...j->...i", P, r)
+        rates = self.inverse(nu)
+        residual = r - rates[..., list(idx)]
+        return ForwardResult(twist_body=nu, rates=rates, residual=residual, known=idx)
+
+    def least_squares(self, rates) -> ForwardResult:
+        """Least-squares twist from all wheel rates, with the residual, (K7)."""
+        return self.forward(rates, known=tuple(range(self.n_wheels)))
+
+    # -- structure -------------------------------------------------------------------------
+    @property
+    def compatibility(self) -> np.ndarray:
+        """Rows w (orthonormal) with w·φ̇ = 0 for every rigid motion, (K8). Shape (n − rank, n)."""
+        return self.report().compatibility
+
+    def report(self) -> LayoutReport:
+        """Rank, conditioning, uncontrolled motions and compatibility relations, (K10)."""
+        if self._report is None:
+            A = self.jacobian * self._scale
+            u, s, vt = np.linalg.svd(A, full_matrices=True)
+            tol = s[0] * 1e-10
+            rank = int(np.sum(s > tol))
+            cond = s[0] / s[rank - 1] if rank == 3 else math.inf
+            left = u[:, rank:].T.copy()
+            # Sign convention: the first non-negligible entry of each relation positive.
+            for row in left:
+                lead = row[np.abs(row) > 1e-9 * np.abs(row).max()][0]
+                if lead < 0:
+                    row *= -1
+            left.setflags(write=False)
+            unctl = tuple(tuple(float(x) for x in vt[k]) for k in range(rank, 3))
+            self._report = LayoutReport(
+                n_wheels=self.n_wheels, rank=rank,
+                singular_values=tuple(float(x) for x in s), condition_number=float(cond),
+                length_scale=self.length_scale, uncontrolled=unctl, compatibility=left)
+        return self._report
+
+
+def inverse_kinematics(robot: RobotSpec, twist_body) -> np.ndarray:
+    """Wheel rates [rad/s], shape (..., n), of a body twist (..., 3); see :meth:`KinematicModel.inverse`.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> inverse_kinematics(preset("thesis"), [0.0, 0.0, 1.0]).round(9)   # spin CCW 1 rad/s
+    array([-15.,  15., -15.,  15.])
+    """
+    return KinematicModel.of(robot).inverse(twist_body)
+
+
+def inverse_kinematics_world(robot: RobotSpec, velocity_world, psi) -> np.ndarray:
+    """Wheel rates [rad/s] of world velocities (ẋ, ẏ, ψ̇) at heading ψ; see (K5).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> inverse_kinematics_world(preset("thesis"), [0.0, 0.1, 0.0], np.pi / 2).round(9)
+    array([10., 10., 10., 10.])
+    """
+    return KinematicModel.of(robot).inverse_world(velocity_world, psi)
+
+
+def forward_kinematics(robot: RobotSpec, rates_known, known: Sequence[int] | None = None
+                       ) -> ForwardResult:
+    """Motion from known wheel rates; see :meth:`KinematicModel.forward`.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> res = forward_kinematics(preset("thesis"), [0.0, 1.0, 1.0], known=(0, 1, 2))
+    >>> res.twist_body.round(12), res.rates[3].round(12)      # thesis Fig 2.4 at t = 1 s
+    (array([0.005, 0.005, 0.   ]), np.float64(0.0))
+    """
+    return KinematicModel.of(robot).forward(rates_known, known)
+
+
+def least_squares_forward(robot: RobotSpec, rates) -> ForwardResult:
+    """Least-squares motion from all wheel rates, residual included; see (K7).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> res = least_squares_forward(preset("thesis"), [1.0, 1.0, 1.0, 2.0])  # wheel 4 slips
+    >>> res.residual.round(6)
+    array([-0.25, -0.25,  0.25,  0.25])
+    """
+    return KinematicModel.of(robot).least_squares(rates)
