@@ -15,33 +15,28 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from mecanum._validation import as_float_array
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, se2_exp
 from mecanum.geometry import RobotSpec
 from mecanum.kinematics import KinematicModel
+from mecanum.simulate._integrate import (
+    ATOL_FRACTION,
+    DEFAULT_RTOL,
+    initial_angles,
+    integrate,
+    output_times,
+)
 
 __all__ = [
-    "DEFAULT_RTOL",
-    "MAX_OUTPUT_ROWS",
     "KinematicRun",
     "OdometryResult",
     "inverse_trajectory",
     "odometry",
-    "output_times",
     "simulate_forward",
 ]
 
-#: Default relative tolerance of the adaptive integrator. DOP853 at 1e-12 keeps the
-#: global error of smooth runs below the promised 1e-9 relative with margin.
-DEFAULT_RTOL = 1e-12
-#: Absolute tolerances are this fraction of rtol times each component's scale, so that
-#: tiny SI values (a 20 mm robot moves micro-metres) are still resolved relatively.
-_ATOL_FRACTION = 1e-3
-#: Largest number of output rows a run may ask for.
-MAX_OUTPUT_ROWS = 10_000_000
 
 RateFunction = Callable[[float], float]
 
@@ -119,97 +114,6 @@ class OdometryResult:
     residual: np.ndarray
 
 
-def output_times(t_start: float, t_end: float, dt: float) -> np.ndarray:
-    """Rows at t_start, t_start + dt, …, with t_end always the last row.
-
-    Raises
-    ------
-    ConfigError
-        For non-finite values, ``dt <= 0``, ``t_end <= t_start`` or too many rows.
-
-    Examples
-    --------
-    >>> output_times(0.0, 1.0, 0.4)
-    array([0. , 0.4, 0.8, 1. ])
-    """
-    problems = []
-    for key, v in (("t_start", t_start), ("t_end", t_end), ("dt", dt)):
-        if not math.isfinite(v):
-            problems.append(f"{key} must be finite, got {v}")
-    if problems:
-        raise ConfigError(problems=problems)
-    if not dt > 0:
-        raise ConfigError(f"dt must be > 0 s, got {dt}")
-    if not t_end > t_start:
-        raise ConfigError(f"t_end ({t_end} s) must be after t_start ({t_start} s)")
-    span = t_end - t_start
-    k = math.floor(span / dt * (1 + 1e-12))
-    if k + 2 > MAX_OUTPUT_ROWS:
-        raise ConfigError(f"(t_end - t_start)/dt = {span / dt:.4g} rows exceed the limit of "
-                          f"{MAX_OUTPUT_ROWS}; choose a larger dt")
-    t = t_start + dt * np.arange(k + 1)
-    if t_end - t[-1] > 1e-9 * max(dt, abs(t_end)):
-        t = np.append(t, t_end)
-    else:
-        t[-1] = t_end
-    return t
-
-
-def _integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | None,
-               rtol: float, atol: np.ndarray) -> tuple[np.ndarray, dict]:
-    """Integrate y' = rhs(t, y) and return y at the times t, shape (N, m)."""
-
-    def checked(tt, y):
-        dy = rhs(tt, y)
-        if not np.all(np.isfinite(dy)):
-            raise SimulationError(
-                f"non-finite derivative at t = {tt:.9g} s (state {np.array2string(y, precision=6)})"
-            )
-        return dy
-
-    if method == "adaptive":
-        if not 0 < rtol < 1:
-            raise ConfigError(f"rtol must be in (0, 1), got {rtol}")
-        sol = solve_ivp(checked, (t[0], t[-1]), y0, method="DOP853", t_eval=t,
-                        rtol=rtol, atol=atol)
-        if sol.status != 0:
-            t_fail = sol.t[-1] if sol.t.size else t[0]
-            raise SimulationError(f"integrator failed at t = {t_fail:.9g} s: {sol.message}")
-        return sol.y.T.copy(), {"method": "DOP853", "rtol": rtol, "atol": atol.tolist(),
-                                "nfev": int(sol.nfev)}
-    if method == "rk4":
-        if step is None or not math.isfinite(step) or not step > 0:
-            raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
-        out = np.empty((t.size, y0.size))
-        out[0] = y = y0.astype(float)
-        nfev = 0
-        for k in range(t.size - 1):
-            span = t[k + 1] - t[k]
-            m = max(1, math.ceil(span / step * (1 - 1e-12)))
-            h = span / m
-            tk = t[k]
-            for j in range(m):
-                tj = tk + j * h
-                k1 = checked(tj, y)
-                k2 = checked(tj + h / 2, y + h / 2 * k1)
-                k3 = checked(tj + h / 2, y + h / 2 * k2)
-                k4 = checked(tj + h, y + h * k3)
-                y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            nfev += 4 * m
-            out[k + 1] = y
-        return out, {"method": "rk4", "step_s": step, "nfev": nfev}
-    raise ConfigError(f"method must be 'adaptive' or 'rk4', got {method!r}")
-
-
-def _initial_angles(n: int, initial_wheel_angles) -> np.ndarray:
-    if initial_wheel_angles is None:
-        return np.zeros(n)
-    phi0 = np.asarray(initial_wheel_angles, dtype=float)
-    if phi0.shape != (n,):
-        raise ShapeError(f"initial_wheel_angles must have shape ({n},), got {phi0.shape}")
-    return phi0
-
-
 def simulate_forward(
     robot: RobotSpec,
     rate_functions: Sequence[RateFunction],
@@ -279,7 +183,7 @@ def simulate_forward(
     pose0 = as_float_array("initial_pose", initial_pose, 3)
     if pose0.shape != (3,):
         raise ShapeError(f"initial_pose must have shape (3,), got {pose0.shape}")
-    y0 = np.concatenate([pose0, _initial_angles(n, initial_wheel_angles)])
+    y0 = np.concatenate([pose0, initial_angles(n, initial_wheel_angles)])
 
     def known_rates(tt) -> np.ndarray:
         return np.array([float(f(tt)) for f in funcs])
@@ -296,8 +200,8 @@ def simulate_forward(
 
     rmin = min(w.radius for w in robot.wheels)
     scale = np.concatenate([[rmin, rmin, 1.0], np.ones(n)])
-    y, info = _integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
-                         atol=_ATOL_FRACTION * rtol * scale)
+    y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
+                         atol=ATOL_FRACTION * rtol * scale)
     rates_k = np.array([np.broadcast_to(np.asarray(f(t), dtype=float), t.shape) for f in funcs]).T
     nu = rates_k @ P.T
     if not np.all(np.isfinite(nu)):
@@ -363,8 +267,8 @@ def inverse_trajectory(
         return model.inverse_world(v, p[2])
 
     scale = np.ones(n)
-    phi, info = _integrate(rhs, _initial_angles(n, initial_wheel_angles), t, method=method,
-                           step=step, rtol=rtol, atol=_ATOL_FRACTION * rtol * scale)
+    phi, info = integrate(rhs, initial_angles(n, initial_wheel_angles), t, method=method,
+                           step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale)
     return KinematicRun(t=t, pose=pose, velocity_world=vel, wheel_angles=phi, wheel_rates=rates,
                         robot=robot, known=None, solver=info)
 

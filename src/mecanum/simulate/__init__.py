@@ -1,0 +1,29 @@
+"""Simulation in time: kinematic runs, dynamic runs and odometry.
+
+The integrators are scipy's adaptive DOP853 (default; the error is controlled per
+component relative to its own scale) and the classical fixed-step Runge–Kutta of
+order four that the thesis used (``method="rk4"``, with ``step``). Every result is
+time-major and sampled at the output times ``t_start, t_start + dt, …, t_end``.
+"""
+
+from __future__ import annotations
+
+from mecanum.simulate._integrate import DEFAULT_RTOL, MAX_OUTPUT_ROWS, output_times
+from mecanum.simulate.kinematic import (
+    KinematicRun,
+    OdometryResult,
+    inverse_trajectory,
+    odometry,
+    simulate_forward,
+)
+
+__all__ = [
+    "DEFAULT_RTOL",
+    "MAX_OUTPUT_ROWS",
+    "KinematicRun",
+    "OdometryResult",
+    "inverse_trajectory",
+    "odometry",
+    "output_times",
+    "simulate_forward",
+]
