@@ -83,6 +83,50 @@ class MotorSpec:
         """C_v = (M_stall − M_n) / ω_n of the motor shaft [N·m·s/rad]."""
         return (self.stall_torque - self.nominal_torque) / self.nominal_speed
 
+    @property
+    def back_emf_constant(self) -> float:
+        """k_e = C_v / C_u [V·s/rad]: the voltage induced per motor-shaft rad/s."""
+        return self.speed_constant / self.torque_constant_per_volt
+
+    @property
+    def torque_constant(self) -> float:
+        """k_t [N·m/A]; equal to k_e in SI units for a DC motor without losses."""
+        return self.back_emf_constant
+
+    @property
+    def resistance(self) -> float:
+        """Armature resistance R_a = k_t / C_u [Ω]."""
+        return self.torque_constant / self.torque_constant_per_volt
+
+    @property
+    def no_load_speed(self) -> float:
+        """Motor-shaft speed at U_n without load, U_n / k_e [rad/s]."""
+        return self.nominal_voltage / self.back_emf_constant
+
+    def wheel_torque(self, voltage, wheel_rate):
+        """Torque on the wheel [N·m]: η N (C_u U − C_v N φ̇) for voltage U [V], wheel rate φ̇ [rad/s].
+
+        Broadcasts over arrays.
+
+        Examples
+        --------
+        >>> round(MAXON_DCX16S.wheel_torque(6.0, 506.8), 9)     # the nominal point
+        0.00404
+        """
+        n = self.gear_ratio
+        return self.efficiency * n * (self.torque_constant_per_volt * voltage
+                                      - self.speed_constant * n * wheel_rate)
+
+    def current(self, voltage, wheel_rate):
+        """Armature current I = (U − k_e N φ̇) / R_a [A]."""
+        return (voltage - self.back_emf_constant * self.gear_ratio * wheel_rate) / self.resistance
+
+    def voltage_for(self, wheel_torque, wheel_rate):
+        """The voltage [V] that gives ``wheel_torque`` [N·m] at ``wheel_rate`` [rad/s]."""
+        n = self.gear_ratio
+        motor_torque = wheel_torque / (self.efficiency * n)
+        return (motor_torque + self.speed_constant * n * wheel_rate) / self.torque_constant_per_volt
+
 
 #: Maxon DCX 16 S, 6 V winding, as quoted in thesis section 2.5.
 MAXON_DCX16S = MotorSpec(

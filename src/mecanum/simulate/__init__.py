@@ -9,6 +9,7 @@ time-major and sampled at the output times ``t_start, t_start + dt, …, t_end``
 from __future__ import annotations
 
 from mecanum.simulate._integrate import DEFAULT_RTOL, MAX_OUTPUT_ROWS, output_times
+from mecanum.simulate.dynamic import DynamicRun, simulate_dynamics
 from mecanum.simulate.kinematic import (
     KinematicRun,
     OdometryResult,
@@ -20,10 +21,12 @@ from mecanum.simulate.kinematic import (
 __all__ = [
     "DEFAULT_RTOL",
     "MAX_OUTPUT_ROWS",
+    "DynamicRun",
     "KinematicRun",
     "OdometryResult",
     "inverse_trajectory",
     "odometry",
     "output_times",
+    "simulate_dynamics",
     "simulate_forward",
 ]

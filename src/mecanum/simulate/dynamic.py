@@ -1,0 +1,294 @@
+"""Dynamic runs: the robot driven by wheel torques, or by motor voltages through the motor model.
+
+The state is the pose (x, y, ψ), the wheel angles φ, the body twist ν and two
+energy integrals (the wheels' input work and the electrical energy drawn). The
+twist obeys the reduced equations M_r ν̇ + c(ν) = J_Bᵀ τ of
+``docs/theory/dynamics.md`` (D7); the pose follows from (ẋ, ẏ) = R(ψ)(vx, vy),
+ψ̇ = ω, and the wheel angles from φ̇ = J_B ν, so the roller constraints hold
+exactly at every step. What integration error remains is measured and reported
+(:attr:`DynamicRun.checks`): the power balance T(t) − T(0) = ∫ τ·φ̇ dt and the
+drift of the integrable relations of (K9), ψ − ψ0 = k·(φ − φ0) and w·(φ − φ0) = 0.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from mecanum._validation import as_float_array
+from mecanum.dynamics.reduced import DynamicModel
+from mecanum.errors import ConfigError, ShapeError, SimulationError
+from mecanum.frames import body_to_world, world_to_body
+from mecanum.geometry import RobotSpec
+from mecanum.simulate._integrate import (
+    ATOL_FRACTION,
+    DEFAULT_RTOL,
+    initial_angles,
+    integrate,
+    output_times,
+)
+
+__all__ = ["DynamicRun", "simulate_dynamics"]
+
+#: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
+DIVERGENCE_RATE = 1e5
+
+TimeFunction = Callable[[float], float]
+
+
+@dataclass(frozen=True, slots=True)
+class DynamicRun:
+    """A dynamic motion sampled at the output times (time-major arrays).
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+    pose, velocity_world, twist_body : ndarray, shape (N, 3)
+        (x, y, ψ); (ẋ, ẏ, ψ̇) in the world frame; (vx, vy, ω) in the body frame.
+    wheel_angles, wheel_rates : ndarray, shape (N, n)
+        φ [rad], φ̇ [rad/s].
+    torques : ndarray, shape (N, n)
+        Wheel torques τ [N·m].
+    voltages, currents : ndarray, shape (N, n), or None
+        Motor voltages [V] and armature currents [A], where the robot has motors.
+    traction : ndarray, shape (N, n)
+        λ_i [N], the ground force on wheel i along its roller axis.
+    kinetic_energy, input_work : ndarray, shape (N,)
+        T [J] and W = ∫ τ·φ̇ dt [J].
+    electrical_energy : ndarray, shape (N,), or None
+        ∫ Σ U_i I_i dt [J], where the robot has motors.
+    robot : RobotSpec
+    drive : str
+        ``"torque"`` or ``"voltage"``.
+    solver : dict
+        JSON-ready solver settings.
+    checks : dict
+        JSON-ready accuracy figures: ``power_balance_error`` (max |ΔT − W| relative to
+        max(|ΔT|, |W|, T0-scale)), ``heading_drift_rad``, ``compatibility_drift_rad``.
+    """
+
+    t: np.ndarray
+    pose: np.ndarray
+    velocity_world: np.ndarray
+    twist_body: np.ndarray
+    wheel_angles: np.ndarray
+    wheel_rates: np.ndarray
+    torques: np.ndarray
+    voltages: np.ndarray | None
+    currents: np.ndarray | None
+    traction: np.ndarray
+    kinetic_energy: np.ndarray
+    input_work: np.ndarray
+    electrical_energy: np.ndarray | None
+    robot: RobotSpec
+    drive: str
+    solver: dict
+    checks: dict
+
+    def columns(self) -> dict[str, np.ndarray]:
+        """The CSV columns of the public contract, in order (``docs/formats.md``)."""
+        cols = {
+            "t_s": self.t,
+            "x_m": self.pose[:, 0], "y_m": self.pose[:, 1], "psi_rad": self.pose[:, 2],
+            "xdot_m_s": self.velocity_world[:, 0], "ydot_m_s": self.velocity_world[:, 1],
+            "psidot_rad_s": self.velocity_world[:, 2],
+        }
+        n = self.wheel_angles.shape[1]
+        groups = [("phi{}_rad", self.wheel_angles), ("phidot{}_rad_s", self.wheel_rates),
+                  ("M{}_Nm", self.torques)]
+        if self.voltages is not None:
+            groups += [("U{}_V", self.voltages), ("I{}_A", self.currents)]
+        groups.append(("lambda{}_N", self.traction))
+        for fmt, arr in groups:
+            for i in range(n):
+                cols[fmt.format(i + 1)] = arr[:, i]
+        cols["kinetic_energy_J"] = self.kinetic_energy
+        cols["input_work_J"] = self.input_work
+        if self.electrical_energy is not None:
+            cols["electrical_energy_J"] = self.electrical_energy
+        return cols
+
+
+def _motors(robot: RobotSpec, required: bool):
+    motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
+    missing = [robot.wheels[i].name for i, m in enumerate(motors) if m is None]
+    if missing:
+        if required:
+            raise ConfigError(
+                f"robot {robot.name!r}: voltage drive needs a motor for every wheel; wheels "
+                f"{', '.join(missing)} have none: add [motor] (or [wheels.motor]) with "
+                "nominal_voltage_V, nominal_torque_Nm, nominal_speed_rad_s, stall_torque_Nm")
+        return None
+    return motors
+
+
+def simulate_dynamics(
+    robot: RobotSpec,
+    *,
+    torques: Sequence[TimeFunction] | None = None,
+    voltages: Sequence[TimeFunction] | None = None,
+    t_end: float,
+    dt: float,
+    t_start: float = 0.0,
+    initial_pose=(0.0, 0.0, 0.0),
+    initial_velocity_world=(0.0, 0.0, 0.0),
+    initial_wheel_angles=None,
+    method: str = "adaptive",
+    step: float | None = None,
+    rtol: float = DEFAULT_RTOL,
+) -> DynamicRun:
+    """Integrate the robot's dynamics under wheel torques or motor voltages, (D7).
+
+    Parameters
+    ----------
+    robot : RobotSpec
+        Needs ``body``; voltage drive needs a motor for every wheel.
+    torques, voltages : sequence of n callables
+        τ_i(t) [N·m] or U_i(t) [V]; exactly one of the two. Voltages act through
+        each wheel's motor: τ = η N (C_u U − C_v N φ̇) (:class:`mecanum.motor.MotorSpec`).
+    t_end, dt, t_start : float
+        End time, output interval and start time [s].
+    initial_pose : 3 floats
+        (x0 [m], y0 [m], ψ0 [rad]).
+    initial_velocity_world : 3 floats
+        (ẋ0, ẏ0, ψ̇0); the wheel rates start consistent with the constraints.
+    initial_wheel_angles : n floats, optional
+    method : {"adaptive", "rk4"}
+        Adaptive DOP853 (``rtol``), or fixed-step RK4 with ``step`` [s].
+
+    Returns
+    -------
+    DynamicRun
+
+    Raises
+    ------
+    ConfigError
+        Missing mass properties or motors, wrong number of inputs.
+    SimulationError
+        Non-finite or diverging state, or an integrator failure, with the time.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> run = simulate_dynamics(preset("thesis"), torques=[lambda t: 1e-4] * 4, t_end=1.0, dt=0.5)
+    >>> m, J, R = 0.8 + 4 * 0.02, 1e-6, 0.01        # x = 2 M t² / (R (m + 4 J / R²))
+    >>> bool(abs(run.pose[-1, 0] - 2e-4 / (R * (m + 4 * J / R**2))) < 1e-12)
+    True
+    """
+    if (torques is None) == (voltages is None):
+        raise ConfigError("give exactly one of torques or voltages")
+    model = DynamicModel(robot)
+    kin = model.kinematics
+    n = model.n_wheels
+    J = kin.jacobian
+    drive = "torque" if torques is not None else "voltage"
+    funcs = tuple(torques if torques is not None else voltages)
+    if len(funcs) != n:
+        raise ConfigError(f"{len(funcs)} {drive} function(s) given for {n} wheels")
+    motors = _motors(robot, required=drive == "voltage")
+    if motors is not None:
+        cu = np.array([m.efficiency * m.gear_ratio * m.torque_constant_per_volt for m in motors])
+        cv = np.array([m.efficiency * m.gear_ratio**2 * m.speed_constant for m in motors])
+    t = output_times(t_start, t_end, dt)
+    pose0 = as_float_array("initial_pose", initial_pose, 3)
+    vel0 = as_float_array("initial_velocity_world", initial_velocity_world, 3)
+    if pose0.shape != (3,) or vel0.shape != (3,):
+        raise ShapeError("initial_pose and initial_velocity_world must have shape (3,)")
+    nu0 = world_to_body(vel0, pose0[2])
+    phi0 = initial_angles(n, initial_wheel_angles)
+    Minv = model.reduced_mass_inv
+    m_tot, (bx, by) = model.mass.mass, model.beta
+
+    def inputs(tt) -> np.ndarray:
+        return np.array([float(f(tt)) for f in funcs])
+
+    def wheel_torque(u, rates):
+        return u if drive == "torque" else cu * u - cv * rates
+
+    def electrical_power(tau, rates):
+        if motors is None:
+            return 0.0
+        volts = np.array([m.voltage_for(tq, r) for m, tq, r in zip(motors, tau, rates,
+                                                                     strict=True)])
+        amps = np.array([m.current(v, r) for m, v, r in zip(motors, volts, rates, strict=True)])
+        return float(volts @ amps)
+
+    def rhs(tt, y):
+        psi = y[2]
+        vx, vy, w = y[3 + n], y[4 + n], y[5 + n]
+        rates = J @ y[3 + n: 6 + n]
+        if np.max(np.abs(rates)) > DIVERGENCE_RATE:
+            raise SimulationError(
+                f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s at "
+                f"t = {tt:.9g} s (pose {np.array2string(y[:3], precision=6)})")
+        tau = wheel_torque(inputs(tt), rates)
+        gen = tau @ J
+        c = np.array([-m_tot * w * vy - w * w * by, m_tot * w * vx + w * w * bx,
+                      w * (by * vx - bx * vy)])
+        dy = np.empty_like(y)
+        cp, sp = math.cos(psi), math.sin(psi)
+        dy[0] = cp * vx - sp * vy
+        dy[1] = sp * vx + cp * vy
+        dy[2] = w
+        dy[3:3 + n] = rates
+        dy[3 + n:6 + n] = Minv @ (gen - c)
+        dy[6 + n] = tau @ rates
+        dy[7 + n] = electrical_power(tau, rates)
+        return dy
+
+    y0 = np.concatenate([pose0, phi0, nu0, [0.0, 0.0]])
+    rmin = min(w.radius for w in robot.wheels)
+    # Component scales for the absolute tolerances: lengths by the wheel radius, angles
+    # by 1 rad, speeds by the speed the wheels reach at 1 rad/s, energies by 1e-6 of the
+    # kinetic energy at that speed — so a 20 mm robot is resolved as well as a 1 m one.
+    vscale = rmin
+    escale = max(model.kinetic_energy(np.array([vscale, vscale, 1.0])), 1e-30)
+    scale = np.concatenate([[rmin, rmin, 1.0], np.ones(n), [vscale, vscale, 1.0],
+                            [escale, escale]])
+    y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
+                        atol=ATOL_FRACTION * rtol * scale)
+
+    nu = y[:, 3 + n:6 + n]
+    rates = nu @ J.T
+    u = np.array([np.broadcast_to(np.asarray(f(t), dtype=float), t.shape) for f in funcs]).T
+    tau = wheel_torque(u, rates)
+    nu_dot = (tau @ J - model.bias(nu)) @ Minv.T
+    traction = model.traction_forces(nu_dot, tau)
+    volts = amps = energy = None
+    if motors is not None:
+        volts = np.stack([m.voltage_for(tau[:, i], rates[:, i]) for i, m in enumerate(motors)], 1)
+        amps = np.stack([m.current(volts[:, i], rates[:, i]) for i, m in enumerate(motors)], 1)
+        energy = y[:, 7 + n]
+    ke = model.kinetic_energy(nu)
+    work = y[:, 6 + n]
+    if not (np.all(np.isfinite(y)) and np.all(np.isfinite(traction))):
+        row = int(np.argmax(~np.all(np.isfinite(y), axis=1)))
+        raise SimulationError(f"non-finite state at t = {t[row]:.9g} s")
+    return DynamicRun(
+        t=t, pose=y[:, :3], velocity_world=body_to_world(nu, y[:, 2]), twist_body=nu,
+        wheel_angles=y[:, 3:3 + n], wheel_rates=rates, torques=tau, voltages=volts,
+        currents=amps, traction=traction, kinetic_energy=ke, input_work=work,
+        electrical_energy=energy, robot=robot, drive=drive, solver=info,
+        checks=_checks(model, y, ke, work, n),
+    )
+
+
+def _checks(model: DynamicModel, y: np.ndarray, ke: np.ndarray, work: np.ndarray, n: int) -> dict:
+    """Accuracy figures of a run: power balance and the drift of the integrable relations."""
+    d_ke = ke - ke[0]
+    scale = max(np.max(np.abs(d_ke)), np.max(np.abs(work)), 1e-300)
+    kin = model.kinematics
+    dphi = y[:, 3:3 + n] - y[0, 3:3 + n]
+    dpsi = y[:, 2] - y[0, 2]
+    # (K9): ω = (P φ̇)_ω with P the least-squares inverse of J_B, so ψ − ψ0 = P_ω (φ − φ0).
+    P = kin.solver(tuple(range(n)))
+    heading = np.abs(dpsi - dphi @ P[2])
+    compat = np.abs(dphi @ kin.compatibility.T) if kin.compatibility.size else np.zeros(1)
+    return {
+        "power_balance_error": float(np.max(np.abs(d_ke - work)) / scale),
+        "heading_drift_rad": float(np.max(heading)),
+        "compatibility_drift_rad": float(np.max(compat)),
+    }
