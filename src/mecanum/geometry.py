@@ -144,6 +144,9 @@ class RobotSpec:
         Needed for dynamics and allocation only.
     motor : MotorSpec or None
         The drive of every wheel that has no motor of its own.
+    friction_coefficient : float or None
+        μ between the rollers and the ground, > 0; the traction check flags wheels
+        whose traction force exceeds μ times their normal load.
     description : str
         Free text, e.g. where the values come from.
 
@@ -157,11 +160,14 @@ class RobotSpec:
     wheels: tuple[WheelSpec, ...]
     body: BodySpec | None = None
     motor: MotorSpec | None = None
+    friction_coefficient: float | None = None
     description: str = field(default="", compare=False)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "wheels", tuple(self.wheels))
         problems: list[str] = []
+        if self.friction_coefficient is not None:
+            problems += check_positive("friction_coefficient", self.friction_coefficient)
         if len(self.wheels) < 3:
             problems.append(
                 f"a robot needs at least 3 wheels to move in the plane, got {len(self.wheels)}"

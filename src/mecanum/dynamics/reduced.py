@@ -94,8 +94,8 @@ class DynamicModel:
     >>> from mecanum.geometry import preset
     >>> model = DynamicModel(preset("thesis"))
     >>> nu_dot = model.acceleration([0.0, 0.0, 0.0], [1e-3] * 4)   # equal torques from rest
-    >>> bool(nu_dot[1] == 0.0 and nu_dot[2] == 0.0), bool(nu_dot[0] > 0)
-    (True, True)
+    >>> nu_dot.round(9) + 0.0                                   # 4 M / (R (m + 4 J / R²))
+    array([0.454545, 0.      , 0.      ])
     """
 
     def __init__(self, robot: RobotSpec) -> None:

@@ -1,0 +1,119 @@
+"""Where the no-slip model holds: normal loads and the friction limit of each wheel.
+
+The roller constraint assumes the ground can supply the traction force λ_i that
+the dynamics ask of wheel i. Coulomb friction caps it at μ N_i, with N_i the
+wheel's normal load. With more than three wheels the static loads are statically
+indeterminate; mecanum takes the chassis as rigid on equally stiff wheels, which
+gives the loads of least squares among those in equilibrium (``docs/theory/dynamics.md``
+(D11)): the total weight m g at the centre of mass, no moment about it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mecanum.dynamics.reduced import MassProperties
+from mecanum.errors import ConfigError
+from mecanum.geometry import RobotSpec
+
+__all__ = ["STANDARD_GRAVITY", "TractionReport", "check_traction", "static_normal_loads"]
+
+#: g [m/s²].
+STANDARD_GRAVITY = 9.80665
+
+
+def static_normal_loads(robot: RobotSpec, gravity: float = STANDARD_GRAVITY) -> np.ndarray:
+    """Static normal load N_i [N] of each wheel, shape (n,), (D11).
+
+    Equilibrium: Σ N_i = m g, Σ N_i (r_i − c) = 0 with c the centre of mass of the
+    whole robot (chassis at G plus wheels); of the solutions, the one of equally
+    stiff wheels (least Σ N_i²).
+
+    Raises
+    ------
+    ConfigError
+        If the centre of mass lies outside the wheels' support (some N_i < 0: the
+        robot tips over).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> static_normal_loads(preset("thesis")).round(6)          # symmetric: a quarter each
+    array([2.157463, 2.157463, 2.157463, 2.157463])
+    """
+    mp = MassProperties.of(robot)
+    com = mp.first_moment / mp.mass
+    r = np.array([[w.x, w.y] for w in robot.wheels]) - com
+    E = np.vstack([np.ones(len(r)), r[:, 0], r[:, 1]])
+    weight = mp.mass * gravity
+    loads = np.linalg.lstsq(E, np.array([weight, 0.0, 0.0]), rcond=None)[0]
+    if np.any(loads < -1e-12 * weight):
+        bad = [robot.wheels[i].name for i in np.flatnonzero(loads < 0)]
+        raise ConfigError(
+            f"robot {robot.name!r}: the centre of mass ({com[0]:.4g}, {com[1]:.4g}) m lies outside "
+            f"the support of the wheels (negative load on {', '.join(bad)}): it tips over")
+    return np.clip(loads, 0.0, None)
+
+
+@dataclass(frozen=True, slots=True)
+class TractionReport:
+    """Where a run asks more traction than friction can give.
+
+    Attributes
+    ----------
+    friction_coefficient : float
+    normal_loads : ndarray, shape (n,)
+        N_i [N].
+    utilisation : ndarray, shape (N, n)
+        |λ_i| / (μ N_i): above 1 the wheel slips and the model no longer holds.
+    slipping : ndarray of bool, shape (N, n)
+    first_slip_time : float or None
+        The first output time with a slipping wheel [s].
+    """
+
+    friction_coefficient: float
+    normal_loads: np.ndarray
+    utilisation: np.ndarray
+    slipping: np.ndarray
+    first_slip_time: float | None
+
+    def summary(self, wheel_names) -> str:
+        """One line per wheel: peak utilisation and the share of samples that slip."""
+        lines = []
+        for i, name in enumerate(wheel_names):
+            share = float(np.mean(self.slipping[:, i]))
+            lines.append(f"wheel {i + 1} ({name}): peak |λ|/(μN) = "
+                         f"{float(np.max(self.utilisation[:, i])):.3g}, slips in {100 * share:.1f} % "
+                         "of samples")
+        return "\n".join(lines)
+
+
+def check_traction(robot: RobotSpec, t, traction, *, friction_coefficient: float | None = None,
+                   gravity: float = STANDARD_GRAVITY) -> TractionReport:
+    """Compare traction forces λ (N, n) with the friction limit μ N_i.
+
+    ``friction_coefficient`` defaults to the robot's.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> rep = check_traction(preset("thesis"), [0.0, 1.0], [[0.0] * 4, [2.0] * 4],
+    ...                      friction_coefficient=0.5)
+    >>> rep.first_slip_time
+    1.0
+    """
+    mu = friction_coefficient if friction_coefficient is not None else robot.friction_coefficient
+    if mu is None or not mu > 0:
+        raise ConfigError(f"robot {robot.name!r}: the traction check needs friction_coefficient > 0"
+                          f", got {mu}")
+    loads = static_normal_loads(robot, gravity)
+    lam = np.abs(np.asarray(traction, dtype=float))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        util = np.where(loads > 0, lam / (mu * loads), np.where(lam > 0, np.inf, 0.0))
+    slipping = util > 1.0
+    t = np.asarray(t, dtype=float)
+    first = float(t[np.argmax(np.any(slipping, axis=1))]) if np.any(slipping) else None
+    return TractionReport(friction_coefficient=float(mu), normal_loads=loads, utilisation=util,
+                          slipping=slipping, first_slip_time=first)
