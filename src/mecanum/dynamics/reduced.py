@@ -94,8 +94,8 @@ class DynamicModel:
     >>> from mecanum.geometry import preset
     >>> model = DynamicModel(preset("thesis"))
     >>> nu_dot = model.acceleration([0.0, 0.0, 0.0], [1e-3] * 4)   # equal torques from rest
-    >>> nu_dot.round(9) + 0.0                                   # 4 M / (R (m + 4 J / R²))
-    array([0.454545, 0.      , 0.      ])
+    >>> nu_dot.round(8) + 0.0                 # 4 M / (R (m + 4 J / R²)) = 0.004 / 0.0092
+    array([0.43478261, 0.        , 0.        ])
     """
 
     def __init__(self, robot: RobotSpec) -> None:
