@@ -9,7 +9,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 
@@ -74,6 +73,8 @@ def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | 
         return dy
 
     if method == "adaptive":
+        from scipy.integrate import solve_ivp  # ~0.2 s to import: only when needed
+
         if not 0 < rtol < 1:
             raise ConfigError(f"rtol must be in (0, 1), got {rtol}")
         sol = solve_ivp(checked, (t[0], t[-1]), y0, method="DOP853", t_eval=t,

@@ -139,6 +139,7 @@ def simulate_dynamics(
     method: str = "adaptive",
     step: float | None = None,
     rtol: float = DEFAULT_RTOL,
+    compiled: bool = True,
 ) -> DynamicRun:
     """Integrate the robot's dynamics under wheel torques or motor voltages, (D7).
 
@@ -158,6 +159,9 @@ def simulate_dynamics(
     initial_wheel_angles : n floats, optional
     method : {"adaptive", "rk4"}
         Adaptive DOP853 (``rtol``), or fixed-step RK4 with ``step`` [s].
+    compiled : bool, default True
+        With ``method="rk4"``, run the compiled kernel (numba); False runs the same
+        RK4 in Python (the reference the kernel is tested against).
 
     Returns
     -------
@@ -248,8 +252,14 @@ def simulate_dynamics(
     escale = max(model.kinetic_energy(np.array([vscale, vscale, 1.0])), 1e-30)
     scale = np.concatenate([[rmin, rmin, 1.0], np.ones(n), [vscale, vscale, 1.0],
                             [escale, escale]])
-    y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
-                        atol=ATOL_FRACTION * rtol * scale)
+    if method == "rk4" and compiled:
+        y, info = _rk4_compiled(
+            y0, t, step, funcs, J, Minv, m_tot, bx, by, drive == "voltage",
+            cu if motors is not None else np.zeros(n), cv if motors is not None else np.zeros(n),
+            motors)
+    else:
+        y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
+                            atol=ATOL_FRACTION * rtol * scale)
 
     nu = y[:, 3 + n:6 + n]
     rates = nu @ J.T
@@ -274,6 +284,70 @@ def simulate_dynamics(
         electrical_energy=energy, robot=robot, drive=drive, solver=info,
         checks=_checks(model, y, ke, work, n),
     )
+
+
+def sample_inputs(func: TimeFunction, times: np.ndarray) -> np.ndarray:
+    """``func`` at every time of ``times``: vectorised when it accepts arrays, else pointwise."""
+    try:
+        with np.errstate(all="ignore"):
+            values = np.asarray(func(times), dtype=float)
+        if values.shape == ():
+            return np.full(times.shape, float(values))
+        if values.shape == times.shape:
+            return values
+    except (TypeError, ValueError):
+        pass
+    return np.array([float(func(tt)) for tt in times])
+
+
+def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu, cv, motors):
+    """Fixed-step RK4 through the compiled kernel; same substeps as the Python RK4."""
+    if step is None or not math.isfinite(step) or not step > 0:
+        raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
+    from mecanum.simulate import _kernels  # numba: loaded only for compiled runs
+
+    pieces, record = [np.array([t[0]])], [np.array([True])]
+    for k in range(t.size - 1):
+        span = t[k + 1] - t[k]
+        m = max(1, math.ceil(span / step * (1 - 1e-12)))
+        h = span / m
+        inner = t[k] + h * np.arange(1, m + 1)
+        inner[-1] = t[k + 1]
+        pieces.append(inner)
+        flags = np.zeros(m, dtype=bool)
+        flags[-1] = True
+        record.append(flags)
+    times = np.concatenate(pieces)
+    rec = np.concatenate(record)
+    mids = times[:-1] + 0.5 * np.diff(times)
+    n = J.shape[0]
+    u_start = np.stack([sample_inputs(f, times) for f in funcs], axis=1)
+    u_mid = np.stack([sample_inputs(f, mids) for f in funcs], axis=1)
+    for name, arr, when in (("input", u_start, times), ("input", u_mid, mids)):
+        bad = ~np.all(np.isfinite(arr), axis=1)
+        if np.any(bad):
+            raise SimulationError(f"non-finite {name} at t = {when[np.argmax(bad)]:.9g} s")
+    has_motor = motors is not None
+    if has_motor:
+        ra = np.array([mo.resistance for mo in motors])
+        ken = np.array([mo.back_emf_constant * mo.gear_ratio for mo in motors])
+        kteff = np.array([mo.torque_constant * mo.gear_ratio * mo.efficiency for mo in motors])
+    else:
+        ra = ken = kteff = np.ones(n)
+    rows, status, reached = _kernels.rk4_dynamics(
+        np.ascontiguousarray(y0, dtype=float), times, u_start, u_mid, rec,
+        np.ascontiguousarray(J), np.ascontiguousarray(Minv), float(m_tot), float(bx), float(by),
+        bool(voltage_drive), np.ascontiguousarray(cu, dtype=float),
+        np.ascontiguousarray(cv, dtype=float), has_motor, ra, ken, kteff, DIVERGENCE_RATE)
+    if status != _kernels.OK:
+        at = times[min(reached, times.size - 1)]
+        state = rows[-1, :3] if rows.shape[0] else y0[:3]
+        what = (f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s"
+                if status == _kernels.DIVERGED else "the state became non-finite")
+        raise SimulationError(f"{what} at t = {at:.9g} s (last pose "
+                              f"{np.array2string(state, precision=6)})")
+    return rows, {"method": "rk4", "step_s": step, "nfev": 4 * (times.size - 1),
+                  "engine": "compiled"}
 
 
 def _checks(model: DynamicModel, y: np.ndarray, ke: np.ndarray, work: np.ndarray, n: int) -> dict:
