@@ -65,7 +65,8 @@ def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | 
     """Integrate y' = rhs(t, y) and return y at the times t, shape (N, m)."""
 
     def checked(tt, y):
-        dy = rhs(tt, y)
+        with np.errstate(all="ignore"):  # a non-finite value is reported just below
+            dy = rhs(tt, y)
         if not np.all(np.isfinite(dy)):
             raise SimulationError(
                 f"non-finite derivative at t = {tt:.9g} s (state {np.array2string(y, precision=6)})"
