@@ -1,4 +1,4 @@
-"""Dynamic runs: conservation, closed forms, invariances, the compiled kernel and the motor drive."""
+"""Dynamic runs: conservation, closed forms, invariances, the compiled kernel, the motor drive."""
 
 from __future__ import annotations
 
@@ -23,7 +23,7 @@ SAME_ARITHMETIC = dict(rtol=1e-12, atol=1e-15)
 
 
 def off_centre_robot() -> RobotSpec:
-    """An asymmetric robot (off-centre G, unequal roller angles), SI inertias (2, 3, 0.5, 0.2, 0.3)."""
+    """An asymmetric robot: off-centre G, unequal rollers, inertias (2, 3, 0.5, 0.2, 0.3) SI."""
     return mecanum_robot(
         l1=0.12, l2=0.08, d1=0.06, d2=0.04, radius=0.03, roller_angles_deg=(40, -50, -45, 45),
         body=BodySpec(mass=2.0, inertia=3.0), wheel_mass=0.5, wheel_inertia_vertical=0.2,

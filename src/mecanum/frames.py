@@ -38,7 +38,7 @@ def world_to_body(velocity_world, psi) -> np.ndarray:
     v = as_float_array("velocity_world", velocity_world, 3)
     psi = np.asarray(psi, dtype=float)
     c, s = np.cos(psi), np.sin(psi)
-    out = np.empty(np.broadcast_shapes(v.shape, psi.shape + (3,)))
+    out = np.empty(np.broadcast_shapes(v.shape, (*psi.shape, 3)))
     out[..., 0] = c * v[..., 0] + s * v[..., 1]
     out[..., 1] = -s * v[..., 0] + c * v[..., 1]
     out[..., 2] = v[..., 2]
@@ -58,7 +58,7 @@ def body_to_world(twist_body, psi) -> np.ndarray:
     v = as_float_array("twist_body", twist_body, 3)
     psi = np.asarray(psi, dtype=float)
     c, s = np.cos(psi), np.sin(psi)
-    out = np.empty(np.broadcast_shapes(v.shape, psi.shape + (3,)))
+    out = np.empty(np.broadcast_shapes(v.shape, (*psi.shape, 3)))
     out[..., 0] = c * v[..., 0] - s * v[..., 1]
     out[..., 1] = s * v[..., 0] + c * v[..., 1]
     out[..., 2] = v[..., 2]
@@ -97,8 +97,9 @@ def se2_exp(increment_body) -> np.ndarray:
     safe = np.where(small, 1.0, dth)
     th2 = dth * dth
     a = np.where(small, 1.0 - th2 / 6.0 + th2 * th2 / 120.0, np.sin(safe) / safe)
+    # 1 − cos Δθ = 2 sin²(Δθ/2) avoids the cancellation of the textbook form.
     b = np.where(small, dth / 2.0 - dth * th2 / 24.0 + dth * th2 * th2 / 720.0,
-                 (1.0 - np.cos(safe)) / safe)
+                 2.0 * np.sin(0.5 * safe) ** 2 / safe)
     out = np.empty_like(inc)
     out[..., 0] = a * inc[..., 0] - b * inc[..., 1]
     out[..., 1] = b * inc[..., 0] + a * inc[..., 1]

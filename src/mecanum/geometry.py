@@ -174,7 +174,8 @@ class RobotSpec:
             )
         names = [w.name for w in self.wheels]
         for n in sorted({n for n in names if names.count(n) > 1}):
-            problems.append(f"wheel name {n!r} is used {names.count(n)} times; names must be unique")
+            problems.append(
+                f"wheel name {n!r} is used {names.count(n)} times; names must be unique")
         for i, a in enumerate(self.wheels):
             for b in self.wheels[i + 1 :]:
                 if math.hypot(a.x - b.x, a.y - b.y) < 1e-9:
@@ -194,6 +195,19 @@ class RobotSpec:
         """The drive of wheel ``index`` (0-based): its own, else the robot's."""
         wheel = self.wheels[index]
         return wheel.motor if wheel.motor is not None else self.motor
+
+
+def _collect_wheels(fields) -> tuple[WheelSpec, ...]:
+    """Build every wheel, then raise once with the problems of all of them."""
+    wheels, problems = [], []
+    for f in fields:
+        try:
+            wheels.append(WheelSpec(**f))
+        except ConfigError as exc:
+            problems.extend(exc.problems)
+    if problems:
+        raise ConfigError(problems=problems)
+    return tuple(wheels)
 
 
 def mecanum_robot(
@@ -245,10 +259,10 @@ def mecanum_robot(
         raise ConfigError(f"roller_angles_deg needs 4 values, got {len(roller_angles_deg)}")
     places = (("front_left", l1, d1), ("front_right", l1, -d2),
               ("rear_left", -l2, d1), ("rear_right", -l2, -d2))
-    wheels = tuple(
-        WheelSpec(name=n, x=float(x), y=float(y), radius=radius,
-                  roller_angle=math.radians(a), mass=wheel_mass,
-                  inertia_axle=wheel_inertia_axle, inertia_vertical=wheel_inertia_vertical)
+    wheels = _collect_wheels(
+        dict(name=n, x=float(x), y=float(y), radius=radius, roller_angle=math.radians(a),
+             mass=wheel_mass, inertia_axle=wheel_inertia_axle,
+             inertia_vertical=wheel_inertia_vertical)
         for (n, x, y), a in zip(places, roller_angles_deg, strict=True)
     )
     return RobotSpec(name=name, wheels=wheels, body=body, motor=motor, description=description)
@@ -277,15 +291,15 @@ def kiwi(*, radius_to_wheel: float = 0.15, wheel_radius: float = 0.03,
     >>> [round(math.degrees(w.heading)) for w in kiwi().wheels]
     [150, 30, 270]
     """
-    wheels = []
-    for n, alpha in (("front_left", 60.0), ("front_right", -60.0), ("rear", 180.0)):
-        a = math.radians(alpha)
-        wheels.append(WheelSpec(
-            name=n, x=radius_to_wheel * math.cos(a), y=radius_to_wheel * math.sin(a),
-            radius=wheel_radius, roller_angle=math.pi / 2, heading=a + math.pi / 2,
-            mass=wheel_mass, inertia_axle=wheel_inertia_axle,
-            inertia_vertical=wheel_inertia_vertical))
-    return RobotSpec(name=name, wheels=tuple(wheels), body=body,
+    wheels = _collect_wheels(
+        dict(name=n, x=radius_to_wheel * math.cos(math.radians(alpha)),
+             y=radius_to_wheel * math.sin(math.radians(alpha)), radius=wheel_radius,
+             roller_angle=math.pi / 2, heading=math.radians(alpha) + math.pi / 2,
+             mass=wheel_mass, inertia_axle=wheel_inertia_axle,
+             inertia_vertical=wheel_inertia_vertical)
+        for n, alpha in (("front_left", 60.0), ("front_right", -60.0), ("rear", 180.0))
+    )
+    return RobotSpec(name=name, wheels=wheels, body=body,
                      description="three omni wheels at 120°, tangential")
 
 
@@ -308,9 +322,9 @@ def x_drive(*, half_size: float = 0.2, wheel_radius: float = 0.05, name: str = "
     [135, 45, 225, -45]
     """
     a = half_size
-    wheels = tuple(
-        WheelSpec(name=n, x=x, y=y, radius=wheel_radius, roller_angle=math.pi / 2,
-                  heading=math.atan2(y, x) + math.pi / 2)
+    wheels = _collect_wheels(
+        dict(name=n, x=x, y=y, radius=wheel_radius, roller_angle=math.pi / 2,
+             heading=math.atan2(y, x) + math.pi / 2)
         for n, x, y in (("front_left", a, a), ("front_right", a, -a),
                         ("rear_left", -a, a), ("rear_right", -a, -a))
     )

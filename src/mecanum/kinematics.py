@@ -22,7 +22,7 @@ from functools import lru_cache
 import numpy as np
 
 from mecanum._validation import as_float_array
-from mecanum.errors import ConfigError, SingularConfigurationError
+from mecanum.errors import ConfigError, ShapeError, SingularConfigurationError
 from mecanum.frames import world_to_body
 from mecanum.geometry import RobotSpec
 
@@ -40,6 +40,9 @@ __all__ = [
 #: A known set whose scaled Jacobian has a condition number above this is singular:
 #: the solution would lose more than ~10 of the 16 significant digits of float64.
 SINGULAR_CONDITION = 1e10
+#: Rows per matmul in the batched inverse kinematics: 32,768 twists (768 KiB in, 1 MiB out
+#: for four wheels) stay in the L2 cache of common CPUs.
+_CHUNK = 32_768
 
 
 def wheel_jacobian(robot: RobotSpec) -> np.ndarray:
@@ -218,6 +221,8 @@ class KinematicModel:
         J = wheel_jacobian(robot)
         J.setflags(write=False)
         self.jacobian = J
+        self._jacobian_t = np.ascontiguousarray(J.T)
+        self._jacobian_t.setflags(write=False)
         self.n_wheels = robot.n_wheels
         self.length_scale = float(np.sqrt(np.mean([w.x**2 + w.y**2 for w in robot.wheels])))
         self._scale = np.array([self.length_scale, self.length_scale, 1.0])
@@ -233,22 +238,34 @@ class KinematicModel:
         return KinematicModel(robot)
 
     # -- inverse ---------------------------------------------------------------------------
-    def inverse(self, twist_body) -> np.ndarray:
+    def inverse(self, twist_body, *, out: np.ndarray | None = None) -> np.ndarray:
         """Wheel rates [rad/s] of a body twist, (K4).
 
         Parameters
         ----------
         twist_body : array_like, shape (..., 3)
             (vx [m/s], vy [m/s], ω [rad/s]) of G in the body frame.
+        out : ndarray, shape (..., n), optional
+            C-contiguous float64 array to write the rates into (and return).
 
         Returns
         -------
         ndarray, shape (..., n)
         """
-        nu = as_float_array("twist_body", twist_body, 3)
-        J = self.jacobian
-        # Three fused multiply-adds per wheel beat a (…,3)@(3,n) matmul for n ≈ 4.
-        return nu[..., 0, None] * J[:, 0] + nu[..., 1, None] * J[:, 1] + nu[..., 2, None] * J[:, 2]
+        nu = np.ascontiguousarray(as_float_array("twist_body", twist_body, 3))
+        n = self.n_wheels
+        shape = (*nu.shape[:-1], n)
+        if out is None:
+            out = np.empty(shape)
+        elif out.shape != shape or out.dtype != np.float64 or not out.flags.c_contiguous:
+            raise ShapeError(f"out must be a C-contiguous float64 array of shape {shape}, "
+                             f"got {out.dtype} {out.shape}")
+        flat, res = nu.reshape(-1, 3), out.reshape(-1, n)
+        # A matmul over chunks that stay in cache runs at the memory-copy floor; one
+        # unchunked matmul or broadcast multiply-adds run 2-10x slower (docs/performance.md).
+        for start in range(0, flat.shape[0], _CHUNK):
+            np.matmul(flat[start:start + _CHUNK], self._jacobian_t, out=res[start:start + _CHUNK])
+        return out
 
     def inverse_world(self, velocity_world, psi) -> np.ndarray:
         """Wheel rates [rad/s] of world-frame velocities at heading ψ, (K5).
@@ -389,7 +406,7 @@ class KinematicModel:
 
 
 def inverse_kinematics(robot: RobotSpec, twist_body) -> np.ndarray:
-    """Wheel rates [rad/s], shape (..., n), of a body twist (..., 3); see :meth:`KinematicModel.inverse`.
+    """Wheel rates [rad/s], shape (..., n), of a body twist (..., 3); see (K4).
 
     Examples
     --------

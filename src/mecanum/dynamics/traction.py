@@ -84,9 +84,9 @@ class TractionReport:
         lines = []
         for i, name in enumerate(wheel_names):
             share = float(np.mean(self.slipping[:, i]))
-            lines.append(f"wheel {i + 1} ({name}): peak |λ|/(μN) = "
-                         f"{float(np.max(self.utilisation[:, i])):.3g}, slips in {100 * share:.1f} % "
-                         "of samples")
+            peak = float(np.max(self.utilisation[:, i]))
+            lines.append(f"wheel {i + 1} ({name}): peak |λ|/(μN) = {peak:.3g}, "
+                         f"slips in {100 * share:.1f} % of samples")
         return "\n".join(lines)
 
 

@@ -12,7 +12,14 @@ import numpy as np
 
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 
-__all__ = ["DEFAULT_RTOL", "MAX_OUTPUT_ROWS", "initial_angles", "integrate", "output_times"]
+__all__ = [
+    "DEFAULT_RTOL",
+    "DIVERGENCE_RATE",
+    "MAX_OUTPUT_ROWS",
+    "initial_angles",
+    "integrate",
+    "output_times",
+]
 
 #: Default relative tolerance of the adaptive integrator. DOP853 at 1e-12 keeps the
 #: global error of smooth runs below the promised 1e-9 relative with margin.
@@ -22,6 +29,8 @@ DEFAULT_RTOL = 1e-12
 ATOL_FRACTION = 1e-3
 #: Largest number of output rows a run may ask for.
 MAX_OUTPUT_ROWS = 10_000_000
+#: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
+DIVERGENCE_RATE = 1e5
 
 
 def output_times(t_start: float, t_end: float, dt: float) -> np.ndarray:
@@ -61,16 +70,27 @@ def output_times(t_start: float, t_end: float, dt: float) -> np.ndarray:
 
 
 def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | None,
-               rtol: float, atol: np.ndarray) -> tuple[np.ndarray, dict]:
-    """Integrate y' = rhs(t, y) and return y at the times t, shape (N, m)."""
+              rtol: float, atol: np.ndarray, rates=None) -> tuple[np.ndarray, dict]:
+    """Integrate y' = rhs(t, y) and return y at the times t, shape (N, m).
+
+    ``rates`` (a slice or index array) names the components of y' that are wheel rates:
+    one above :data:`DIVERGENCE_RATE` stops the run at once as diverging, instead of
+    letting the adaptive integrator shrink its step towards the singularity.
+    """
+    last = [float(t[0])]
 
     def checked(tt, y):
+        last[0] = float(tt)
         with np.errstate(all="ignore"):  # a non-finite value is reported just below
             dy = rhs(tt, y)
         if not np.all(np.isfinite(dy)):
             raise SimulationError(
                 f"non-finite derivative at t = {tt:.9g} s (state {np.array2string(y, precision=6)})"
             )
+        if rates is not None and np.max(np.abs(dy[rates])) > DIVERGENCE_RATE:
+            raise SimulationError(
+                f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s at "
+                f"t = {tt:.9g} s (pose {np.array2string(y[:3], precision=6)})")
         return dy
 
     if method == "adaptive":
@@ -81,8 +101,7 @@ def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | 
         sol = solve_ivp(checked, (t[0], t[-1]), y0, method="DOP853", t_eval=t,
                         rtol=rtol, atol=atol)
         if sol.status != 0:
-            t_fail = sol.t[-1] if sol.t.size else t[0]
-            raise SimulationError(f"integrator failed at t = {t_fail:.9g} s: {sol.message}")
+            raise SimulationError(f"integrator failed at t = {last[0]:.9g} s: {sol.message}")
         return sol.y.T.copy(), {"method": "DOP853", "rtol": rtol, "atol": atol.tolist(),
                                 "nfev": int(sol.nfev)}
     if method == "rk4":

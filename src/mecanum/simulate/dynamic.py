@@ -26,6 +26,7 @@ from mecanum.geometry import RobotSpec
 from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
+    DIVERGENCE_RATE,
     initial_angles,
     integrate,
     output_times,
@@ -33,8 +34,6 @@ from mecanum.simulate._integrate import (
 
 __all__ = ["DynamicRun", "simulate_dynamics"]
 
-#: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
-DIVERGENCE_RATE = 1e5
 
 TimeFunction = Callable[[float], float]
 

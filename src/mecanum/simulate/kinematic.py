@@ -201,7 +201,7 @@ def simulate_forward(
     rmin = min(w.radius for w in robot.wheels)
     scale = np.concatenate([[rmin, rmin, 1.0], np.ones(n)])
     y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
-                         atol=ATOL_FRACTION * rtol * scale)
+                        atol=ATOL_FRACTION * rtol * scale, rates=slice(3, 3 + n))
     rates_k = np.array([np.broadcast_to(np.asarray(f(t), dtype=float), t.shape) for f in funcs]).T
     nu = rates_k @ P.T
     if not np.all(np.isfinite(nu)):
@@ -268,7 +268,8 @@ def inverse_trajectory(
 
     scale = np.ones(n)
     phi, info = integrate(rhs, initial_angles(n, initial_wheel_angles), t, method=method,
-                           step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale)
+                          step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale,
+                          rates=slice(0, n))
     return KinematicRun(t=t, pose=pose, velocity_world=vel, wheel_angles=phi, wheel_rates=rates,
                         robot=robot, known=None, solver=info)
 
