@@ -1,0 +1,240 @@
+"""Kinematics benchmarks: batched inverse kinematics against a memory-copy floor, and
+single-call latency against robotpy-wpimath, each measured side by side in one run.
+
+Targets (``docs/performance.md``): batched inverse kinematics ≤ 1.5× the copy floor;
+one call no slower than wpimath's ``toWheelSpeeds``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bench import Result, Row, benchmark, best_time
+from mecanum.geometry import preset
+from mecanum.kinematics import KinematicModel
+
+N_BATCH = 1_000_000
+TARGET_FLOOR_RATIO = 1.5
+
+
+#: Rows per chunk of the chunked product: 32,768 × 4 wheels × 8 B = 1 MB of output, which
+#: stays in L2 while BLAS writes it, so memory sees one read of ν and one write of φ̇.
+CHUNK = 32_768
+
+
+def inverse_chunked(JT: np.ndarray, nu: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
+    """The proposed ``KinematicModel.inverse(twist, out=None)``: φ̇ = ν J_Bᵀ, chunk by chunk.
+
+    ``JT`` is J_Bᵀ, C-contiguous (3, n); ``nu`` (..., 3) float64 C-contiguous; ``out``
+    (..., n) float64 C-contiguous or None. numpy only (the core's import contract).
+    """
+    n = JT.shape[1]
+    flat = nu.reshape(-1, 3)
+    res = np.empty((flat.shape[0], n)) if out is None else out.reshape(-1, n)
+    for start in range(0, flat.shape[0], CHUNK):
+        np.matmul(flat[start : start + CHUNK], JT, out=res[start : start + CHUNK])
+    return res.reshape(*nu.shape[:-1], n)
+
+
+def _numba_kernel():
+    """A compiled loop writing J ν into a preallocated output (bench only: the core may not
+    import numba)."""
+    import numba
+
+    @numba.njit(cache=False, boundscheck=False)
+    def inverse_into(nu, J, out):  # pragma: no cover - compiled
+        n, m = out.shape
+        for i in range(n):
+            a, b, c = nu[i, 0], nu[i, 1], nu[i, 2]
+            for j in range(m):
+                out[i, j] = a * J[j, 0] + b * J[j, 1] + c * J[j, 2]
+
+    return inverse_into
+
+
+@benchmark
+def batch_inverse(quick: bool) -> Result:
+    """(N, 3) twists → (N, 4) rates, N = 1e6, beside np.copyto of an (N, 4) float64 array."""
+    repeat = 7 if quick else 30
+    model = KinematicModel(preset("thesis"))
+    J = np.array(model.jacobian)  # a writable copy (numba types read-only arrays apart)
+    JT = np.ascontiguousarray(J.T)
+    rng = np.random.default_rng(0)
+    nu = rng.uniform(-1.0, 1.0, (N_BATCH, 3))
+    src = rng.uniform(-1.0, 1.0, (N_BATCH, 4))
+    dst = np.zeros_like(src)  # zeros + copy: every page touched before timing
+    out = np.zeros_like(src)
+    tmp = np.zeros_like(src)
+    np.copyto(dst, src)
+
+    def fused_out(nu, J, out, tmp):
+        # today's algorithm of KinematicModel.inverse, with preallocated outputs
+        np.multiply(nu[:, 0, None], J[:, 0], out=out)
+        np.multiply(nu[:, 1, None], J[:, 1], out=tmp)
+        np.add(out, tmp, out=out)
+        np.multiply(nu[:, 2, None], J[:, 2], out=tmp)
+        np.add(out, tmp, out=out)
+
+    kernel = _numba_kernel()
+    kernel(nu[:10], J, out[:10])  # compile outside the timing
+
+    # every variant computes the same rates (checked before anything is timed)
+    ref = model.inverse(nu[:100_000])
+    checks = {
+        "fused": lambda: fused_out(nu[:100_000], J, out[:100_000], tmp[:100_000]),
+        "matmul": lambda: np.matmul(nu[:100_000], JT, out=out[:100_000]),
+        "chunked": lambda: inverse_chunked(JT, nu[:100_000], out[:100_000]),
+        "numba": lambda: kernel(nu[:100_000], J, out[:100_000]),
+    }
+    for name, fill in checks.items():
+        out.fill(np.nan)
+        fill()
+        np.testing.assert_allclose(out[:100_000], ref, rtol=1e-13, atol=1e-12, err_msg=name)
+    np.testing.assert_allclose(inverse_chunked(JT, nu[:100_000]), ref, rtol=1e-13, atol=1e-12)
+
+    g = dict(
+        model=model,
+        nu=nu,
+        src=src,
+        dst=dst,
+        out=out,
+        tmp=tmp,
+        J=J,
+        JT=JT,
+        np=np,
+        fused_out=fused_out,
+        kernel=kernel,
+        chunked=inverse_chunked,
+    )
+    variants = {  # key: (statement, label)
+        "copy_floor": ("np.copyto(dst, src)", "np.copyto of an (N, 4) float64 array (floor)"),
+        "ik_batch": ("model.inverse(nu)", "KinematicModel.inverse(nu) (today)"),
+        "ik_out_fused": (
+            "fused_out(nu, J, out, tmp)",
+            "today's algorithm into preallocated out= arrays",
+        ),
+        "ik_matmul": ("nu @ JT", "nu @ J.T, allocating"),
+        "ik_out_matmul": ("np.matmul(nu, JT, out=out)", "np.matmul(nu, J.T, out=out), one call"),
+        "ik_chunked": ("chunked(JT, nu)", f"chunked np.matmul ({CHUNK:,} rows), allocating"),
+        "ik_out_chunked": (
+            "chunked(JT, nu, out)",
+            f"chunked np.matmul ({CHUNK:,} rows) into out= (proposed)",
+        ),
+        "ik_out_numba": ("kernel(nu, J, out)", "numba loop into out= (bench only)"),
+    }
+    per_sample = 1e9 / N_BATCH
+    ns = {}
+    # interleave the variants over the repeats so that a burst of load hits all of them
+    for _ in range(repeat):
+        for key, (stmt, _label) in variants.items():
+            t = best_time(stmt, globals=g, number=1, repeat=1) * per_sample
+            ns[key] = min(ns.get(key, np.inf), t)
+    floor = ns["copy_floor"]
+    metrics: dict[str, float] = {"ik_batch_n": float(N_BATCH)}
+    rows = []
+    for key, (_stmt, label) in variants.items():
+        metrics[f"{key}_ns_per_sample"] = ns[key]
+        if key != "copy_floor":
+            metrics[f"{key}_over_floor"] = ns[key] / floor
+        rows.append(Row(label, ns[key], "ns/sample", f"{ns[key] / floor:.2f}× floor"))
+    ik = ns["ik_batch"]
+    verdict = "meets" if ik / floor <= TARGET_FLOOR_RATIO else "misses"
+    notes = [
+        f"N = {N_BATCH:,} twists (N, 3) → rates (N, 4) of the thesis robot; the floor copies "
+        f"{N_BATCH * 4 * 8 / 1e6:.0f} MB, the size of the output. Minimum of {repeat} "
+        "interleaved repeats.",
+        f"KinematicModel.inverse {verdict} the target of ≤ {TARGET_FLOOR_RATIO}× the floor "
+        f"({ik / floor:.2f}×). The proposed chunked matmul reaches "
+        f"{ns['ik_out_chunked'] / floor:.2f}× into out= and {ns['ik_chunked'] / floor:.2f}× "
+        "allocating.",
+    ]
+    return Result(
+        "kinematics.batch_inverse",
+        "Batched inverse kinematics (N = 1,000,000)",
+        rows,
+        metrics,
+        notes,
+    )
+
+
+@benchmark
+def call_latency(quick: bool) -> Result:
+    """One twist → four wheel rates: our fast path and numpy path beside wpimath."""
+    from wpimath.geometry import Translation2d
+    from wpimath.kinematics import ChassisSpeeds, MecanumDriveKinematics
+
+    number, repeat = (20_000, 5) if quick else (50_000, 40)
+    model = KinematicModel(preset("thesis"))
+    wpi = MecanumDriveKinematics(
+        Translation2d(0.1, 0.05),
+        Translation2d(0.1, -0.05),
+        Translation2d(-0.1, 0.05),
+        Translation2d(-0.1, -0.05),
+    )
+    speeds = ChassisSpeeds(0.1, 0.2, 0.3)
+    # the same numbers from both (surface speed = R φ̇, R = 0.01 m)
+    ours = np.array(model.rates_of(0.1, 0.2, 0.3)) * 0.01
+    theirs = wpi.toWheelSpeeds(speeds)
+    np.testing.assert_allclose(
+        ours,
+        [theirs.frontLeft, theirs.frontRight, theirs.rearLeft, theirs.rearRight],
+        rtol=1e-12,
+        atol=1e-12,
+    )
+    g = dict(
+        rates_of=model.rates_of,
+        inverse=model.inverse,
+        to_wheel=wpi.toWheelSpeeds,
+        Chassis=ChassisSpeeds,
+        speeds=speeds,
+    )
+    statements = {
+        "fast": "rates_of(0.1, 0.2, 0.3)",
+        "numpy": "inverse([0.1, 0.2, 0.3])",
+        "wpi": "to_wheel(Chassis(0.1, 0.2, 0.3))",
+        "wpi_pre": "to_wheel(speeds)",
+    }
+    best: dict[str, float] = {}
+    # interleaved, as in batch_inverse: a burst of load hits every statement alike
+    for _ in range(repeat):
+        for key, stmt in statements.items():
+            t = best_time(stmt, globals=g, number=number, repeat=1) * 1e6
+            best[key] = min(best.get(key, float("inf")), t)
+    t_fast, t_np, t_wpi, t_wpi_pre = (best[k] for k in ("fast", "numpy", "wpi", "wpi_pre"))
+    metrics = {
+        "ik_call_us": t_fast,
+        "inverse_call_us": t_np,
+        "wpimath_ik_call_us": t_wpi,
+        "wpimath_ik_prebuilt_call_us": t_wpi_pre,
+        "ik_call_over_wpimath": t_fast / t_wpi,
+        "inverse_call_over_wpimath": t_np / t_wpi,
+    }
+    rows = [
+        Row("wpimath toWheelSpeeds(ChassisSpeeds(vx, vy, ω))", t_wpi, "µs/call", "1.00×"),
+        Row(
+            "wpimath toWheelSpeeds(prebuilt ChassisSpeeds)",
+            t_wpi_pre,
+            "µs/call",
+            f"{t_wpi_pre / t_wpi:.2f}×",
+        ),
+        Row(
+            "KinematicModel.rates_of(vx, vy, ω) (plain floats)",
+            t_fast,
+            "µs/call",
+            f"{t_fast / t_wpi:.2f}× wpimath",
+        ),
+        Row(
+            "KinematicModel.inverse([vx, vy, ω]) (numpy)",
+            t_np,
+            "µs/call",
+            f"{t_np / t_wpi:.2f}× wpimath",
+        ),
+    ]
+    notes = [
+        f"rates_of is {'no slower' if t_fast <= t_wpi else 'slower'} than wpimath "
+        f"({t_fast / t_wpi:.2f}×, target ≤ 1); inverse on a list pays numpy's per-call "
+        f"overhead ({t_np / t_wpi:.2f}×).",
+    ]
+    return Result(
+        "kinematics.call_latency", "Single-call inverse kinematics latency", rows, metrics, notes
+    )
