@@ -1,0 +1,570 @@
+"""Robot files: the TOML format of ``docs/formats.md`` to and from :class:`RobotSpec`.
+
+A robot file (schema 1)::
+
+    schema_version = 1
+    name = "my-robot"
+    description = "optional free text"
+    [body]                       # optional: the chassis without its wheels
+    mass_kg = 3.0
+    inertia_kg_m2 = 0.05         # J_Gzz about G
+    [[wheels]]                   # one table per wheel, in the order 1..n
+    name = "front_left"
+    x_m = 0.17                   # wheel centre in the body frame, from G
+    y_m = 0.15
+    radius_m = 0.05
+    roller_angle_deg = 45
+    heading_deg = 0              # optional, default 0
+    mass_kg = 0.3                # optional, default 0
+    inertia_axle_kg_m2 = 3.75e-4       # J_w33, optional, default 0
+    inertia_vertical_kg_m2 = 2.275e-4  # J_w22, optional, default 0
+    [wheels.motor]               # optional: this wheel's own drive
+    ...
+    [motor]                      # optional: the drive of every other wheel
+    nominal_voltage_V = 6.0
+    nominal_torque_Nm = 4.04e-3
+    nominal_speed_rad_s = 506.8
+    stall_torque_Nm = 10.5e-3
+    gear_ratio = 1.0             # optional, default 1
+    efficiency = 1.0             # optional, default 1
+
+Every problem of a file is collected and raised once, as a :class:`ConfigError`
+whose ``problems`` name the file and the key, e.g.
+``robot.toml: wheels[3] (rear_left): radius_m must be > 0, got -0.05``.
+Range checks belong to the specs (:class:`WheelSpec`, :class:`BodySpec`,
+:class:`MotorSpec`, :class:`RobotSpec`); this module checks the structure
+(known and required keys, types, finiteness) and places the specs' messages
+in the file.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+import re
+import tomllib
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from mecanum._validation import check_finite
+from mecanum.errors import ConfigError
+from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, preset, preset_names
+from mecanum.motor import MotorSpec
+
+__all__ = [
+    "SCHEMA_VERSION",
+    "load_robot",
+    "parse_robot_toml",
+    "robot_from_dict",
+    "robot_to_dict",
+    "robot_to_toml",
+]
+
+#: The robot-file schema this module reads and writes.
+SCHEMA_VERSION = 1
+
+# key -> (spec field, meaning shown when the key is missing)
+_BODY_KEYS = {
+    "mass_kg": ("mass", "the chassis mass m_G [kg]"),
+    "inertia_kg_m2": ("inertia", "the chassis inertia J_Gzz about G [kg·m²]"),
+}
+_WHEEL_REQUIRED = {
+    "x_m": ("x", "the wheel-centre x in the body frame, from G [m]"),
+    "y_m": ("y", "the wheel-centre y in the body frame, from G [m]"),
+    "radius_m": ("radius", "the rolling radius [m]"),
+    "roller_angle_deg": ("roller_angle", "δ, the angle between axle and roller axis [deg]"),
+}
+_WHEEL_OPTIONAL = {
+    "heading_deg": "heading",
+    "mass_kg": "mass",
+    "inertia_axle_kg_m2": "inertia_axle",
+    "inertia_vertical_kg_m2": "inertia_vertical",
+}
+_WHEEL_KEYS = ("name", *_WHEEL_REQUIRED, *_WHEEL_OPTIONAL, "motor")
+_MOTOR_REQUIRED = {
+    "nominal_voltage_V": ("nominal_voltage", "the nominal voltage U_n [V]"),
+    "nominal_torque_Nm": ("nominal_torque", "the torque at the nominal point [N·m]"),
+    "nominal_speed_rad_s": ("nominal_speed", "the motor speed at the nominal point [rad/s]"),
+    "stall_torque_Nm": ("stall_torque", "the stall torque at U_n [N·m]"),
+}
+_MOTOR_OPTIONAL = {"gear_ratio": "gear_ratio", "efficiency": "efficiency"}
+_TOP_KEYS = ("schema_version", "name", "description", "body", "wheels", "motor")
+_DEGREE_KEYS = {"roller_angle_deg", "heading_deg"}
+
+
+# -- reading --------------------------------------------------------------------------------
+
+
+def load_robot(spec: str | os.PathLike) -> RobotSpec:
+    """The robot named by a preset name or given by a robot file.
+
+    Parameters
+    ----------
+    spec : str or path
+        A name from :func:`mecanum.preset_names` (``"thesis"``, ...) or the path of
+        a robot TOML file (``docs/formats.md``). A preset name wins over a file of
+        the same name in the working directory; write ``./thesis`` for the file.
+
+    Returns
+    -------
+    RobotSpec
+
+    Raises
+    ------
+    ConfigError
+        Listing every problem of the file, each naming the file and the key; or
+        saying that ``spec`` is neither a file nor a preset.
+
+    Examples
+    --------
+    >>> load_robot("thesis").wheels[0].radius
+    0.01
+    >>> load_robot("no-such-robot.toml")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    mecanum.errors.ConfigError: no-such-robot.toml: neither a robot file nor a preset (presets: ...)
+    """
+    if isinstance(spec, str) and spec in preset_names():
+        return preset(spec)
+    path = Path(spec)
+    source = str(spec)
+    if path.is_dir():
+        raise ConfigError(f"{source}: is a directory, not a robot file")
+    if not path.is_file():
+        raise ConfigError(
+            f"{source}: neither a robot file nor a preset (presets: {', '.join(preset_names())})"
+        )
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{source}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
+        ) from None
+    except OSError as exc:
+        raise ConfigError(f"{source}: cannot read the robot file: {exc.strerror or exc}") from None
+    return parse_robot_toml(text, source=source)
+
+
+_TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
+_TOML_END = re.compile(r"\s*\(at end of document\)$")
+
+
+def parse_robot_toml(text: str, *, source: str) -> RobotSpec:
+    """A :class:`RobotSpec` from the text of a robot file.
+
+    Parameters
+    ----------
+    text : str
+        TOML text in the format of ``docs/formats.md``.
+    source : str
+        The file name (or another label) that every message starts with.
+
+    Raises
+    ------
+    ConfigError
+        With every problem found, one line each.
+
+    Examples
+    --------
+    >>> text = '''
+    ... schema_version = 1
+    ... name = "tri"
+    ... [[wheels]]
+    ... name = "a"
+    ... x_m = 0.1
+    ... y_m = 0.0
+    ... radius_m = -0.05
+    ... roller_angle_deg = 0
+    ... '''
+    >>> parse_robot_toml(text, source="tri.toml")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    mecanum.errors.ConfigError: tri.toml: wheels[1] (a): radius_m must be > 0, got -0.05
+    tri.toml: wheels[1] (a): roller_angle_deg = 0 makes the wheel unable to drive ...
+    """
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        message = str(exc)
+        match = _TOML_POSITION.search(message)
+        if match:
+            where = f"line {match.group(1)}"
+            message = f"{message[: match.start()]} (column {match.group(2)})"
+        elif _TOML_END.search(message):
+            where = "end of file"
+            message = message[: _TOML_END.search(message).start()]
+        else:
+            where = "file"
+        raise ConfigError(f"{source}: {where}: TOML syntax error: {message}") from None
+    return robot_from_dict(data, source=source)
+
+
+def robot_from_dict(data: Mapping[str, Any], *, source: str = "robot") -> RobotSpec:
+    """A :class:`RobotSpec` from the parsed tables of a robot file (or a sidecar's ``robot``).
+
+    The inverse of :func:`robot_to_dict`; angles in degrees become radians.
+
+    Raises
+    ------
+    ConfigError
+        With every problem found, each line starting with ``source``.
+    """
+    problems: list[str] = []
+
+    def report(line: str) -> None:
+        problems.append(f"{source}: {line}")
+
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{source}: a robot must be a table, got {_show(data)}")
+    _unknown_keys(data, _TOP_KEYS, "unknown top-level key", report)
+
+    version = data.get("schema_version")
+    if "schema_version" not in data:
+        report(f"schema_version is missing (expected schema_version = {SCHEMA_VERSION})")
+    elif isinstance(version, bool) or not isinstance(version, int) or version != SCHEMA_VERSION:
+        # A file of another schema cannot be checked key by key: report the version only.
+        raise ConfigError(
+            problems=[
+                f"{source}: schema_version must be {SCHEMA_VERSION}, got {_show(version)}"
+                + (" (this mecanum reads schema 1 only)" if isinstance(version, int) else "")
+            ]
+        )
+
+    name = data.get("name")
+    if "name" not in data:
+        report("name is missing (the robot's label, a string)")
+    elif not isinstance(name, str) or not name:
+        report(f"name must be a non-empty string, got {_show(name)}")
+        name = None
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        report(f"description must be a string, got {_show(description)}")
+        description = ""
+
+    body = None
+    if "body" in data:
+        body = _body(data["body"], report)
+
+    wheels: list[WheelSpec | None] = []
+    raw_wheels = data.get("wheels")
+    if "wheels" not in data:
+        report("wheels is missing: give one [[wheels]] table per wheel, at least 3")
+    elif isinstance(raw_wheels, Mapping):
+        report("wheels must be an array of tables (write [[wheels]], not [wheels])")
+    elif not isinstance(raw_wheels, list):
+        report(f"wheels must be an array of tables ([[wheels]]), got {_show(raw_wheels)}")
+    else:
+        for i, raw in enumerate(raw_wheels, start=1):
+            wheels.append(_wheel(i, raw, report))
+
+    motor = None
+    if "motor" in data:
+        motor = _motor(data["motor"], "", report)
+
+    if isinstance(raw_wheels, list) and all(w is not None for w in wheels):
+        # The whole-robot checks (count, unique names, distinct positions) need only the
+        # wheels: run them even when the body or the motor has problems.
+        try:
+            RobotSpec(name=name or "robot", wheels=tuple(wheels))
+        except ConfigError as exc:
+            for p in exc.problems:
+                report(f"wheels: {p}")
+    if problems:
+        raise ConfigError(problems=problems)
+    return RobotSpec(
+        name=name, wheels=tuple(wheels), body=body, motor=motor, description=description
+    )
+
+
+def _show(value: Any) -> str:
+    """A value as a message shows it, with its TOML kind when that is the problem."""
+    if isinstance(value, bool):
+        return f"{str(value).lower()} (a boolean)"
+    if isinstance(value, str):
+        return f"{value!r} (a string)"
+    if isinstance(value, Mapping):
+        return "a table"
+    if isinstance(value, list):
+        return "an array"
+    return repr(value)
+
+
+def _unknown_keys(table: Mapping[str, Any], known, what: str, report) -> None:
+    for key in table:
+        if key not in known:
+            close = difflib.get_close_matches(key, known, n=1)
+            hint = f"did you mean {close[0]!r}? " if close else ""
+            report(f"{what} {key!r} ({hint}known: {', '.join(known)})")
+
+
+def _numbers(
+    table: Mapping[str, Any],
+    required: Mapping[str, tuple[str, str]],
+    optional: Mapping[str, str],
+    where: str,
+    dotted: str,
+    report,
+) -> tuple[dict[str, float], set[str]]:
+    """Spec keyword arguments from a table's numbers, and the keys that are missing or bad.
+
+    A missing or invalid number is reported here and replaced by a placeholder that
+    passes the spec's own checks (:data:`_PLACEHOLDERS`), so that the spec can still
+    be built and report the range problems of the other keys in the same pass.
+    """
+    kwargs: dict[str, float] = {}
+    bad: set[str] = set()
+    for key, (field, meaning) in required.items():
+        if key not in table:
+            report(f"{where}{dotted}{key} is missing ({meaning})")
+            bad.add(key)
+            kwargs[field] = _PLACEHOLDERS[field]
+    for key in (*required, *optional):
+        if key not in table:
+            continue
+        field = required[key][0] if key in required else optional[key]
+        value = table[key]
+        found = check_finite(f"{dotted}{key}", value)
+        if isinstance(value, str | bool) or not isinstance(value, int | float):
+            found = [f"{dotted}{key} must be a number, got {_show(value)}"]
+        for p in found:
+            report(f"{where}{p}")
+        if found:
+            bad.add(key)
+            kwargs[field] = _PLACEHOLDERS[field]
+            continue
+        value = float(value)
+        kwargs[field] = math.radians(value) if key in _DEGREE_KEYS else value
+    return kwargs, bad
+
+
+#: Values that pass every spec check, standing in for missing or invalid keys.
+_PLACEHOLDERS = {
+    "mass": 1.0, "inertia": 1.0,
+    "x": 0.0, "y": 0.0, "radius": 1.0, "roller_angle": math.pi / 2, "heading": 0.0,
+    "inertia_axle": 0.0, "inertia_vertical": 0.0,
+    "nominal_voltage": 1.0, "nominal_torque": 1.0, "nominal_speed": 1.0, "stall_torque": 2.0,
+    "gear_ratio": 1.0, "efficiency": 1.0,
+}  # fmt: skip
+
+
+def _build(make, kwargs: dict[str, Any], bad: set[str], report, prefix: str, strip: str = ""):
+    """``make(**kwargs)``, reporting the spec's problems that concern no placeholder key.
+
+    Returns the spec, or None if any key was bad or the spec refused the values.
+    """
+    try:
+        spec = make(**kwargs)
+    except ConfigError as exc:
+        for p in exc.problems:
+            p = p.removeprefix(strip)
+            # A problem that names a placeholder key (e.g. a cross-check "stall_torque_Nm must
+            # be > nominal_torque_Nm" with one of them missing) was reported already.
+            if not any(re.search(rf"\b{re.escape(key)}\b", p) for key in bad):
+                report(prefix + p)
+        return None
+    return None if bad else spec
+
+
+def _body(raw: Any, report) -> BodySpec | None:
+    if not isinstance(raw, Mapping):
+        report(f"body must be a table ([body]), got {_show(raw)}")
+        return None
+    _unknown_keys(raw, tuple(_BODY_KEYS), "body: unknown key", report)
+    kwargs, bad = _numbers(raw, _BODY_KEYS, {}, "", "body.", report)
+    # BodySpec already names its keys body.mass_kg, body.inertia_kg_m2.
+    return _build(BodySpec, kwargs, bad, report, "")
+
+
+def _motor(raw: Any, where: str, report) -> MotorSpec | None:
+    if not isinstance(raw, Mapping):
+        report(f"{where}motor must be a table ([motor]), got {_show(raw)}")
+        return None
+    _unknown_keys(raw, (*_MOTOR_REQUIRED, *_MOTOR_OPTIONAL), f"{where}motor: unknown key", report)
+    kwargs, bad = _numbers(raw, _MOTOR_REQUIRED, _MOTOR_OPTIONAL, where, "motor.", report)
+    # MotorSpec names the keys without the table: "nominal_voltage_V must be > 0, ...".
+    return _build(MotorSpec, kwargs, bad, report, f"{where}motor.")
+
+
+def _wheel(index: int, raw: Any, report) -> WheelSpec | None:
+    if not isinstance(raw, Mapping):
+        report(f"wheels[{index}] must be a table ([[wheels]]), got {_show(raw)}")
+        return None
+    name = raw.get("name")
+    label = f"wheels[{index}] ({name})" if isinstance(name, str) and name else f"wheels[{index}]"
+    where = f"{label}: "
+    _unknown_keys(raw, _WHEEL_KEYS, f"{label}: unknown key", report)
+    kwargs, bad = _numbers(raw, _WHEEL_REQUIRED, _WHEEL_OPTIONAL, where, "", report)
+    if "name" not in raw:
+        report(f"{where}name is missing (a unique label for the wheel, a string)")
+        bad.add("name")
+    elif not isinstance(name, str) or not name:
+        report(f"{where}name must be a non-empty string, got {_show(name)}")
+        bad.add("name")
+    if "name" in bad:
+        name = "wheel"
+    motor = None
+    if "motor" in raw:
+        motor = _motor(raw["motor"], where, report)
+        if motor is None:
+            bad.add("motor")
+    # WheelSpec starts its lines with the wheel's name; the file says wheels[i] (name).
+    return _build(lambda **kw: WheelSpec(name=name, motor=motor, **kw), kwargs, bad, report,
+                  where, strip=f"{name}: ")  # fmt: skip
+
+
+# -- writing --------------------------------------------------------------------------------
+
+
+def robot_to_dict(robot: RobotSpec) -> dict[str, Any]:
+    """The robot as the tables of a robot file: JSON- and TOML-ready, SI, unit-suffixed keys.
+
+    Angles are in degrees (``roller_angle_deg``, ``heading_deg``), chosen so that
+    :func:`robot_from_dict` gives back exactly the same radians (see
+    :func:`robot_to_toml`). Used for the JSON sidecar of every CSV.
+
+    Examples
+    --------
+    >>> d = robot_to_dict(preset("thesis"))
+    >>> d["wheels"][1]["roller_angle_deg"], d["motor"]["nominal_voltage_V"]
+    (-45.0, 6.0)
+    """
+    out: dict[str, Any] = {
+        "schema_version": SCHEMA_VERSION,
+        "name": robot.name,
+        "description": robot.description,
+    }
+    if robot.body is not None:
+        out["body"] = {
+            "mass_kg": float(robot.body.mass),
+            "inertia_kg_m2": float(robot.body.inertia),
+        }
+    wheels = []
+    for w in robot.wheels:
+        entry: dict[str, Any] = {
+            "name": w.name,
+            "x_m": float(w.x),
+            "y_m": float(w.y),
+            "radius_m": float(w.radius),
+            "roller_angle_deg": _exact_degrees(w.roller_angle),
+            "heading_deg": _exact_degrees(w.heading),
+            "mass_kg": float(w.mass),
+            "inertia_axle_kg_m2": float(w.inertia_axle),
+            "inertia_vertical_kg_m2": float(w.inertia_vertical),
+        }
+        if w.motor is not None:
+            entry["motor"] = _motor_dict(w.motor)
+        wheels.append(entry)
+    out["wheels"] = wheels
+    if robot.motor is not None:
+        out["motor"] = _motor_dict(robot.motor)
+    return out
+
+
+def _motor_dict(m: MotorSpec) -> dict[str, float]:
+    return {
+        "nominal_voltage_V": float(m.nominal_voltage),
+        "nominal_torque_Nm": float(m.nominal_torque),
+        "nominal_speed_rad_s": float(m.nominal_speed),
+        "stall_torque_Nm": float(m.stall_torque),
+        "gear_ratio": float(m.gear_ratio),
+        "efficiency": float(m.efficiency),
+    }
+
+
+def _exact_degrees(rad: float) -> float:
+    """Degrees d with ``math.radians(d) == rad``, as short as possible.
+
+    Tries the degrees rounded to 0..16 decimals, then the floats next to
+    ``math.degrees(rad)``. Every angle read from a file (``radians(d)`` of some
+    float d) has such a d; for about one float in ten no float d maps back
+    exactly, and then ``math.degrees(rad)`` is returned (off by one ulp at most).
+    """
+    rad = float(rad)
+    exact = math.degrees(rad)
+    for ndigits in range(17):
+        d = round(exact, ndigits) + 0.0
+        if math.radians(d) == rad:
+            return d
+    up = down = exact
+    for _ in range(4):
+        up, down = math.nextafter(up, math.inf), math.nextafter(down, -math.inf)
+        for d in (up, down):
+            if math.radians(d) == rad:
+                return d
+    return exact
+
+
+def _toml_value(value: Any) -> str:
+    if isinstance(value, bool):  # never produced by robot_to_dict; guard the order of checks
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        return repr(value)  # shortest text that reads back as the same float
+    if isinstance(value, str):
+        return _toml_string(value)
+    raise TypeError(f"cannot write {type(value).__name__} to a robot file")
+
+
+_TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n",
+                 "\f": "\\f", "\r": "\\r"}  # fmt: skip
+
+
+def _toml_string(text: str) -> str:
+    out = []
+    for ch in text:
+        if ch in _TOML_ESCAPES:
+            out.append(_TOML_ESCAPES[ch])
+        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
+            out.append(f"\\u{ord(ch):04X}")
+        else:
+            out.append(ch)
+    return '"' + "".join(out) + '"'
+
+
+def _toml_table(lines: list[str], table: Mapping[str, Any]) -> None:
+    for key, value in table.items():
+        if not isinstance(value, Mapping | list):
+            lines.append(f"{key} = {_toml_value(value)}")
+
+
+def robot_to_toml(robot: RobotSpec) -> str:
+    """The robot as the text of a robot file (``docs/formats.md``).
+
+    Every value is written so that it reads back bit for bit:
+    ``parse_robot_toml(robot_to_toml(r), source=...) == r`` for every robot whose
+    angles came from degrees (every preset, every robot read from a file). An
+    angle built in radians that no float number of degrees reproduces is
+    written to the nearest degree value, one ulp off at most.
+
+    Examples
+    --------
+    >>> r = preset("kiwi")
+    >>> parse_robot_toml(robot_to_toml(r), source="kiwi.toml") == r
+    True
+    >>> print("\\n".join(robot_to_toml(r).splitlines()[5:11]))
+    [[wheels]]
+    name = "front_left"
+    x_m = 0.07500000000000001
+    y_m = 0.12990381056766578
+    radius_m = 0.03
+    roller_angle_deg = 90.0
+    """
+    data = robot_to_dict(robot)
+    lines = ["# mecanum robot file (docs/formats.md)"]
+    _toml_table(lines, data)
+    if "body" in data:
+        lines += ["", "[body]"]
+        _toml_table(lines, data["body"])
+    for wheel in data["wheels"]:
+        lines += ["", "[[wheels]]"]
+        _toml_table(lines, wheel)
+        if "motor" in wheel:
+            lines.append("[wheels.motor]")
+            _toml_table(lines, wheel["motor"])
+    if "motor" in data:
+        lines += ["", "[motor]"]
+        _toml_table(lines, data["motor"])
+    return "\n".join(lines) + "\n"
