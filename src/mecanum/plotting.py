@@ -1,0 +1,559 @@
+"""Figures of runs and studies (matplotlib, no pyplot, no global state).
+
+Every ``plot_<what>(result, *, ax=None)`` draws on the given axes, or on a new
+:class:`matplotlib.figure.Figure` when ``ax`` is None, and returns the axes (a
+small tuple of axes for multi-panel plots). Figures are built with
+:class:`~matplotlib.figure.Figure` directly: no pyplot, no interactive backend,
+nothing shown — rendering goes through the Agg canvas that ``savefig`` picks for
+PNG, whatever backend a user has chosen. Axes are labelled with units; lines
+carry legend labels; robot outlines are drawn at their true size.
+
+Save with :func:`save_figure` (atomic: the complete file or nothing) or get the
+PNG bytes with :func:`figure_png`.
+
+Examples
+--------
+>>> from mecanum.geometry import preset
+>>> from mecanum.simulate import simulate_forward
+>>> run = simulate_forward(preset("thesis"), [lambda t: 0 * t, lambda t: t, lambda t: t],
+...                        t_end=10.0, dt=0.5)
+>>> ax = plot_path(run)
+>>> ax.get_xlabel(), ax.get_ylabel()
+('x [m]', 'y [m]')
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon
+
+from mecanum.errors import DomainError
+from mecanum.geometry import RobotSpec
+from mecanum.io.atomic import atomic_write_bytes
+from mecanum.simulate import KinematicRun
+
+__all__ = [
+    "DEFAULT_DPI",
+    "draw_robot",
+    "figure_png",
+    "new_figure",
+    "plot_path",
+    "plot_pose",
+    "plot_roller_study",
+    "plot_run",
+    "plot_wheel_angles",
+    "plot_wheel_rates",
+    "robot_outline",
+    "save_figure",
+]
+
+#: Resolution of saved figures [dots per inch]: sharp on screen, small files.
+DEFAULT_DPI = 110
+#: Number of robot outlines along a path when ``outline_every`` is not given (plus the start).
+_DEFAULT_OUTLINES = 4
+_BODY_COLOR = "0.35"
+_WHEEL_COLOR = "0.15"
+_ROLLER_COLOR = "tab:orange"
+_WHEEL_STYLES = ("-", "--", "-.", ":")
+#: Fixed margins of the 2 × 2 run figure (10 × 7.6 in) with a title and a twin ψ axis.
+_RUN_MARGINS = dict(left=0.07, right=0.93, bottom=0.065, top=0.9, wspace=0.3, hspace=0.3)
+#: Fixed margins of a 1 × 2 row of panels (10 × 4 in) with a title.
+ROW_MARGINS = dict(left=0.07, right=0.98, bottom=0.12, top=0.85, wspace=0.22)
+
+
+def new_figure(
+    *, figsize: tuple[float, float] = (6.4, 4.8), layout: str | None = "constrained"
+) -> Figure:
+    """A new figure on no backend (PNG output through Agg), constrained layout by default.
+
+    Multi-panel figures of fixed design (:func:`plot_run`, :func:`plot_roller_study`)
+    use ``layout=None`` and fixed margins instead: constrained layout measures every
+    text and would take about half the rendering time.
+
+    Examples
+    --------
+    >>> new_figure().get_size_inches().tolist()
+    [6.4, 4.8]
+    """
+    return Figure(figsize=figsize, layout=layout)
+
+
+def _axes(ax: Axes | None) -> Axes:
+    return new_figure().add_subplot() if ax is None else ax
+
+
+def _wheel_label(run_or_robot, i: int) -> str:
+    robot = run_or_robot.robot if isinstance(run_or_robot, KinematicRun) else run_or_robot
+    return f"{i + 1} ({robot.wheels[i].name})"
+
+
+# -- robot outline -------------------------------------------------------------------------
+
+
+def robot_outline(robot: RobotSpec) -> dict[str, np.ndarray]:
+    """Body-frame polylines of the robot's outline, wheels and contact rollers [m].
+
+    Returns
+    -------
+    dict
+        ``"body"``: (k + 1, 2) closed polygon through the wheel centres (their convex
+        hull, counter-clockwise); ``"wheels"``: (n, 5, 2) closed rectangles 2R long
+        along each wheel's rolling direction and R wide; ``"rollers"``: (n, 2, 2)
+        segments 1.6R long through each wheel centre along the axis of the roller in
+        contact with the ground, s = (sin θ, −cos θ), θ = heading + δ (the
+        direction of the wheel constraint, ``docs/conventions.md``).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> robot_outline(preset("thesis"))["body"].round(3).tolist()
+    [[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05], [0.1, 0.05]]
+    """
+    centres = np.array([(w.x, w.y) for w in robot.wheels], dtype=float)
+    mid = centres.mean(axis=0)
+    hull = _convex_hull(centres)
+    order = np.argsort(np.arctan2(hull[:, 1] - mid[1], hull[:, 0] - mid[0]) % (2 * math.pi))
+    body = hull[order]
+    body = np.vstack([body, body[:1]])
+    wheels, rollers = [], []
+    for w, c in zip(robot.wheels, centres, strict=True):
+        e1 = np.array([math.cos(w.heading), math.sin(w.heading)])
+        e2 = np.array([-e1[1], e1[0]])
+        a, b = w.radius * e1, 0.5 * w.radius * e2
+        wheels.append([c + a + b, c - a + b, c - a - b, c + a - b, c + a + b])
+        theta = w.heading + w.roller_angle
+        s = np.array([math.sin(theta), -math.cos(theta)]) * 0.8 * w.radius
+        rollers.append([c - s, c + s])
+    return {"body": body, "wheels": np.array(wheels), "rollers": np.array(rollers)}
+
+
+def _convex_hull(points: np.ndarray) -> np.ndarray:
+    """Convex hull (Andrew's monotone chain) of 2-D points; collinear points dropped."""
+    pts = sorted({(float(x), float(y)) for x, y in points})
+    if len(pts) <= 2:
+        return np.array(pts)
+
+    def cross(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    lower: list[tuple[float, float]] = []
+    for p in pts:
+        while len(lower) >= 2 and cross(lower[-2], lower[-1], p) <= 0:
+            lower.pop()
+        lower.append(p)
+    upper: list[tuple[float, float]] = []
+    for p in reversed(pts):
+        while len(upper) >= 2 and cross(upper[-2], upper[-1], p) <= 0:
+            upper.pop()
+        upper.append(p)
+    return np.array(lower[:-1] + upper[:-1])
+
+
+def _to_world(points: np.ndarray, pose: Sequence[float]) -> np.ndarray:
+    x, y, psi = (float(v) for v in pose)
+    c, s = math.cos(psi), math.sin(psi)
+    out = np.empty_like(points)
+    out[..., 0] = x + c * points[..., 0] - s * points[..., 1]
+    out[..., 1] = y + s * points[..., 0] + c * points[..., 1]
+    return out
+
+
+def draw_robot(ax: Axes, robot: RobotSpec, pose: Sequence[float], *, alpha: float = 1.0) -> list:
+    """Draw the robot at ``pose`` = (x [m], y [m], ψ [rad]) on ``ax``; returns the artists.
+
+    The outline (a line through the wheel centres), the wheels (filled rectangles)
+    and the contact rollers at their angle (:func:`robot_outline`). None of the
+    artists has a legend label.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> ax = new_figure().add_subplot()
+    >>> len(draw_robot(ax, preset("thesis"), (0.0, 0.0, 0.0)))   # outline, 4 wheels, 4 rollers
+    9
+    """
+    shape = robot_outline(robot)
+    body = _to_world(shape["body"], pose)
+    artists = ax.plot(
+        body[:, 0],
+        body[:, 1],
+        color=_BODY_COLOR,
+        lw=1.0,
+        alpha=alpha,
+        label="_robot outline",
+        gid="robot-outline",
+    )
+    for rect in shape["wheels"]:
+        patch = Polygon(
+            _to_world(rect, pose),
+            closed=True,
+            facecolor=_WHEEL_COLOR,
+            edgecolor="none",
+            alpha=alpha,
+            gid="robot-wheel",
+        )
+        ax.add_patch(patch)
+        artists.append(patch)
+    for seg in shape["rollers"]:
+        seg_w = _to_world(seg, pose)
+        artists += ax.plot(
+            seg_w[:, 0],
+            seg_w[:, 1],
+            color=_ROLLER_COLOR,
+            lw=1.2,
+            alpha=alpha,
+            label="_roller",
+            gid="robot-roller",
+        )
+    return artists
+
+
+# -- runs ----------------------------------------------------------------------------------
+
+
+def _outline_indices(t: np.ndarray, outline_every: float | None) -> list[int]:
+    span = float(t[-1] - t[0])
+    if span <= 0:
+        return [0]
+    every = span / _DEFAULT_OUTLINES if outline_every is None else float(outline_every)
+    if not (math.isfinite(every) and every > 0):
+        raise DomainError(f"outline_every must be > 0 s, got {outline_every}")
+    times = t[0] + every * np.arange(math.floor(span / every * (1 + 1e-12)) + 1)
+    idx = np.unique(np.clip(np.searchsorted(t, times - 1e-12 * max(span, 1.0)), 0, t.size - 1))
+    return [int(i) for i in idx]
+
+
+def _extent(points: np.ndarray) -> float:
+    return float(np.max(np.ptp(points.reshape(-1, 2), axis=0)))
+
+
+def plot_path(
+    run: KinematicRun,
+    *,
+    ax: Axes | None = None,
+    outline_every: float | None = None,
+    zoom: bool | None = None,
+) -> Axes:
+    """Path of G in the world frame, with the robot drawn at intervals.
+
+    Parameters
+    ----------
+    run : KinematicRun
+    ax : Axes, optional
+        Where to draw; a new figure if None.
+    outline_every : float, optional
+        Time between robot outlines [s]; default a quarter of the run (five outlines
+        with the start). The outline is drawn at the sample nearest each time.
+    zoom : bool, optional
+        Limit the view to the path (the robot, drawn to scale, then mostly lies
+        outside it; arrows from G show the heading at the outline times). Default:
+        zoom when the path spans less than a third of the robot.
+
+    Returns
+    -------
+    Axes
+        The path is the line labelled ``"path of G"`` (its data are ``run.pose[:, 0]``,
+        ``run.pose[:, 1]``); the axes have equal scales.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_forward
+    >>> run = simulate_forward(preset("thesis"), [lambda t: 0 * t, lambda t: t, lambda t: t],
+    ...                        t_end=2.0, dt=1.0)
+    >>> [ln.get_label() for ln in plot_path(run).get_lines() if not ln.get_label()[0] == "_"]
+    ['path of G', 'start', 'end']
+    """
+    ax = _axes(ax)
+    idx = _outline_indices(run.t, outline_every)
+    xy = run.pose[:, :2]
+    path_size = _extent(xy)
+    robot_size = _extent(robot_outline(run.robot)["body"])
+    if zoom is None:
+        zoom = path_size < robot_size / 3
+    for k, i in enumerate(idx):
+        draw_robot(ax, run.robot, run.pose[i], alpha=0.35 + 0.65 * (k + 1) / len(idx))
+    ax.plot(xy[:, 0], xy[:, 1], color="tab:blue", lw=1.8, label="path of G")
+    ax.plot(xy[:1, 0], xy[:1, 1], "o", color="tab:green", label="start")
+    ax.plot(xy[-1:, 0], xy[-1:, 1], "s", color="tab:red", label="end")
+    every = (run.t[idx[1]] - run.t[idx[0]]) if len(idx) > 1 else 0.0
+    title = f"path of G (robot drawn every {every:.3g} s)"
+    if zoom:
+        pad = 0.08 * max(path_size, 1e-12)
+        lo, hi = xy.min(axis=0) - pad, xy.max(axis=0) + pad
+        span = max(hi - lo)
+        centre = (lo + hi) / 2
+        ax.set_xlim(centre[0] - span / 2, centre[0] + span / 2)
+        ax.set_ylim(centre[1] - span / 2, centre[1] + span / 2)
+        length = 0.12 * span
+        psi = run.pose[idx, 2]
+        ax.quiver(
+            xy[idx, 0],
+            xy[idx, 1],
+            length * np.cos(psi),
+            length * np.sin(psi),
+            angles="xy",
+            scale_units="xy",
+            scale=1,
+            color="0.3",
+            width=0.004,
+            label="heading",
+            gid="heading",
+        )
+        title = (
+            f"path of G, zoomed: the {robot_size:.3g} m robot is outside the view\n"
+            f"(heading arrows every {every:.3g} s)"
+        )
+        ax.set_aspect("equal", adjustable="box")
+    else:
+        ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title, fontsize="medium")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+#: A heading that varies less than this over a run is drawn on a ±10 mrad axis, so that
+#: round-off (1e-16 rad) is not magnified into wiggles [rad].
+_FLAT_HEADING = 1e-6
+
+
+def _plot_per_wheel(
+    run: KinematicRun, data: np.ndarray, ax: Axes | None, symbol: str, unit: str, title: str
+) -> Axes:
+    ax = _axes(ax)
+    known = set(run.known or ())
+    for i in range(data.shape[1]):
+        tag = " (given)" if i in known else ""
+        # Distinct dashes: symmetric motions make wheels coincide (1 = 4, 2 = 3).
+        ax.plot(
+            run.t,
+            data[:, i],
+            lw=2.2 - 0.35 * (i % 4),
+            ls=_WHEEL_STYLES[i % 4],
+            label=f"{symbol}{_wheel_label(run, i)}{tag}",
+        )
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel(f"{symbol} [{unit}]")
+    ax.set_title(title)
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def plot_wheel_angles(run: KinematicRun, *, ax: Axes | None = None) -> Axes:
+    """Wheel angles φ_i(t) [rad], one line per wheel labelled ``φ<i> (<name>)``.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_forward
+    >>> run = simulate_forward(preset("thesis"), [lambda t: 0 * t, lambda t: t, lambda t: t],
+    ...                        t_end=2.0, dt=1.0)
+    >>> plot_wheel_angles(run).get_ylabel()
+    'φ [rad]'
+    """
+    return _plot_per_wheel(run, run.wheel_angles, ax, "φ", "rad", "wheel angles")
+
+
+def plot_wheel_rates(run: KinematicRun, *, ax: Axes | None = None) -> Axes:
+    """Wheel rates φ̇_i(t) [rad/s], one line per wheel; given (known) wheels are marked.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_forward
+    >>> run = simulate_forward(preset("thesis"), [lambda t: 0 * t, lambda t: t, lambda t: t],
+    ...                        t_end=2.0, dt=1.0)
+    >>> [ln.get_label() for ln in plot_wheel_rates(run).get_lines()][3]
+    'φ̇4 (rear_right)'
+    """
+    ax = _plot_per_wheel(run, run.wheel_rates, ax, "φ̇", "rad/s", "wheel rates")
+    ax.set_ylabel("φ̇ [rad/s]")
+    return ax
+
+
+def plot_pose(run: KinematicRun, *, ax: Axes | None = None) -> tuple[Axes, Axes]:
+    """x(t), y(t) [m] on ``ax`` and ψ(t) [rad] on a twin axis at the right.
+
+    Returns
+    -------
+    (Axes, Axes)
+        The position axes (lines ``"x"``, ``"y"``) and the heading axes (line ``"ψ"``).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_forward
+    >>> run = simulate_forward(preset("thesis"), [lambda t: 0 * t, lambda t: t, lambda t: t],
+    ...                        t_end=2.0, dt=1.0)
+    >>> ax, ax_psi = plot_pose(run)
+    >>> ax.get_ylabel(), ax_psi.get_ylabel()
+    ('x, y [m]', 'ψ [rad]')
+    """
+    ax = _axes(ax)
+    ax.plot(run.t, run.pose[:, 0], color="tab:blue", lw=1.5, label="x")
+    ax.plot(run.t, run.pose[:, 1], color="tab:green", lw=1.5, label="y")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("x, y [m]")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax_psi = ax.twinx()
+    ax_psi.plot(run.t, run.pose[:, 2], color="tab:red", lw=1.2, ls="--", label="ψ")
+    ax_psi.set_ylabel("ψ [rad]")
+    psi = run.pose[:, 2]
+    if np.ptp(psi) < _FLAT_HEADING:
+        mid = float(np.mean(psi))
+        ax_psi.set_ylim(mid - 0.01, mid + 0.01)
+    lines = ax.get_lines() + ax_psi.get_lines()
+    ax.legend(lines, [ln.get_label() for ln in lines], loc="best", fontsize="small")
+    ax.set_title("pose of G")
+    return ax, ax_psi
+
+
+def plot_run(
+    run: KinematicRun,
+    *,
+    title: str | None = None,
+    outline_every: float | None = None,
+    figsize: tuple[float, float] = (10.0, 7.6),
+) -> Figure:
+    """Four panels of a run: path with the robot, pose, wheel angles, wheel rates.
+
+    Returns
+    -------
+    Figure
+        Axes in reading order: path, pose (with its ψ twin last), angles, rates.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_forward
+    >>> run = simulate_forward(preset("thesis"), [lambda t: 0 * t, lambda t: t, lambda t: t],
+    ...                        t_end=2.0, dt=1.0)
+    >>> len(plot_run(run, title="Fig 2.4").axes)
+    5
+    """
+    fig = new_figure(figsize=figsize, layout=None)
+    fig.subplots_adjust(**_RUN_MARGINS)
+    (a_path, a_pose), (a_ang, a_rate) = fig.subplots(2, 2)
+    plot_path(run, ax=a_path, outline_every=outline_every)
+    plot_pose(run, ax=a_pose)
+    plot_wheel_angles(run, ax=a_ang)
+    plot_wheel_rates(run, ax=a_rate)
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+# -- the roller-angle study ----------------------------------------------------------------
+
+
+def plot_roller_study(result, *, axes: Sequence[Axes] | None = None) -> tuple[Axes, Axes]:
+    """The roller-angle study (:func:`mecanum.studies.roller_angle.roller_study`).
+
+    Left: peak and RMS wheel rates needed to follow the study trajectory, against δ.
+    Right: Table 2.1 — printed x(10) = y(10) beside the model's x(10) and y(10) for
+    the printed inputs, and the body-frame forward distance R a2 t²/4, against δ.
+
+    Parameters
+    ----------
+    result : RollerStudyResult
+    axes : two Axes, optional
+        Where to draw; a new figure with two panels if None.
+
+    Returns
+    -------
+    (Axes, Axes)
+        Rates panel (lines ``"peak |φ̇|"``, ``"RMS φ̇"``, one ``"peak |φ̇<i>|"`` per wheel)
+        and replay panel (lines ``"printed x = y"``, ``"model x(10 s)"``,
+        ``"model y(10 s)"``, ``"body forward R·a2·t²/4"``); lengths in mm.
+
+    Examples
+    --------
+    >>> from mecanum.studies.roller_angle import roller_study
+    >>> a, b = plot_roller_study(roller_study(deltas_deg=[30.0, 45.0, 60.0], dt=1.0))
+    >>> a.get_xlabel(), b.get_ylabel()
+    ('roller angle δ [deg]', 'position at t = 10 s [mm]')
+    """
+    if axes is None:
+        fig = new_figure(figsize=(10.0, 4.2), layout=None)
+        fig.subplots_adjust(**ROW_MARGINS)
+        a_rates, a_replay = fig.subplots(1, 2)
+    else:
+        a_rates, a_replay = axes
+    rt, rp = result.rates, result.replay
+    d = rt.delta_deg
+    a_rates.plot(d, rt.peak_overall, "o-", color="tab:red", lw=1.8, label="peak |φ̇|")
+    a_rates.plot(d, rt.rms_overall, "s-", color="tab:blue", lw=1.8, label="RMS φ̇")
+    for i in range(rt.peak.shape[1]):
+        a_rates.plot(d, rt.peak[:, i], lw=0.8, ls=":", label=f"peak |φ̇{i + 1}|")
+    a_rates.set_xlabel("roller angle δ [deg]")
+    a_rates.set_ylabel("wheel rate [rad/s]")
+    a_rates.set_title("rates needed to follow the trajectory", fontsize="medium")
+    a_rates.grid(True, lw=0.4, alpha=0.5)
+    a_rates.legend(loc="best", fontsize="small")
+    mm = 1e3
+    a_replay.plot(rp.delta_deg, rp.printed_x_end * mm, "kD", label="printed x = y")
+    a_replay.plot(rp.delta_deg, rp.x_end * mm, "o-", color="tab:blue", label="model x(10 s)")
+    a_replay.plot(rp.delta_deg, rp.y_end * mm, "s-", color="tab:green", label="model y(10 s)")
+    a_replay.plot(
+        rp.delta_deg, rp.body_forward * mm, "--", color="0.4", label="body forward R·a2·t²/4"
+    )
+    a_replay.set_xlabel("roller angle δ [deg]")
+    a_replay.set_ylabel("position at t = 10 s [mm]")
+    a_replay.set_title("Table 2.1 inputs through the model", fontsize="medium")
+    a_replay.grid(True, lw=0.4, alpha=0.5)
+    a_replay.legend(loc="best", fontsize="small")
+    return a_rates, a_replay
+
+
+# -- output --------------------------------------------------------------------------------
+
+
+def figure_png(fig: Figure, *, dpi: int = DEFAULT_DPI) -> bytes:
+    """The figure rendered as PNG bytes (Agg), without touching the file system.
+
+    Examples
+    --------
+    >>> figure_png(new_figure(figsize=(1, 1)), dpi=10)[:8]
+    b'\\x89PNG\\r\\n\\x1a\\n'
+    """
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
+    return buf.getvalue()
+
+
+def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = DEFAULT_DPI) -> Path:
+    """Write the figure to ``path`` atomically (``mecanum.io.atomic``): whole or not at all.
+
+    The format follows the suffix (``.png``, ``.svg``, ``.pdf``). The figure is
+    rendered in memory first, so a rendering error leaves no file behind.
+
+    Returns
+    -------
+    Path
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> p = save_figure(new_figure(figsize=(1, 1)), pathlib.Path(tempfile.mkdtemp()) / "f.png",
+    ...                 dpi=10)
+    >>> p.read_bytes()[:4]
+    b'\\x89PNG'
+    """
+    p = Path(path)
+    fmt = p.suffix.lstrip(".").lower() or "png"
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=dpi)
+    atomic_write_bytes(p, buf.getvalue())
+    return p

@@ -1,0 +1,291 @@
+"""A self-contained, offline HTML report assembled from sections.
+
+A :class:`Report` is a list of sections, each with a title, paragraphs, figures
+(PNG bytes, inlined as ``data:`` URIs), tables and links to local files; later
+parts of the project (dynamics, allocation, trailers, verification) append their
+own sections. :meth:`Report.render` returns one HTML page with its style sheet
+inline and no external resource at all (no CDN, no web fonts, no scripts), so it
+opens anywhere, offline, and can be mailed as one file. All text is HTML-escaped.
+
+Examples
+--------
+>>> report = Report("Demo")
+>>> _ = report.add_section("Results", ["x < y & y > z"],
+...                        tables=[ReportTable(("a", "b"), [("1", "2")])])
+>>> page = report.render()
+>>> "x &lt; y &amp; y &gt; z" in page, page.count("<table")
+(True, 1)
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import os
+import re
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mecanum.io.atomic import atomic_write_text
+
+__all__ = ["Report", "ReportFigure", "ReportSection", "ReportTable"]
+
+_STYLE = """
+body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 0;
+       color: #1b1b1b; background: #fafafa; line-height: 1.5; }
+main { max-width: 1100px; margin: 0 auto; padding: 1.5rem 2rem 3rem; background: #fff; }
+h1 { font-size: 1.8rem; margin-bottom: 0.2rem; }
+h2 { font-size: 1.35rem; margin-top: 2.5rem; border-bottom: 1px solid #ddd;
+     padding-bottom: 0.2rem; }
+p.subtitle { color: #555; margin-top: 0; }
+nav ol { columns: 2; font-size: 0.95rem; }
+figure { margin: 1rem 0; }
+figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
+figcaption { font-size: 0.9rem; color: #444; }
+table { border-collapse: collapse; margin: 0.8rem 0 1.2rem; font-size: 0.88rem; }
+caption { caption-side: top; text-align: left; font-weight: 600; padding-bottom: 0.3rem; }
+th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; }
+th { background: #f0f0f0; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
+ul.files { font-size: 0.9rem; }
+footer { margin-top: 3rem; font-size: 0.8rem; color: #666; }
+"""
+
+_NUMBER = re.compile(r"^[\s+\-−]*[0-9.,]+(e[+\-−]?[0-9]+)?\s*%?$", re.IGNORECASE)
+
+
+def _esc(text: object) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _slug(text: str, taken: set[str]) -> str:
+    base = re.sub(r"[^a-z0-9]+", "-", text.lower()).strip("-") or "section"
+    slug, k = base, 2
+    while slug in taken:
+        slug, k = f"{base}-{k}", k + 1
+    taken.add(slug)
+    return slug
+
+
+@dataclass(frozen=True, slots=True)
+class ReportFigure:
+    """A figure: PNG bytes, inlined into the page, with a caption.
+
+    Attributes
+    ----------
+    png : bytes
+        The image (PNG).
+    caption : str
+        Text under the figure.
+    alt : str
+        Text for readers that cannot see the image; default the caption.
+    file : str, optional
+        Relative path of the same image next to the report, linked from the caption.
+    """
+
+    png: bytes
+    caption: str
+    alt: str = ""
+    file: str | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.png, bytes) or not self.png.startswith(b"\x89PNG\r\n\x1a\n"):
+            raise ValueError("ReportFigure.png must be the bytes of a PNG image")
+
+    def render(self) -> str:
+        """The ``<figure>`` element."""
+        data = base64.b64encode(self.png).decode("ascii")
+        link = ""
+        if self.file:
+            link = f' (<a href="{_esc(_relative(self.file))}">{_esc(self.file)}</a>)'
+        alt = _esc(self.alt or self.caption)
+        return (
+            f'<figure><img src="data:image/png;base64,{data}" alt="{alt}">'
+            f"<figcaption>{_esc(self.caption)}{link}</figcaption></figure>"
+        )
+
+
+@dataclass(frozen=True, slots=True)
+class ReportTable:
+    """A table of already formatted cells.
+
+    Attributes
+    ----------
+    header : sequence of str
+        Column headings (with units).
+    rows : sequence of sequence of str
+        Cells; numbers are right-aligned.
+    caption : str
+        Table caption.
+    """
+
+    header: Sequence[str]
+    rows: Sequence[Sequence[str]]
+    caption: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "header", tuple(str(h) for h in self.header))
+        rows = tuple(tuple(str(c) for c in r) for r in self.rows)
+        bad = [i for i, r in enumerate(rows) if len(r) != len(self.header)]
+        if bad:
+            raise ValueError(
+                f"table {self.caption!r}: rows {bad} do not have {len(self.header)} cells"
+            )
+        object.__setattr__(self, "rows", rows)
+
+    def render(self) -> str:
+        """The ``<table>`` element."""
+        parts = ["<table>"]
+        if self.caption:
+            parts.append(f"<caption>{_esc(self.caption)}</caption>")
+        parts.append(
+            "<thead><tr>"
+            + "".join(f"<th>{_esc(h)}</th>" for h in self.header)
+            + "</tr></thead><tbody>"
+        )
+        for row in self.rows:
+            cells = []
+            for c in row:
+                cls = ' class="num"' if _NUMBER.match(c) else ""
+                cells.append(f"<td{cls}>{_esc(c)}</td>")
+            parts.append("<tr>" + "".join(cells) + "</tr>")
+        parts.append("</tbody></table>")
+        return "".join(parts)
+
+
+def _relative(path: str) -> str:
+    p = str(path).replace(os.sep, "/")
+    if re.match(r"^[a-z][a-z0-9+.\-]*:", p, re.IGNORECASE) or p.startswith(("/", "//")):
+        raise ValueError(f"report links must be relative paths next to the report, got {path!r}")
+    return p
+
+
+@dataclass(frozen=True, slots=True)
+class ReportSection:
+    """One section of a :class:`Report` (see :meth:`Report.add_section`)."""
+
+    title: str
+    anchor: str
+    paragraphs: tuple[str, ...] = ()
+    figures: tuple[ReportFigure, ...] = ()
+    tables: tuple[ReportTable, ...] = ()
+    files: tuple[tuple[str, str], ...] = field(default=())
+
+    def render(self) -> str:
+        """The ``<section>`` element."""
+        parts = [f'<section id="{_esc(self.anchor)}"><h2>{_esc(self.title)}</h2>']
+        parts += [f"<p>{_esc(p)}</p>" for p in self.paragraphs]
+        parts += [t.render() for t in self.tables]
+        parts += [f.render() for f in self.figures]
+        if self.files:
+            parts.append('<p>Data:</p><ul class="files">')
+            parts += [
+                f'<li><a href="{_esc(_relative(path))}">{_esc(label)}</a></li>'
+                for label, path in self.files
+            ]
+            parts.append("</ul>")
+        parts.append("</section>")
+        return "\n".join(parts)
+
+
+class Report:
+    """An HTML report built section by section.
+
+    Parameters
+    ----------
+    title : str
+        Page title and heading.
+    subtitle : str
+        A line under the heading.
+    footer : str
+        Small print at the end (e.g. the version that made the report).
+
+    Examples
+    --------
+    >>> r = Report("Run", subtitle="made offline")
+    >>> s = r.add_section("First", ["one"], files=[("data", "run.csv")])
+    >>> s.anchor, '<a href="run.csv">data</a>' in r.render()
+    ('first', True)
+    """
+
+    def __init__(self, title: str, *, subtitle: str = "", footer: str = "") -> None:
+        self.title = str(title)
+        self.subtitle = str(subtitle)
+        self.footer = str(footer)
+        self._sections: list[ReportSection] = []
+        self._anchors: set[str] = set()
+
+    @property
+    def sections(self) -> tuple[ReportSection, ...]:
+        """The sections so far, in order."""
+        return tuple(self._sections)
+
+    def add_section(
+        self,
+        title: str,
+        paragraphs: Iterable[str] = (),
+        figures: Iterable[ReportFigure] = (),
+        tables: Iterable[ReportTable] = (),
+        *,
+        files: Iterable[tuple[str, str]] = (),
+        anchor: str | None = None,
+    ) -> ReportSection:
+        """Append a section: paragraphs, then tables, then figures, then file links.
+
+        Parameters
+        ----------
+        title : str
+        paragraphs : iterable of str
+            Plain text (escaped), one ``<p>`` each.
+        figures : iterable of ReportFigure
+        tables : iterable of ReportTable
+        files : iterable of (label, relative path)
+            Links to data files next to the report.
+        anchor : str, optional
+            The section's id; default derived from the title (unique).
+
+        Returns
+        -------
+        ReportSection
+        """
+        slug = _slug(anchor or title, self._anchors)
+        files = tuple((str(a), _relative(str(b))) for a, b in files)
+        section = ReportSection(
+            title=str(title),
+            anchor=slug,
+            paragraphs=tuple(str(p) for p in paragraphs),
+            figures=tuple(figures),
+            tables=tuple(tables),
+            files=files,
+        )
+        self._sections.append(section)
+        return section
+
+    def render(self) -> str:
+        """The whole page, as one self-contained HTML document."""
+        head = (
+            '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
+            '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
+            f"<title>{_esc(self.title)}</title>\n<style>{_STYLE}</style>\n</head>\n<body>\n<main>\n"
+        )
+        parts = [head, f"<h1>{_esc(self.title)}</h1>"]
+        if self.subtitle:
+            parts.append(f'<p class="subtitle">{_esc(self.subtitle)}</p>')
+        if self._sections:
+            parts.append("<nav><ol>")
+            parts += [
+                f'<li><a href="#{_esc(s.anchor)}">{_esc(s.title)}</a></li>' for s in self._sections
+            ]
+            parts.append("</ol></nav>")
+        parts += [s.render() for s in self._sections]
+        if self.footer:
+            parts.append(f"<footer>{_esc(self.footer)}</footer>")
+        parts.append("</main>\n</body>\n</html>\n")
+        return "\n".join(parts)
+
+    def write(self, path: str | os.PathLike) -> Path:
+        """Render and write the page atomically (the complete file or no change)."""
+        p = Path(path)
+        atomic_write_text(p, self.render())
+        return p

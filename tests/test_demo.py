@@ -1,0 +1,340 @@
+"""``build_demo``: the report, its figures and the CSVs behind them.
+
+The CSV numbers are checked against the closed forms of the thesis' examples, and the
+Table 2.1 replay against the independent re-derivation (ERRATA.md R2).
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import math
+import shutil
+from html.parser import HTMLParser
+
+import numpy as np
+import pytest
+
+from mecanum.geometry import preset
+from mecanum.io.results import read_sidecar, read_timeseries_csv
+from mecanum.kinematics import KinematicModel
+from mecanum.report import demo as demo_module
+from mecanum.report.demo import build_demo
+from mecanum.report.html import Report, ReportFigure, ReportTable
+from mecanum.trajectory import circle, diagonal_line, thesis_lissajous
+
+R, L, D = 0.01, 0.1, 0.05
+KEYS = ["fig2_4", "fig2_5", "fig2_6", "fig2_7", "fig2_8", "fig2_9", "roller_study"]
+SECTIONS = [
+    "The robot and the conventions",
+    "Fig 2.4",
+    "Fig 2.5",
+    "Fig 2.6",
+    "Fig 2.7",
+    "Fig 2.8",
+    "Table 2.1 and Fig 2.9",
+    "The roller-angle study",
+]
+#: Oracle values rounded to 0.01 mm; see tests/test_roller_study.py.
+REPLAY_TOL = 0.006e-3
+REPLAY_ORACLE = {
+    10: (56.91, 36.85),
+    20: (80.30, 51.62),
+    30: (83.99, 62.27),
+    45: (125.00, 125.00),
+    50: (124.43, 147.32),
+    60: (110.19, 204.50),
+    70: (75.47, 312.63),
+    80: (-1.19, 633.68),
+}
+_PNG = b"\x89PNG\r\n\x1a\n"
+
+
+class _Page(HTMLParser):
+    """Collects what the tests look at: tags, attributes, headings and table cells."""
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.tags: list[str] = []
+        self.attrs: list[tuple[str, str, str]] = []
+        self.h2: list[str] = []
+        self.cells: list[str] = []
+        self._in: str | None = None
+        self._text = ""
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append(tag)
+        self.attrs += [(tag, k, v or "") for k, v in attrs]
+        if tag in ("h2", "td"):
+            self._in, self._text = tag, ""
+
+    def handle_endtag(self, tag):
+        if tag == self._in:
+            (self.h2 if tag == "h2" else self.cells).append(self._text.strip())
+            self._in = None
+
+    def handle_data(self, data):
+        if self._in:
+            self._text += data
+
+
+@pytest.fixture(scope="module")
+def out(tmp_path_factory):
+    d = tmp_path_factory.mktemp("demo")
+    report = build_demo(d)
+    assert report == d / "report.html"
+    return d
+
+
+@pytest.fixture(scope="module")
+def page(out):
+    p = _Page()
+    p.feed((out / "report.html").read_text(encoding="utf-8"))
+    p.close()
+    return p
+
+
+# -- the page ------------------------------------------------------------------------------
+
+
+def test_report_has_every_section(page):
+    assert len(page.h2) == len(SECTIONS)
+    for heading, start in zip(page.h2, SECTIONS, strict=True):
+        assert heading.startswith(start)
+    assert page.tags[0] == "html" and "body" in page.tags
+
+
+def test_report_inlines_one_image_per_figure(page, out):
+    srcs = [v for tag, k, v in page.attrs if tag == "img" and k == "src"]
+    assert len(srcs) == len(KEYS)
+    for src, key in zip(srcs, KEYS, strict=True):
+        assert src.startswith("data:image/png;base64,")
+        data = base64.b64decode(src.split(",", 1)[1])
+        assert data.startswith(_PNG)
+        assert data == (out / f"{key}.png").read_bytes()
+
+
+def test_report_is_self_contained(page, out):
+    text = (out / "report.html").read_text(encoding="utf-8")
+    refs = [v for _, k, v in page.attrs if k in ("src", "href")]
+    assert refs
+    for v in refs:
+        assert not v.lower().startswith(("http://", "https://", "//", "file:"))
+    assert "http://" not in text and "https://" not in text
+    assert "script" not in page.tags and "link" not in page.tags and "iframe" not in page.tags
+    hrefs = [v for tag, k, v in page.attrs if tag == "a" and k == "href"]
+    for v in hrefs:
+        assert v.startswith("#") or (out / v).is_file(), v
+
+
+def test_report_tables_show_table_2_1_beside_the_model(page):
+    for value in ["49.97", "124.73", "139.43", "56.91", "36.85", "125.00", "633.68", "-1.19"]:
+        assert value in page.cells
+    # The robot's parameter table.
+    assert "front_left" in page.cells and "+0.100" in page.cells
+
+
+def test_report_quotes_the_checks_computed_in_the_run(out):
+    text = (out / "report.html").read_text(encoding="utf-8")
+    assert "x(10 s) = 0.25 m, closed form R t²/4 = 0.25 m, relative error" in text
+    assert "Our choice (the thesis does not say)" in text
+
+
+def test_every_figure_has_its_csv_and_sidecar(out):
+    for key in KEYS:
+        assert (out / f"{key}.png").read_bytes().startswith(_PNG)
+        cols = read_timeseries_csv(out / f"{key}.csv")
+        side = read_sidecar(out / f"{key}.csv")
+        assert side["columns"] == list(cols)
+        assert side["command"] == ["mecanum", "demo"]
+    assert not [p.name for p in out.iterdir() if p.name.startswith(".")]  # no temp files
+
+
+# -- the numbers behind the figures -----------------------------------------------------------
+
+
+def test_fig_2_4_csv_is_x_equals_y_equals_r_t2_over_4(out):
+    cols = read_timeseries_csv(out / "fig2_4.csv")
+    t = cols["t_s"]
+    for tc, expected in [(1.0, 0.0025), (2.0, 0.01), (5.0, 0.0625), (10.0, 0.25)]:
+        i = int(np.argmin(np.abs(t - tc)))
+        assert t[i] == tc
+        assert R * t[i] ** 2 / 4 == pytest.approx(expected, rel=1e-15)
+        # DOP853 at rtol 1e-12: the promise is 1e-9 relative.
+        assert cols["x_m"][i] == pytest.approx(expected, rel=1e-9)
+        assert cols["y_m"][i] == pytest.approx(expected, rel=1e-9)
+    np.testing.assert_allclose(cols["x_m"], R * t**2 / 4, rtol=1e-9, atol=1e-15)
+    assert np.abs(cols["psi_rad"]).max() < 1e-13
+    assert np.abs(cols["phi4_rad"]).max() < 1e-12
+    np.testing.assert_allclose(cols["phidot2_rad_s"], t, rtol=1e-15)
+
+
+def test_fig_2_5_csv_heading_is_the_closed_form(out):
+    cols = read_timeseries_csv(out / "fig2_5.csv")
+    t = cols["t_s"]
+    psi = R * (1 - np.cos(t) - np.sin(t)) / (2 * (L + D))
+    np.testing.assert_allclose(cols["psi_rad"], psi, rtol=0, atol=1e-11)  # 1e-10 of max |ψ|
+    np.testing.assert_allclose(cols["phi4_rad"], 1 - np.cos(t) - np.sin(t), rtol=0, atol=1e-10)
+    np.testing.assert_allclose(cols["phidot3_rad_s"], np.cos(t), rtol=0, atol=1e-15)
+
+
+@pytest.mark.parametrize(
+    ("key", "trajectory"),
+    [
+        ("fig2_6", diagonal_line(demo_module.DIAGONAL_SPEED)),
+        ("fig2_7", circle(demo_module.CIRCLE_RADIUS, demo_module.CIRCLE_PERIOD)),
+        ("fig2_8", thesis_lissajous()),
+    ],
+)
+def test_inverse_figures_are_the_inverse_kinematics_of_their_trajectory(out, key, trajectory):
+    cols = read_timeseries_csv(out / f"{key}.csv")
+    t = cols["t_s"]
+    np.testing.assert_allclose(
+        np.column_stack([cols["x_m"], cols["y_m"], cols["psi_rad"]]),
+        trajectory.pose(t),
+        rtol=0,
+        atol=0,
+    )
+    J = KinematicModel.of(preset("thesis")).jacobian
+    rates = trajectory.velocity(t) @ J.T  # ψ ≡ 0: body = world velocities
+    angles = (trajectory.pose(t) - trajectory.pose(0.0)) @ J.T
+    for i in range(4):
+        np.testing.assert_allclose(
+            cols[f"phidot{i + 1}_rad_s"], rates[:, i], rtol=1e-13, atol=1e-13
+        )
+        np.testing.assert_allclose(cols[f"phi{i + 1}_rad"], angles[:, i], rtol=1e-9, atol=1e-10)
+    assert "trajectory" in read_sidecar(out / f"{key}.csv")["inputs"]
+
+
+def test_fig_2_6_is_the_diagonal_that_turns_only_wheels_2_and_3(out):
+    cols = read_timeseries_csv(out / "fig2_6.csv")
+    v = demo_module.DIAGONAL_SPEED
+    np.testing.assert_allclose(cols["phidot2_rad_s"], 2 * v / R, rtol=1e-14)
+    assert np.abs(cols["phidot1_rad_s"]).max() < 1e-13
+    assert cols["phi2_rad"][-1] == pytest.approx(20 * v / R, rel=1e-12)
+
+
+@pytest.mark.parametrize("delta", sorted(REPLAY_ORACLE))
+def test_table_2_1_replay_in_the_csv(out, delta):
+    cols = read_timeseries_csv(out / "fig2_9.csv")
+    x_mm, y_mm = REPLAY_ORACLE[delta]
+    assert cols["t_s"][-1] == 10.0
+    assert abs(cols[f"x_delta{delta}_m"][-1] - x_mm * 1e-3) <= REPLAY_TOL
+    assert abs(cols[f"y_delta{delta}_m"][-1] - y_mm * 1e-3) <= REPLAY_TOL
+
+
+def test_fig_2_9_wheel_4_is_a_ramp(out):
+    cols = read_timeseries_csv(out / "fig2_9.csv")
+    side = read_sidecar(out / "fig2_9.csv")
+    t = cols["t_s"]
+    for entry in side["inputs"]:
+        a2 = float(entry["phidot2"].removesuffix("*t"))
+        a3 = float(entry["phidot3"].removesuffix("*t"))
+        d = f"{entry['delta_deg']:g}"
+        np.testing.assert_allclose(cols[f"phidot4_delta{d}_rad_s"], (a2 - a3) * t, atol=1e-13)
+        np.testing.assert_allclose(cols[f"phi4_delta{d}_rad"], (a2 - a3) * t**2 / 2, atol=1e-10)
+
+
+def test_roller_study_csv(out):
+    cols = read_timeseries_csv(out / "roller_study.csv")
+    np.testing.assert_allclose(cols["delta_deg"], np.arange(10.0, 81.0, 5.0))
+    i45 = int(np.argmin(np.abs(cols["delta_deg"] - 45)))
+    assert cols["peak_phidot_rad_s"][i45] == pytest.approx(5.0, rel=1e-12)
+    assert cols["wheel_travel_rad"][i45] == pytest.approx(50.0, rel=1e-12)
+    d = np.radians(cols["delta_deg"])
+    np.testing.assert_allclose(cols["rms_phidot_rad_s"] * np.sin(d), 2.5 / math.sqrt(3), rtol=1e-12)
+
+
+# -- writing -----------------------------------------------------------------------------------
+
+
+def test_a_failed_write_leaves_no_report(tmp_path, monkeypatch):
+    def fail(files):
+        raise OSError("disk full")
+
+    monkeypatch.setattr(demo_module, "write_together", fail)
+    with pytest.raises(OSError, match="disk full"):
+        build_demo(tmp_path / "new", dt=1.0, dpi=20)
+    assert not (tmp_path / "new" / "report.html").exists()
+    assert not [p for p in (tmp_path / "new").iterdir() if p.suffix in (".png", ".tmp")]
+
+
+def test_a_failed_computation_writes_nothing(tmp_path, monkeypatch):
+    def fail(*args, **kwargs):
+        raise RuntimeError("integrator failure")
+
+    monkeypatch.setattr(demo_module, "simulate_forward", fail)
+    with pytest.raises(RuntimeError):
+        build_demo(tmp_path / "new", dt=1.0, dpi=20)
+    assert not (tmp_path / "new").exists()
+
+
+def test_rebuilding_replaces_the_files(tmp_path, out):
+    target = tmp_path / "again"
+    shutil.copytree(out, target)
+    before = (target / "fig2_4.csv").read_bytes()
+    assert build_demo(target, dt=1.0, dpi=20) == target / "report.html"
+    assert (target / "fig2_4.csv").read_bytes() != before  # dt = 1 s: other rows
+    assert read_timeseries_csv(target / "fig2_4.csv")["t_s"].size == 11
+    names = sorted(p.name for p in target.iterdir())
+    assert names == sorted(
+        ["report.html"]
+        + [f"{k}.png" for k in KEYS]
+        + [f"{k}.csv" for k in KEYS]
+        + [f"{k}.csv.json" for k in KEYS]
+    )
+    json.loads((target / "fig2_4.csv.json").read_text(encoding="utf-8"))
+
+
+# -- the page builder ------------------------------------------------------------------------
+
+
+def _png() -> bytes:
+    from mecanum.plotting import figure_png, new_figure
+
+    return figure_png(new_figure(figsize=(1, 1)), dpi=10)
+
+
+def test_report_escapes_all_text():
+    r = Report("<b>title</b>", subtitle="a & b", footer="<i>")
+    r.add_section(
+        "<script>alert(1)</script>",
+        ['x < y and "quoted"'],
+        figures=[ReportFigure(_png(), caption="<img src=x>", alt='" onload="')],
+        tables=[ReportTable(["<th>"], [["<td>"]], caption="<c>")],
+    )
+    page = r.render()
+    for raw in ["<script>", "<b>title", "<img src=x>", '" onload="', "<th><th>", "<i>"]:
+        assert raw not in page
+    assert "&lt;script&gt;alert(1)&lt;/script&gt;" in page
+    assert "x &lt; y and &quot;quoted&quot;" in page
+
+
+def test_report_sections_append_and_anchors_are_unique():
+    r = Report("t")
+    a = r.add_section("Dynamics")
+    b = r.add_section("Dynamics")
+    assert (a.anchor, b.anchor) == ("dynamics", "dynamics-2")
+    assert [s.title for s in r.sections] == ["Dynamics", "Dynamics"]
+    page = r.render()
+    assert page.count("<section") == 2 and 'href="#dynamics-2"' in page
+
+
+def test_report_refuses_external_links_and_bad_images():
+    r = Report("t")
+    with pytest.raises(ValueError, match="relative"):
+        r.add_section("s", files=[("x", "https://example.org/x.csv")])
+    with pytest.raises(ValueError, match="relative"):
+        r.add_section("s", files=[("x", "/etc/passwd")])
+    with pytest.raises(ValueError, match="PNG"):
+        ReportFigure(b"GIF89a", "c")
+    with pytest.raises(ValueError, match="cells"):
+        ReportTable(["a", "b"], [["1"]])
+
+
+def test_report_write_is_atomic(tmp_path):
+    r = Report("t")
+    r.add_section("s", ["p"])
+    p = r.write(tmp_path / "r.html")
+    assert p.read_text(encoding="utf-8") == r.render()
+    assert [f.name for f in tmp_path.iterdir()] == ["r.html"]

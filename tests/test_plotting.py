@@ -1,0 +1,227 @@
+"""Plots: the artists carry the run's data and labels with units; files are written atomically.
+
+Figures are :class:`matplotlib.figure.Figure` objects rendered through Agg; no pyplot.
+"""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+from matplotlib.patches import Polygon
+
+from mecanum.errors import DomainError
+from mecanum.expressions import parse_expression
+from mecanum.geometry import preset
+from mecanum.plotting import (
+    draw_robot,
+    figure_png,
+    new_figure,
+    plot_path,
+    plot_pose,
+    plot_roller_study,
+    plot_run,
+    plot_wheel_angles,
+    plot_wheel_rates,
+    robot_outline,
+    save_figure,
+)
+from mecanum.simulate import inverse_trajectory, simulate_forward
+from mecanum.studies.roller_angle import roller_study
+from mecanum.trajectory import circle
+
+#: Plotted data are the run's arrays, unchanged.
+SAME = dict(rtol=0, atol=0)
+
+
+@pytest.fixture(scope="module")
+def run_24(thesis):
+    """Thesis Fig 2.4: φ̇1 = 0, φ̇2 = φ̇3 = t."""
+    rates = [parse_expression(e) for e in ("0", "t", "t")]
+    return simulate_forward(thesis, rates, known=(0, 1, 2), t_end=10.0, dt=0.1)
+
+
+@pytest.fixture(scope="module")
+def run_25(thesis):
+    """Thesis Fig 2.5: φ̇1 = 0, φ̇2 = sin t, φ̇3 = cos t (a path of about 1 cm)."""
+    rates = [parse_expression(e) for e in ("0", "sin(t)", "cos(t)")]
+    return simulate_forward(thesis, rates, known=(0, 1, 2), t_end=10.0, dt=0.1)
+
+
+def _line(ax: Axes, label: str):
+    lines = [ln for ln in ax.get_lines() if ln.get_label() == label]
+    assert len(lines) == 1, [ln.get_label() for ln in ax.get_lines()]
+    return lines[0]
+
+
+def test_plotting_needs_no_pyplot():
+    code = "import mecanum.plotting, sys; print('matplotlib.pyplot' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False"
+
+
+def test_plot_path_draws_the_run_and_the_robot(run_24):
+    ax = plot_path(run_24, outline_every=2.5)
+    assert isinstance(ax, Axes) and isinstance(ax.figure, Figure)
+    path = _line(ax, "path of G")
+    np.testing.assert_allclose(path.get_xdata(), run_24.pose[:, 0], **SAME)
+    np.testing.assert_allclose(path.get_ydata(), run_24.pose[:, 1], **SAME)
+    assert ax.get_xlabel() == "x [m]" and ax.get_ylabel() == "y [m]"
+    assert ax.get_aspect() == 1.0
+    outlines = [ln for ln in ax.get_lines() if ln.get_gid() == "robot-outline"]
+    assert len(outlines) == 5  # t = 0, 2.5, 5, 7.5, 10 s
+    # The outline at t = 10 s is the body rectangle moved to (0.25, 0.25), ψ = 0.
+    last = np.column_stack([outlines[-1].get_xdata(), outlines[-1].get_ydata()])
+    body = robot_outline(run_24.robot)["body"] + run_24.pose[-1, :2]
+    np.testing.assert_allclose(last, body, atol=1e-12)
+    wheels = [p for p in ax.patches if isinstance(p, Polygon) and p.get_gid() == "robot-wheel"]
+    assert len(wheels) == 5 * 4
+    rollers = [ln for ln in ax.get_lines() if ln.get_gid() == "robot-roller"]
+    assert len(rollers) == 5 * 4
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["path of G", "start", "end"]
+
+
+def test_plot_path_zooms_on_a_path_smaller_than_the_robot(run_25):
+    ax = plot_path(run_25)
+    x0, x1 = ax.get_xlim()
+    assert x1 - x0 < 0.05  # the 1 cm path, not the 0.2 m robot
+    assert "zoomed" in ax.get_title()
+    assert any(c.get_gid() == "heading" for c in ax.collections)
+    assert "zoomed" not in plot_path(run_25, zoom=False).get_title()
+
+
+def test_plot_path_refuses_a_bad_interval(run_24):
+    with pytest.raises(DomainError, match="outline_every"):
+        plot_path(run_24, outline_every=-1.0)
+
+
+def test_robot_outline_rollers_lie_along_the_constraint_direction(thesis):
+    shape = robot_outline(thesis)
+    np.testing.assert_allclose(
+        shape["body"],
+        [[0.1, 0.05], [-0.1, 0.05], [-0.1, -0.05], [0.1, -0.05], [0.1, 0.05]],
+        atol=1e-15,
+    )
+    assert shape["wheels"].shape == (4, 5, 2) and shape["rollers"].shape == (4, 2, 2)
+    for w, seg in zip(thesis.wheels, shape["rollers"], strict=True):
+        d = seg[1] - seg[0]
+        theta = w.heading + w.roller_angle
+        np.testing.assert_allclose(
+            d / np.linalg.norm(d), [math.sin(theta), -math.cos(theta)], atol=1e-15
+        )
+        np.testing.assert_allclose(seg.mean(axis=0), [w.x, w.y], atol=1e-15)
+
+
+def test_draw_robot_rotates_with_the_heading(thesis):
+    ax = new_figure().add_subplot()
+    artists = draw_robot(ax, thesis, (1.0, 2.0, math.pi / 2))
+    body = np.column_stack([artists[0].get_xdata(), artists[0].get_ydata()])
+    # Front-left wheel centre (0.1, 0.05) turned by 90° about G at (1, 2) → (0.95, 2.1).
+    np.testing.assert_allclose(body[0], [0.95, 2.1], atol=1e-12)
+
+
+def test_robot_outline_of_a_three_wheel_robot_is_a_triangle():
+    assert robot_outline(preset("kiwi"))["body"].shape == (4, 2)
+
+
+def test_wheel_angles_and_rates_are_the_run_arrays(run_24):
+    ax = plot_wheel_angles(run_24)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "φ [rad]"
+    lines = ax.get_lines()
+    assert len(lines) == 4
+    for i, ln in enumerate(lines):
+        np.testing.assert_allclose(ln.get_xdata(), run_24.t, **SAME)
+        np.testing.assert_allclose(ln.get_ydata(), run_24.wheel_angles[:, i], **SAME)
+    ax = plot_wheel_rates(run_24)
+    assert ax.get_ylabel() == "φ̇ [rad/s]"
+    labels = [ln.get_label() for ln in ax.get_lines()]
+    assert labels == [
+        "φ̇1 (front_left) (given)",
+        "φ̇2 (front_right) (given)",
+        "φ̇3 (rear_left) (given)",
+        "φ̇4 (rear_right)",
+    ]
+    for i, ln in enumerate(ax.get_lines()):
+        np.testing.assert_allclose(ln.get_ydata(), run_24.wheel_rates[:, i], **SAME)
+    # Coinciding wheels stay distinguishable.
+    assert len({ln.get_linestyle() for ln in ax.get_lines()}) == 4
+
+
+def test_an_inverse_run_marks_no_wheel_as_given(thesis):
+    run = inverse_trajectory(thesis, circle(0.1, 10.0), t_end=10.0, dt=0.5)
+    assert not any("given" in ln.get_label() for ln in plot_wheel_rates(run).get_lines())
+
+
+def test_plot_pose(run_24, run_25):
+    ax, ax_psi = plot_pose(run_25)
+    assert ax.get_ylabel() == "x, y [m]" and ax_psi.get_ylabel() == "ψ [rad]"
+    assert ax.get_xlabel() == "t [s]"
+    np.testing.assert_allclose(_line(ax, "x").get_ydata(), run_25.pose[:, 0], **SAME)
+    np.testing.assert_allclose(_line(ax, "y").get_ydata(), run_25.pose[:, 1], **SAME)
+    np.testing.assert_allclose(_line(ax_psi, "ψ").get_ydata(), run_25.pose[:, 2], **SAME)
+    # Fig 2.4 has ψ ≡ 0 up to round-off: the heading axis is not blown up to 1e-16 rad.
+    _, ax_psi = plot_pose(run_24)
+    lo, hi = ax_psi.get_ylim()
+    assert hi - lo == pytest.approx(0.02)
+
+
+def test_plot_pose_on_given_axes(run_24):
+    ax = new_figure().add_subplot()
+    got, _ = plot_pose(run_24, ax=ax)
+    assert got is ax
+
+
+def test_plot_run_has_four_panels(run_24):
+    fig = plot_run(run_24, title="Fig 2.4")
+    assert isinstance(fig, Figure)
+    assert len(fig.axes) == 5  # path, pose (+ its ψ twin), angles, rates
+    assert fig.get_suptitle() == "Fig 2.4"
+
+
+def test_plot_roller_study():
+    result = roller_study(deltas_deg=[20.0, 45.0, 70.0], dt=0.5)
+    a_rates, a_replay = plot_roller_study(result)
+    assert a_rates.get_xlabel() == "roller angle δ [deg]"
+    assert a_rates.get_ylabel() == "wheel rate [rad/s]"
+    peak = _line(a_rates, "peak |φ̇|")
+    np.testing.assert_allclose(peak.get_xdata(), [20.0, 45.0, 70.0], **SAME)
+    np.testing.assert_allclose(peak.get_ydata(), result.rates.peak_overall, **SAME)
+    np.testing.assert_allclose(
+        _line(a_rates, "RMS φ̇").get_ydata(), result.rates.rms_overall, **SAME
+    )
+    assert a_replay.get_ylabel() == "position at t = 10 s [mm]"
+    printed = _line(a_replay, "printed x = y")
+    np.testing.assert_allclose(printed.get_ydata(), result.replay.printed_x_end * 1e3, rtol=1e-15)
+    np.testing.assert_allclose(
+        _line(a_replay, "model y(10 s)").get_ydata(), result.replay.y_end * 1e3, rtol=1e-15
+    )
+
+
+def test_figure_png_is_a_png(run_24):
+    data = figure_png(plot_run(run_24), dpi=40)
+    assert data.startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_save_figure_writes_atomically(tmp_path, run_24):
+    fig = plot_path(run_24).figure
+    p = save_figure(fig, tmp_path / "path.png", dpi=40)
+    assert p.read_bytes().startswith(b"\x89PNG")
+    svg = save_figure(fig, tmp_path / "path.svg")
+    assert b"<svg" in svg.read_bytes()[:400]
+    assert sorted(f.name for f in tmp_path.iterdir()) == ["path.png", "path.svg"]
+
+
+def test_save_figure_leaves_nothing_when_rendering_fails(tmp_path, run_24):
+    fig = plot_path(run_24).figure
+    with pytest.raises(ValueError):
+        save_figure(fig, tmp_path / "path.unknownformat")
+    assert list(tmp_path.iterdir()) == []
+    with pytest.raises(OSError):
+        save_figure(fig, tmp_path / "missing" / "path.png")
+    assert list(tmp_path.iterdir()) == []
