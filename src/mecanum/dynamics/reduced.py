@@ -109,6 +109,7 @@ class DynamicModel:
                             [0.0, mp.mass, beta[1]],
                             [beta[0], beta[1], mp.yaw_inertia]])
         M_r = M_rigid + J.T @ (mp.spin_inertia[:, None] * J)
+        M_r = 0.5 * (M_r + M_r.T)  # exactly symmetric (the product is not, by round-off)
         self.beta = beta
         self.reduced_mass = M_r
         self.reduced_mass_inv = np.linalg.inv(M_r)
