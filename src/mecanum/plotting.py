@@ -520,6 +520,23 @@ def plot_roller_study(result, *, axes: Sequence[Axes] | None = None) -> tuple[Ax
 # -- output --------------------------------------------------------------------------------
 
 
+#: Letters with a combining dot (U+0307), which Agg draws without the dot, and their
+#: mathtext forms. Labels keep the Unicode (for users and tests); only the rendered
+#: image uses mathtext.
+_DOTTED = {"φ̇": r"$\dot{\varphi}$", "ψ̇": r"$\dot{\psi}$", "θ̇": r"$\dot{\theta}$",
+           "β̇": r"$\dot{\beta}$", "ẋ": r"$\dot{x}$", "ẏ": r"$\dot{y}$"}
+
+
+def _render_dots(fig: Figure) -> None:
+    """Replace dotted letters in every text of ``fig`` by their mathtext forms."""
+    for text in fig.findobj(lambda a: hasattr(a, "get_text") and hasattr(a, "set_text")):
+        value = text.get_text()
+        if isinstance(value, str) and "\u0307" in value and "$" not in value:
+            for plain, math in _DOTTED.items():
+                value = value.replace(plain, math)
+            text.set_text(value)
+
+
 def figure_png(fig: Figure, *, dpi: int = DEFAULT_DPI) -> bytes:
     """The figure rendered as PNG bytes (Agg), without touching the file system.
 
@@ -529,6 +546,7 @@ def figure_png(fig: Figure, *, dpi: int = DEFAULT_DPI) -> bytes:
     b'\\x89PNG\\r\\n\\x1a\\n'
     """
     buf = io.BytesIO()
+    _render_dots(fig)
     fig.savefig(buf, format="png", dpi=dpi, metadata={"Software": None})
     return buf.getvalue()
 
@@ -554,6 +572,7 @@ def save_figure(fig: Figure, path: str | os.PathLike, *, dpi: int = DEFAULT_DPI)
     p = Path(path)
     fmt = p.suffix.lstrip(".").lower() or "png"
     buf = io.BytesIO()
+    _render_dots(fig)
     fig.savefig(buf, format=fmt, dpi=dpi)
     atomic_write_bytes(p, buf.getvalue())
     return p
