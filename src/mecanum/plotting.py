@@ -532,8 +532,8 @@ def _render_dots(fig: Figure) -> None:
     for text in fig.findobj(lambda a: hasattr(a, "get_text") and hasattr(a, "set_text")):
         value = text.get_text()
         if isinstance(value, str) and "\u0307" in value and "$" not in value:
-            for plain, math in _DOTTED.items():
-                value = value.replace(plain, math)
+            for plain, mathtext in _DOTTED.items():
+                value = value.replace(plain, mathtext)
             text.set_text(value)
 
 
