@@ -1,12 +1,15 @@
 """``build_demo``: the report, its figures and the CSVs behind them.
 
-The CSV numbers are checked against the closed forms of the thesis' examples, and the
-Table 2.1 replay against the independent re-derivation (ERRATA.md R2).
+The CSV numbers are checked against the closed forms of the thesis' examples, the
+Table 2.1 replay against the independent re-derivation (ERRATA.md R2), the printed
+dynamics (8)–(10) against the power balance (ERRATA.md D11) and the voltage-driven
+run against the first-order lag of the motor model.
 """
 
 from __future__ import annotations
 
 import base64
+import html
 import json
 import math
 import shutil
@@ -24,7 +27,19 @@ from mecanum.report.html import Report, ReportFigure, ReportTable
 from mecanum.trajectory import circle, diagonal_line, thesis_lissajous
 
 R, L, D = 0.01, 0.1, 0.05
-KEYS = ["fig2_4", "fig2_5", "fig2_6", "fig2_7", "fig2_8", "fig2_9", "roller_study"]
+KEYS = [
+    "fig2_4",
+    "fig2_5",
+    "fig2_6",
+    "fig2_7",
+    "fig2_8",
+    "fig2_9",
+    "roller_study",
+    "fig2_10",
+    "fig2_11",
+    "printed_vs_corrected",
+    "voltage_drive",
+]
 SECTIONS = [
     "The robot and the conventions",
     "Fig 2.4",
@@ -34,7 +49,23 @@ SECTIONS = [
     "Fig 2.8",
     "Table 2.1 and Fig 2.9",
     "The roller-angle study",
+    "Fig 2.10",
+    "Fig 2.11",
+    "The printed equations (8)–(10) against the corrected ones",
+    "Voltage drive",
 ]
+#: The demo's dynamic runs are DOP853 at rtol 1e-12; what the report promises (and the
+#: tests hold it to) is 1e-9 relative. Measured: ≤ 2e-14 for the polynomial closed forms of
+#: Figs 2.10/2.11 (order-8 steps integrate t², t³ exactly), ≤ 2e-12 for the exponential lag.
+CLOSED_FORM = 1e-9
+#: The power balance of the corrected runs (measured ≤ 1e-13) and the printed one (0.41).
+POWER_BALANCE_CORRECT = 1e-8
+POWER_BALANCE_PRINTED = 0.1
+#: The `thesis` preset (docs/conventions.md): m_G = 0.8 kg, four 0.02 kg wheels with
+#: J_w33 = ½ m_w R² = 1e-6 kg·m², R = 0.01 m; the Maxon DCX 16 S of thesis §2.5 at U_n = 6 V:
+#: stall 10.5 mN·m, nominal 4.04 mN·m at 506.8 rad/s (ERRATA S7).
+SI_M, SI_J, SI_R = 0.8 + 4 * 0.02, 1e-6, 0.01
+C_U, C_V = 10.5e-3 / 6.0, (10.5e-3 - 4.04e-3) / 506.8
 #: Oracle values rounded to 0.01 mm; see tests/test_roller_study.py.
 REPLAY_TOL = 0.006e-3
 REPLAY_ORACLE = {
@@ -243,6 +274,151 @@ def test_roller_study_csv(out):
     assert cols["wheel_travel_rad"][i45] == pytest.approx(50.0, rel=1e-12)
     d = np.radians(cols["delta_deg"])
     np.testing.assert_allclose(cols["rms_phidot_rad_s"] * np.sin(d), 2.5 / math.sqrt(3), rtol=1e-12)
+
+
+# -- the dynamics (thesis §2.4) -----------------------------------------------------------------
+
+
+def _power_balance_error(kinetic, work) -> float:
+    """|ΔT − W| / max(|ΔT|, |W|) at the final time, as PrintedRun.power_balance_error."""
+    dT, W = kinetic[-1] - kinetic[0], work[-1]
+    return abs(dT - W) / max(abs(dT), abs(W))
+
+
+@pytest.mark.parametrize(
+    ("key", "torque", "closed_form"),
+    [
+        # Thesis units (ERRATA D12): ẍ (m + 4J/R²) = 4M/R, m = 1 + 4·1, 4J/R² = 4/10², R = 10.
+        ("fig2_10", lambda t: 1.0 + 0 * t, lambda t: 0.4 * t**2 / (2 * 5.04)),
+        ("fig2_11", lambda t: t, lambda t: 0.4 * t**3 / (6 * 5.04)),
+    ],
+)
+def test_figs_2_10_2_11_follow_the_closed_form_in_thesis_units(out, key, torque, closed_form):
+    cols = read_timeseries_csv(out / f"{key}.csv")
+    t = cols["t_s"]
+    assert t[-1] == 10.0
+    x = closed_form(t)
+    np.testing.assert_allclose(cols["x_mm"], x, rtol=CLOSED_FORM, atol=0)
+    np.testing.assert_allclose(cols["x_closed_form_mm"], x, rtol=1e-15, atol=0)
+    assert np.abs(cols["y_mm"]).max() < CLOSED_FORM * x.max()
+    assert np.abs(cols["psi_rad"]).max() < CLOSED_FORM
+    for i in range(1, 5):
+        np.testing.assert_allclose(cols[f"M{i}_u_mm2_s2"], torque(t), rtol=0, atol=0)
+    assert (
+        _power_balance_error(cols["kinetic_energy_u_mm2_s2"], cols["input_work_u_mm2_s2"])
+        < POWER_BALANCE_CORRECT
+    )
+    side = read_sidecar(out / f"{key}.csv")
+    assert "thesis units" in side["units"] and "ERRATA D12" in side["units"]
+    assert side["robot"]["wheels"][0]["radius_m"] == 10.0  # the numbers as printed
+    assert side["inputs"]["torques"] == ["1" if key == "fig2_10" else "t"] * 4
+
+
+@pytest.mark.parametrize(("key", "power"), [("fig2_10", 0), ("fig2_11", 1)])
+def test_figs_2_10_2_11_si_twin_follows_the_si_closed_form(out, key, power):
+    """x = 2M t²/(R (m + 4J_w33/R²)) for M = 1 N·mm, its double integral for M = t N·mm."""
+    cols = read_timeseries_csv(out / f"{key}.csv")
+    t = cols["t_s"]
+    m_eff = SI_M + 4 * SI_J / SI_R**2
+    if power == 0:
+        x = 2 * 1e-3 * t**2 / (SI_R * m_eff)
+    else:
+        x = 2 * 1e-3 * t**3 / (3 * SI_R * m_eff)
+    np.testing.assert_allclose(cols["si_x_m"], x, rtol=CLOSED_FORM, atol=0)
+    np.testing.assert_allclose(cols["si_x_closed_form_m"], x, rtol=1e-14, atol=0)
+    assert np.abs(cols["si_y_m"]).max() < CLOSED_FORM * x.max()
+    np.testing.assert_allclose(cols["si_M1_Nm"], 1e-3 * t**power, rtol=1e-15, atol=0)
+
+
+def test_printed_and_corrected_dynamics_diverge(out):
+    """ERRATA D11 on the off-centre case of docs/theory/dynamics.md §12: the printed
+    (8)–(10) end far from the corrected run and create energy; the corrected run balances."""
+    cols = read_timeseries_csv(out / "printed_vs_corrected.csv")
+    t = cols["t_s"]
+    assert t[-1] == 5.0
+
+    def pose(prefix):
+        return np.column_stack([cols[f"{prefix}_{k}"] for k in ("x_m", "y_m", "psi_rad")])
+
+    printed, corrected = pose("printed"), pose("corrected")
+    travelled = np.sum(np.hypot(*np.diff(corrected[:, :2], axis=0).T))
+    gap = math.hypot(*(printed[-1, :2] - corrected[-1, :2]))
+    assert gap > 0.1 * travelled
+    bad = _power_balance_error(cols["printed_kinetic_energy_J"], cols["printed_input_work_J"])
+    good = _power_balance_error(cols["corrected_kinetic_energy_J"], cols["corrected_input_work_J"])
+    assert bad > POWER_BALANCE_PRINTED
+    assert good < POWER_BALANCE_CORRECT
+    # simulate_printed(corrected=True) is the corrected dynamics: two DOP853 runs at rtol 1e-11
+    # and 1e-12 of the same equations (measured 3e-11 m).
+    np.testing.assert_allclose(pose("printed_corrected"), corrected, rtol=0, atol=1e-8)
+    # The energy the printed form creates is its D9 and D10 parts (Simpson on 0.01 s rows).
+    created = (
+        cols["printed_kinetic_energy_J"]
+        - cols["printed_kinetic_energy_J"][0]
+        - cols["printed_input_work_J"]
+    )
+    parts = cols["printed_created_D9_J"] + cols["printed_created_D10_J"]
+    np.testing.assert_allclose(parts, created, rtol=0, atol=1e-6 * np.abs(created).max())
+    assert cols["printed_created_D9_J"][-1] > 0.9 * created[-1]  # D9 dominates
+    # The table of docs/theory/dynamics.md §12, to the digits printed there.
+    np.testing.assert_allclose(printed[-1], [1.8151, 1.6591, 6.7663], atol=5e-5)
+    np.testing.assert_allclose(corrected[-1], [2.7739, 1.3063, 3.8594], atol=5e-5)
+    side = read_sidecar(out / "printed_vs_corrected.csv")
+    assert side["comparison"]["a33_printed_kg_m2"] == pytest.approx(14.84, rel=1e-12)
+    assert side["comparison"]["a33_corrected_kg_m2"] == pytest.approx(25.24, rel=1e-12)
+
+
+def test_voltage_drive_is_the_first_order_lag_of_the_motor_model(out):
+    """6 V on every DCX 16 S from rest: m_eff v̇ = 4 (C_u U − C_v v/R)/R, so
+    v = v_ss (1 − e^(−t/T)), v_ss = R C_u U/C_v, T = m_eff R²/(4 C_v), I = (U/R_a) e^(−t/T)."""
+    cols = read_timeseries_csv(out / "voltage_drive.csv")
+    t = cols["t_s"]
+    U, m_eff = 6.0, SI_M + 4 * SI_J / SI_R**2
+    v_ss, T = SI_R * C_U * U / C_V, m_eff * SI_R**2 / (4 * C_V)
+    assert v_ss == pytest.approx(8.2375, abs=1e-4) and T == pytest.approx(1.8044, abs=1e-4)
+    v = v_ss * (1 - np.exp(-t / T))
+    np.testing.assert_allclose(cols["xdot_m_s"][1:], v[1:], rtol=CLOSED_FORM, atol=0)
+    np.testing.assert_allclose(cols["phidot1_rad_s"][1:], v[1:] / SI_R, rtol=CLOSED_FORM, atol=0)
+    x = v_ss * (t - T * (1 - np.exp(-t / T)))
+    np.testing.assert_allclose(cols["x_m"][1:], x[1:], rtol=CLOSED_FORM, atol=0)
+    assert np.abs(cols["y_m"]).max() < CLOSED_FORM * x.max()
+    r_a = (C_V / C_U) / C_U  # k_e / C_u
+    for i in range(1, 5):
+        np.testing.assert_allclose(cols[f"U{i}_V"], U, rtol=1e-12)
+        np.testing.assert_allclose(
+            cols[f"I{i}_A"], U / r_a * np.exp(-t / T), rtol=0, atol=CLOSED_FORM * U / r_a
+        )
+    assert cols["xdot_m_s"][-1] > 0.99 * v_ss  # at the motor's no-load speed
+    # Electrical energy = mechanical work (= ΔT) + copper loss; the copper loss in closed form.
+    copper = 4 * U**2 / r_a * T / 2 * (1 - np.exp(-2 * t / T))
+    np.testing.assert_allclose(cols["copper_loss_J"], copper, rtol=0, atol=1e-8 * copper[-1])
+    e_el = cols["electrical_energy_J"]
+    np.testing.assert_allclose(
+        e_el, cols["input_work_J"] + copper, rtol=0, atol=CLOSED_FORM * e_el[-1]
+    )
+    assert (
+        _power_balance_error(cols["kinetic_energy_J"], cols["input_work_J"]) < POWER_BALANCE_CORRECT
+    )
+
+
+def test_report_explains_the_dynamics_with_the_numbers_of_the_run(out):
+    text = html.unescape((out / "report.html").read_text(encoding="utf-8"))
+    for phrase in [
+        "in thesis units",
+        "m + 4J/R² = 5.04",
+        "4M/R = 0.4·M",
+        "x = 0.4 t²/(2·5.04)",
+        "x = 0.4 t³/(6·5.04)",
+        "ERRATA D12",
+        "u·mm²/s²",
+        "D9 dominates",
+        "printed 14.84 against 25.24 kg·m²",
+        "v_ss = R C_u U/C_v = 8.2375 m/s",
+        "T = m_eff R²/(4C_v) = 1.8044 s",
+    ]:
+        assert phrase in text, phrase
+    assert "x(10 s) = 3.968253968 mm, closed form 0.4 t²/(2·5.04) = 3.968253968 mm" in text
+    assert "printed ΔT = 113.34 J but W = 67.25 J" in text
 
 
 # -- writing -----------------------------------------------------------------------------------

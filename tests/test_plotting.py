@@ -15,23 +15,29 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
-from mecanum.errors import DomainError
+from mecanum.dynamics.printed import simulate_printed
+from mecanum.errors import DomainError, ShapeError
 from mecanum.expressions import parse_expression
-from mecanum.geometry import preset
+from mecanum.geometry import BodySpec, mecanum_robot, preset
 from mecanum.plotting import (
+    ENERGY_LABELS,
     draw_robot,
     figure_png,
     new_figure,
+    plot_energy,
     plot_path,
+    plot_paths_compared,
     plot_pose,
     plot_roller_study,
     plot_run,
+    plot_torques,
+    plot_traction,
     plot_wheel_angles,
     plot_wheel_rates,
     robot_outline,
     save_figure,
 )
-from mecanum.simulate import inverse_trajectory, simulate_forward
+from mecanum.simulate import inverse_trajectory, simulate_dynamics, simulate_forward
 from mecanum.studies.roller_angle import roller_study
 from mecanum.trajectory import circle
 
@@ -225,3 +231,145 @@ def test_save_figure_leaves_nothing_when_rendering_fails(tmp_path, run_24):
     with pytest.raises(OSError):
         save_figure(fig, tmp_path / "missing" / "path.png")
     assert list(tmp_path.iterdir()) == []
+
+
+# -- dynamic runs ----------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def dyn_run(thesis):
+    """The thesis preset under four different torques [N·m]: it turns, and has motors."""
+    torques = [parse_expression(e) for e in ("1e-3", "2e-3", "-0.5e-3", "1e-3*t")]
+    return simulate_dynamics(thesis, torques=torques, t_end=2.0, dt=0.05)
+
+
+@pytest.fixture(scope="module")
+def printed_pair():
+    """The off-centre case of ERRATA D11 (docs/theory/dynamics.md §12), printed and corrected."""
+    robot = mecanum_robot(
+        l1=2.4,
+        l2=1.6,
+        d1=1.2,
+        d2=0.8,
+        radius=1.0,
+        body=BodySpec(mass=2.0, inertia=3.0),
+        wheel_mass=0.5,
+        wheel_inertia_vertical=0.2,
+        wheel_inertia_axle=0.3,
+    )
+    torques = [parse_expression(e) for e in ("-0.5 + 0.5*sin(t)", "1", "-0.3*t", "0.8+0.4*cos(t)")]
+    return [simulate_printed(robot, torques, t_end=2.0, dt=0.1, corrected=c) for c in (False, True)]
+
+
+WHEELS = ("front_left", "front_right", "rear_left", "rear_right")
+
+
+def test_plot_torques_are_the_run_torques(dyn_run):
+    ax = plot_torques(dyn_run)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "M [N·m]"
+    lines = ax.get_lines()
+    assert [ln.get_label() for ln in lines] == [f"M{i + 1} ({w})" for i, w in enumerate(WHEELS)]
+    for i, ln in enumerate(lines):
+        np.testing.assert_allclose(ln.get_xdata(), dyn_run.t, **SAME)
+        np.testing.assert_allclose(ln.get_ydata(), dyn_run.torques[:, i], **SAME)
+    np.testing.assert_allclose(lines[3].get_ydata(), 1e-3 * dyn_run.t, rtol=1e-15)
+
+
+def test_plot_traction_is_the_run_traction(dyn_run):
+    ax = plot_traction(dyn_run)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "λ [N]"
+    lines = ax.get_lines()
+    assert [ln.get_label() for ln in lines] == [f"λ{i + 1} ({w})" for i, w in enumerate(WHEELS)]
+    for i, ln in enumerate(lines):
+        np.testing.assert_allclose(ln.get_ydata(), dyn_run.traction[:, i], **SAME)
+    assert len({ln.get_linestyle() for ln in lines}) == 4
+
+
+def test_plot_energy_draws_the_power_balance(dyn_run):
+    ax = plot_energy(dyn_run)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "energy [J]"
+    kinetic = _line(ax, ENERGY_LABELS["kinetic"])
+    np.testing.assert_allclose(kinetic.get_xdata(), dyn_run.t, **SAME)
+    ke = dyn_run.kinetic_energy
+    np.testing.assert_allclose(kinetic.get_ydata(), ke - ke[0], **SAME)
+    np.testing.assert_allclose(
+        _line(ax, ENERGY_LABELS["work"]).get_ydata(), dyn_run.input_work, **SAME
+    )
+    # The preset has motors: the electrical energy they would draw is drawn too.
+    np.testing.assert_allclose(
+        _line(ax, ENERGY_LABELS["electrical"]).get_ydata(), dyn_run.electrical_energy, **SAME
+    )
+    assert ENERGY_LABELS["work"] == "W = ∫ Σ M_i φ̇_i dt"
+
+
+def test_plot_energy_of_two_printed_runs_in_one_axes(printed_pair):
+    bad, good = printed_pair
+    ax = new_figure().add_subplot()
+    plot_energy(bad, ax=ax, label_prefix="printed: ", color="tab:red")
+    plot_energy(good, ax=ax, label_prefix="corrected: ", color="tab:blue")
+    labels = [ln.get_label() for ln in ax.get_lines()]
+    assert labels == [
+        "printed: ΔT = T − T(0)",
+        "printed: W = ∫ Σ M_i φ̇_i dt",
+        "corrected: ΔT = T − T(0)",
+        "corrected: W = ∫ Σ M_i φ̇_i dt",
+    ]  # a PrintedRun has no electrical energy
+    assert {ln.get_color() for ln in ax.get_lines()[:2]} == {"tab:red"}
+    np.testing.assert_allclose(
+        _line(ax, "printed: W = ∫ Σ M_i φ̇_i dt").get_ydata(), bad.input_work, **SAME
+    )
+    gained = _line(ax, "printed: ΔT = T − T(0)").get_ydata()
+    assert gained[-1] > 1.05 * bad.input_work[-1]  # the printed form creates energy (D11)
+
+
+def test_plot_paths_compared(printed_pair):
+    bad, good = printed_pair
+    ax = plot_paths_compared([bad, good], ["printed", "corrected"], heading_every=0.5)
+    assert ax.get_xlabel() == "x [m]" and ax.get_ylabel() == "y [m]"
+    assert ax.get_aspect() == 1.0
+    for run, label in ((bad, "printed"), (good, "corrected")):
+        line = _line(ax, label)
+        np.testing.assert_allclose(line.get_xdata(), run.pose[:, 0], **SAME)
+        np.testing.assert_allclose(line.get_ydata(), run.pose[:, 1], **SAME)
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["printed", "corrected", "start"]
+    arrows = [c for c in ax.collections if c.get_gid() == "heading"]
+    assert len(arrows) == 2 and all(len(a.get_offsets()) == 5 for a in arrows)  # 0, 0.5, …, 2 s
+    np.testing.assert_allclose(arrows[0].get_offsets(), bad.pose[::5, :2], atol=1e-12)
+    # Robots: one at the start, one at each end, outlined in the run's colour.
+    outlines = [ln for ln in ax.get_lines() if ln.get_gid() == "robot-outline"]
+    assert len(outlines) == 3
+    assert outlines[1].get_color() == _line(ax, "printed").get_color()
+    end = np.column_stack([outlines[2].get_xdata(), outlines[2].get_ydata()])
+    x, y, psi = good.pose[-1]
+    c, s = math.cos(psi), math.sin(psi)
+    expected = robot_outline(good.robot)["body"] @ np.array([[c, s], [-s, c]]) + (x, y)
+    np.testing.assert_allclose(end, expected, atol=1e-12)  # the body at the final pose
+    bare = plot_paths_compared([bad, good], ["a", "b"], draw_robots=False)
+    assert not [ln for ln in bare.get_lines() if ln.get_gid() == "robot-outline"]
+
+
+def test_plot_paths_compared_refuses_bad_arguments(printed_pair):
+    with pytest.raises(ShapeError, match="one label per run, got 2 run"):
+        plot_paths_compared(printed_pair, ["only one"])
+    with pytest.raises(ShapeError, match="got 0 run"):
+        plot_paths_compared([], [])
+    with pytest.raises(DomainError, match="outline_every must be > 0"):
+        plot_paths_compared(printed_pair, ["a", "b"], heading_every=0.0)
+
+
+def test_path_pose_and_rates_accept_a_dynamic_run(dyn_run):
+    path = _line(plot_path(dyn_run), "path of G")
+    np.testing.assert_allclose(path.get_ydata(), dyn_run.pose[:, 1], **SAME)
+    _, ax_psi = plot_pose(dyn_run)
+    np.testing.assert_allclose(_line(ax_psi, "ψ").get_ydata(), dyn_run.pose[:, 2], **SAME)
+    labels = [ln.get_label() for ln in plot_wheel_rates(dyn_run).get_lines()]
+    assert not any("given" in x for x in labels)  # a dynamic run has no given wheels
+
+
+def test_rendering_draws_dotted_symbols_through_mathtext(dyn_run):
+    ax = plot_energy(dyn_run)
+    assert figure_png(ax.figure, dpi=30).startswith(b"\x89PNG")
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend[1] == r"W = ∫ Σ M_i $\dot{\varphi}$_i dt"  # the rendered text
+    assert _line(ax, ENERGY_LABELS["work"]).get_label() == "W = ∫ Σ M_i φ̇_i dt"  # the data

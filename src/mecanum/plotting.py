@@ -1,5 +1,11 @@
 """Figures of runs and studies (matplotlib, no pyplot, no global state).
 
+Kinematic runs (:class:`~mecanum.simulate.KinematicRun`) and dynamic runs
+(:class:`~mecanum.simulate.DynamicRun`) share the path, pose and wheel panels;
+dynamic runs add the torques, the traction forces and the power balance
+(:func:`plot_torques`, :func:`plot_traction`, :func:`plot_energy`), and
+:func:`plot_paths_compared` draws several runs in one axes.
+
 Every ``plot_<what>(result, *, ax=None)`` draws on the given axes, or on a new
 :class:`matplotlib.figure.Figure` when ``ax`` is None, and returns the axes (a
 small tuple of axes for multi-panel plots). Figures are built with
@@ -35,25 +41,33 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
-from mecanum.errors import DomainError
+from mecanum.errors import DomainError, ShapeError
 from mecanum.geometry import RobotSpec
 from mecanum.io.atomic import atomic_write_bytes
-from mecanum.simulate import KinematicRun
+from mecanum.simulate import DynamicRun, KinematicRun
 
 __all__ = [
     "DEFAULT_DPI",
+    "ENERGY_LABELS",
     "draw_robot",
     "figure_png",
     "new_figure",
+    "plot_energy",
     "plot_path",
+    "plot_paths_compared",
     "plot_pose",
     "plot_roller_study",
     "plot_run",
+    "plot_torques",
+    "plot_traction",
     "plot_wheel_angles",
     "plot_wheel_rates",
     "robot_outline",
     "save_figure",
 ]
+
+#: A run with a path: ``t`` (N,), ``pose`` (N, 3) and ``robot``.
+Run = KinematicRun | DynamicRun
 
 #: Resolution of saved figures [dots per inch]: sharp on screen, small files.
 DEFAULT_DPI = 110
@@ -91,7 +105,7 @@ def _axes(ax: Axes | None) -> Axes:
 
 
 def _wheel_label(run_or_robot, i: int) -> str:
-    robot = run_or_robot.robot if isinstance(run_or_robot, KinematicRun) else run_or_robot
+    robot = run_or_robot if isinstance(run_or_robot, RobotSpec) else run_or_robot.robot
     return f"{i + 1} ({robot.wheels[i].name})"
 
 
@@ -166,12 +180,19 @@ def _to_world(points: np.ndarray, pose: Sequence[float]) -> np.ndarray:
     return out
 
 
-def draw_robot(ax: Axes, robot: RobotSpec, pose: Sequence[float], *, alpha: float = 1.0) -> list:
+def draw_robot(
+    ax: Axes,
+    robot: RobotSpec,
+    pose: Sequence[float],
+    *,
+    alpha: float = 1.0,
+    color: str | None = None,
+) -> list:
     """Draw the robot at ``pose`` = (x [m], y [m], ψ [rad]) on ``ax``; returns the artists.
 
-    The outline (a line through the wheel centres), the wheels (filled rectangles)
-    and the contact rollers at their angle (:func:`robot_outline`). None of the
-    artists has a legend label.
+    The outline (a line through the wheel centres, in ``color``, default grey), the
+    wheels (filled rectangles) and the contact rollers at their angle
+    (:func:`robot_outline`). None of the artists has a legend label.
 
     Examples
     --------
@@ -185,8 +206,8 @@ def draw_robot(ax: Axes, robot: RobotSpec, pose: Sequence[float], *, alpha: floa
     artists = ax.plot(
         body[:, 0],
         body[:, 1],
-        color=_BODY_COLOR,
-        lw=1.0,
+        color=_BODY_COLOR if color is None else color,
+        lw=1.0 if color is None else 1.4,
         alpha=alpha,
         label="_robot outline",
         gid="robot-outline",
@@ -236,7 +257,7 @@ def _extent(points: np.ndarray) -> float:
 
 
 def plot_path(
-    run: KinematicRun,
+    run: Run,
     *,
     ax: Axes | None = None,
     outline_every: float | None = None,
@@ -246,7 +267,7 @@ def plot_path(
 
     Parameters
     ----------
-    run : KinematicRun
+    run : KinematicRun or DynamicRun
     ax : Axes, optional
         Where to draw; a new figure if None.
     outline_every : float, optional
@@ -329,10 +350,10 @@ _FLAT_HEADING = 1e-6
 
 
 def _plot_per_wheel(
-    run: KinematicRun, data: np.ndarray, ax: Axes | None, symbol: str, unit: str, title: str
+    run: Run, data: np.ndarray, ax: Axes | None, symbol: str, unit: str, title: str
 ) -> Axes:
     ax = _axes(ax)
-    known = set(run.known or ())
+    known = set(getattr(run, "known", None) or ())
     for i in range(data.shape[1]):
         tag = " (given)" if i in known else ""
         # Distinct dashes: symmetric motions make wheels coincide (1 = 4, 2 = 3).
@@ -351,7 +372,7 @@ def _plot_per_wheel(
     return ax
 
 
-def plot_wheel_angles(run: KinematicRun, *, ax: Axes | None = None) -> Axes:
+def plot_wheel_angles(run: Run, *, ax: Axes | None = None) -> Axes:
     """Wheel angles φ_i(t) [rad], one line per wheel labelled ``φ<i> (<name>)``.
 
     Examples
@@ -366,7 +387,7 @@ def plot_wheel_angles(run: KinematicRun, *, ax: Axes | None = None) -> Axes:
     return _plot_per_wheel(run, run.wheel_angles, ax, "φ", "rad", "wheel angles")
 
 
-def plot_wheel_rates(run: KinematicRun, *, ax: Axes | None = None) -> Axes:
+def plot_wheel_rates(run: Run, *, ax: Axes | None = None) -> Axes:
     """Wheel rates φ̇_i(t) [rad/s], one line per wheel; given (known) wheels are marked.
 
     Examples
@@ -383,7 +404,7 @@ def plot_wheel_rates(run: KinematicRun, *, ax: Axes | None = None) -> Axes:
     return ax
 
 
-def plot_pose(run: KinematicRun, *, ax: Axes | None = None) -> tuple[Axes, Axes]:
+def plot_pose(run: Run, *, ax: Axes | None = None) -> tuple[Axes, Axes]:
     """x(t), y(t) [m] on ``ax`` and ψ(t) [rad] on a twin axis at the right.
 
     Returns
@@ -421,7 +442,7 @@ def plot_pose(run: KinematicRun, *, ax: Axes | None = None) -> tuple[Axes, Axes]
 
 
 def plot_run(
-    run: KinematicRun,
+    run: Run,
     *,
     title: str | None = None,
     outline_every: float | None = None,
@@ -453,6 +474,218 @@ def plot_run(
     if title:
         fig.suptitle(title)
     return fig
+
+
+# -- dynamic runs --------------------------------------------------------------------------
+
+
+def plot_torques(run: DynamicRun, *, ax: Axes | None = None) -> Axes:
+    """Wheel torques M_i(t) [N·m] of a dynamic run, one line per wheel ``M<i> (<name>)``.
+
+    Positive torques drive the wheel forward. For a voltage-driven run these are the
+    motors' output torques η N (C_u U − C_v N φ̇).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_dynamics
+    >>> run = simulate_dynamics(preset("thesis"), torques=[lambda t: 1e-3 + 0 * t] * 4,
+    ...                         t_end=1.0, dt=0.5)
+    >>> ax = plot_torques(run)
+    >>> ax.get_ylabel(), ax.get_lines()[0].get_label()
+    ('M [N·m]', 'M1 (front_left)')
+    """
+    return _plot_per_wheel(run, run.torques, ax, "M", "N·m", "wheel torques")
+
+
+def plot_traction(run: DynamicRun, *, ax: Axes | None = None) -> Axes:
+    """Traction forces λ_i(t) [N]: the ground's force on wheel i along its roller axis.
+
+    One line per wheel, ``λ<i> (<name>)``; (D9) of ``docs/theory/dynamics.md``. The
+    no-slip model holds while |λ_i| ≤ μ N_i (:mod:`mecanum.dynamics.traction`).
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_dynamics
+    >>> run = simulate_dynamics(preset("thesis"), torques=[lambda t: 1e-3 + 0 * t] * 4,
+    ...                         t_end=1.0, dt=0.5)
+    >>> plot_traction(run).get_ylabel()
+    'λ [N]'
+    """
+    return _plot_per_wheel(run, run.traction, ax, "λ", "N", "traction along the roller axes")
+
+
+#: Legend labels of :func:`plot_energy`.
+ENERGY_LABELS = {
+    "kinetic": "ΔT = T − T(0)",
+    "work": "W = ∫ Σ M_i φ̇_i dt",
+    "electrical": "E = ∫ Σ U_i I_i dt",
+}
+
+
+def plot_energy(
+    run, *, ax: Axes | None = None, label_prefix: str = "", color: str | None = None
+) -> Axes:
+    """The power balance of a run: kinetic energy gained ΔT(t) against input work W(t) [J].
+
+    (D8) of ``docs/theory/dynamics.md``: along an exact solution T(t) − T(0) = W(t)
+    = ∫₀ᵗ Σ M_i φ̇_i dt, so the two lines coincide; a gap is energy the equations
+    created (or lost). Where the run has motors, the electrical energy drawn,
+    E(t) = ∫ Σ U_i I_i dt, is drawn as well (E − W is the copper loss).
+
+    Parameters
+    ----------
+    run : DynamicRun or PrintedRun
+        Anything with ``t`` (N,), ``kinetic_energy`` (N,) and ``input_work`` (N,) [J];
+        ``electrical_energy`` (N,) [J] is drawn when present and not None.
+    ax : Axes, optional
+    label_prefix : str
+        Put in front of every legend label (to tell runs apart in one axes).
+    color : str, optional
+        One colour for all lines of this run (they differ by dashes); default the
+        axes' colour cycle.
+
+    Returns
+    -------
+    Axes
+        Lines labelled ``label_prefix + ENERGY_LABELS[key]`` for ``"kinetic"`` (data
+        ``kinetic_energy − kinetic_energy[0]``), ``"work"`` (``input_work``) and, where
+        present, ``"electrical"``.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_dynamics
+    >>> run = simulate_dynamics(preset("thesis"), torques=[lambda t: 1e-3 + 0 * t] * 4,
+    ...                         t_end=1.0, dt=0.5)
+    >>> ax = plot_energy(run)                  # the preset has motors: E is drawn too
+    >>> ax.get_ylabel(), [ln.get_label() for ln in ax.get_lines()]
+    ('energy [J]', ['ΔT = T − T(0)', 'W = ∫ Σ M_i φ̇_i dt', 'E = ∫ Σ U_i I_i dt'])
+    """
+    ax = _axes(ax)
+    t = np.asarray(run.t)
+    ke = np.asarray(run.kinetic_energy)
+    style = {} if color is None else {"color": color}
+    ax.plot(t, ke - ke[0], lw=2.4, label=label_prefix + ENERGY_LABELS["kinetic"], **style)
+    ax.plot(t, run.input_work, lw=1.4, ls="--", label=label_prefix + ENERGY_LABELS["work"], **style)
+    electrical = getattr(run, "electrical_energy", None)
+    if electrical is not None:
+        ax.plot(
+            t,
+            electrical,
+            lw=1.4,
+            ls="-.",
+            label=label_prefix + ENERGY_LABELS["electrical"],
+            **style,
+        )
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("energy [J]")
+    ax.set_title("power balance")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def plot_paths_compared(
+    runs: Sequence,
+    labels: Sequence[str],
+    *,
+    ax: Axes | None = None,
+    draw_robots: bool = True,
+    heading_every: float | None = None,
+) -> Axes:
+    """Paths of G of several runs in one axes, to compare them.
+
+    Parameters
+    ----------
+    runs : sequence of runs
+        Anything with ``t`` (N,) [s], ``pose`` (N, 3) [m, m, rad] and ``robot``
+        (:class:`~mecanum.simulate.KinematicRun`, :class:`~mecanum.simulate.DynamicRun`,
+        :class:`~mecanum.dynamics.printed.PrintedRun`).
+    labels : sequence of str
+        One legend label per run.
+    ax : Axes, optional
+    draw_robots : bool, default True
+        Draw each robot, to scale, at its final pose (outline in the run's colour)
+        and, once, at the first run's start. Turn off when the robot is large
+        against the paths.
+    heading_every : float, optional
+        Time between heading arrows along each path [s] (arrows from G along the
+        body x axis, in the run's colour, gid ``"heading"``); none if None.
+
+    Returns
+    -------
+    Axes
+        Path ``k`` is the line labelled ``labels[k]`` (data ``runs[k].pose[:, 0]``,
+        ``runs[k].pose[:, 1]``); equal scales.
+
+    Raises
+    ------
+    ShapeError
+        If ``runs`` is empty or ``labels`` does not have one label per run.
+    DomainError
+        If ``heading_every`` is not > 0.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.simulate import simulate_forward
+    >>> runs = [simulate_forward(preset("thesis"), [lambda t: 0 * t + a, lambda t: 0 * t + 1,
+    ...                                             lambda t: 0 * t + 1], t_end=2.0, dt=1.0)
+    ...         for a in (0.0, 0.5)]
+    >>> ax = plot_paths_compared(runs, ["a", "b"])
+    >>> [ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+    ['a', 'b', 'start']
+    """
+    runs, labels = list(runs), [str(x) for x in labels]
+    if not runs or len(labels) != len(runs):
+        raise ShapeError(
+            f"plot_paths_compared needs one label per run, got {len(runs)} run(s) and "
+            f"{len(labels)} label(s)"
+        )
+    ax = _axes(ax)
+    if draw_robots:
+        draw_robot(ax, runs[0].robot, runs[0].pose[0], alpha=0.35)
+    span = max(_extent(np.asarray(run.pose)[:, :2]) for run in runs)
+    colors = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange", "tab:brown")
+    styles = ("-", "--", "-.", ":")
+    for k, (run, label) in enumerate(zip(runs, labels, strict=True)):
+        color = colors[k % len(colors)]
+        pose = np.asarray(run.pose)
+        ax.plot(pose[:, 0], pose[:, 1], color=color, lw=2.0, ls=styles[k % 4], label=label)
+        ax.plot(pose[-1:, 0], pose[-1:, 1], "s", color=color, label=f"_end of {label}")
+        if draw_robots:
+            draw_robot(ax, run.robot, pose[-1], alpha=0.8, color=color)
+        if heading_every is not None:
+            idx = _outline_indices(np.asarray(run.t), heading_every)
+            length = 0.07 * max(span, 1e-12)
+            ax.quiver(
+                pose[idx, 0],
+                pose[idx, 1],
+                length * np.cos(pose[idx, 2]),
+                length * np.sin(pose[idx, 2]),
+                angles="xy",
+                scale_units="xy",
+                scale=1,
+                color=color,
+                width=0.004,
+                gid="heading",
+            )
+    start = np.asarray(runs[0].pose)[0]
+    ax.plot([start[0]], [start[1]], "o", color="k", label="start")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    parts = []
+    if draw_robots:
+        parts.append("robot at the end of each run")
+    if heading_every is not None:
+        parts.append(f"heading arrows every {heading_every:.3g} s")
+    ax.set_title("paths of G" + (f" ({', '.join(parts)})" if parts else ""))
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(loc="best", fontsize="small")
+    return ax
 
 
 # -- the roller-angle study ----------------------------------------------------------------
@@ -523,8 +756,14 @@ def plot_roller_study(result, *, axes: Sequence[Axes] | None = None) -> tuple[Ax
 #: Letters with a combining dot (U+0307), which Agg draws without the dot, and their
 #: mathtext forms. Labels keep the Unicode (for users and tests); only the rendered
 #: image uses mathtext.
-_DOTTED = {"φ̇": r"$\dot{\varphi}$", "ψ̇": r"$\dot{\psi}$", "θ̇": r"$\dot{\theta}$",
-           "β̇": r"$\dot{\beta}$", "ẋ": r"$\dot{x}$", "ẏ": r"$\dot{y}$"}
+_DOTTED = {
+    "φ̇": r"$\dot{\varphi}$",
+    "ψ̇": r"$\dot{\psi}$",
+    "θ̇": r"$\dot{\theta}$",
+    "β̇": r"$\dot{\beta}$",
+    "ẋ": r"$\dot{x}$",
+    "ẏ": r"$\dot{y}$",
+}
 
 
 def _render_dots(fig: Figure) -> None:
