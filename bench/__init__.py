@@ -3,7 +3,7 @@
 Run ``python -m bench [--quick] [--json] [--out docs/performance.md]``. Timings never
 decide a test; they live here.
 
-A benchmark module (``bench/kinematics.py``, later ``bench/dynamics.py``, ``bench/batch.py``)
+A benchmark module (``bench/kinematics.py``, ``bench/dynamics.py``, later ``bench/batch.py``)
 decorates functions with :func:`benchmark` and is listed in :data:`MODULES`. Each function
 takes ``quick`` (fewer repeats) and returns a :class:`Result`: flat ``metrics`` for
 ``--json`` and ``rows`` for the table in ``docs/performance.md``.
@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 __all__ = ["MODULES", "REGISTRY", "Result", "Row", "benchmark", "best_time"]
 
 #: Modules whose benchmarks ``python -m bench`` runs, in this order.
-MODULES: tuple[str, ...] = ("bench.kinematics",)
+MODULES: tuple[str, ...] = ("bench.kinematics", "bench.dynamics")
 
 
 @dataclass(frozen=True)

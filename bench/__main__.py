@@ -83,6 +83,12 @@ def machine() -> dict[str, str]:
         if k.startswith(("OPENBLAS", "OMP_", "MKL_", "NUMBA_NUM_THREADS"))
     }
     info["thread env vars"] = ", ".join(f"{k}={v}" for k, v in threads.items()) or "none set"
+    startup = {
+        k: v
+        for k, v in sorted(os.environ.items())
+        if k in ("PYTHONDONTWRITEBYTECODE", "PYTHONPYCACHEPREFIX", "NUMBA_CACHE_DIR")
+    }
+    info["start-up env vars"] = ", ".join(f"{k}={v}" for k, v in startup.items()) or "none set"
     return info
 
 
@@ -100,7 +106,7 @@ def to_text(results: list[bench.Result]) -> str:
     lines = []
     for res in results:
         lines.append(res.title)
-        width = max(len(r.label) for r in res.rows)
+        width = max((len(r.label) for r in res.rows), default=0)
         for r in res.rows:
             lines.append(f"  {r.label:<{width}}  {_fmt(r.value):>8} {r.unit:<10} {r.note}")
         lines.extend(f"  - {n}" for n in res.notes)
@@ -112,14 +118,11 @@ def to_markdown(results: list[bench.Result], info: dict[str, str], quick: bool) 
     stamp = time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())
     out = [BEGIN, "", f"## Latest run ({stamp}{', --quick' if quick else ''})", ""]
     for res in results:
-        out += [
-            f"### {res.title}",
-            "",
-            "| measurement | value | unit | ratio |",
-            "|---|---:|---|---|",
-        ]
-        out += [f"| {r.label} | {_fmt(r.value)} | {r.unit} | {r.note} |" for r in res.rows]
-        out.append("")
+        out += [f"### {res.title}", ""]
+        if res.rows:
+            out += ["| measurement | value | unit | ratio |", "|---|---:|---|---|"]
+            out += [f"| {r.label} | {_fmt(r.value)} | {r.unit} | {r.note} |" for r in res.rows]
+            out.append("")
         out += [f"- {n}" for n in res.notes]
         out.append("")
     out += ["### Machine", "", "| | |", "|---|---|"]

@@ -299,25 +299,38 @@ def sample_inputs(func: TimeFunction, times: np.ndarray) -> np.ndarray:
     return np.array([float(func(tt)) for tt in times])
 
 
+def _substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """RK4 substep boundaries (S + 1,) for the output times ``t``, and flags (S + 1,) True at
+    output rows.
+
+    Each interval [t_k, t_k+1] is cut into m_k = max(1, ⌈(t_k+1 − t_k)/step⌉) equal substeps
+    t_k + j h_k, the last one exactly t_k+1 — the substeps of the Python RK4 of
+    :func:`mecanum.simulate._integrate.integrate`. Vectorised: a loop over the output
+    intervals cost 3 µs each, most of a short compiled run.
+    """
+    span = np.diff(t)
+    m = np.maximum(1, np.ceil(span / step * (1 - 1e-12))).astype(np.int64)
+    h = span / m
+    ends = np.cumsum(m)
+    owner = np.repeat(np.arange(span.size), m)
+    j = np.arange(1, ends[-1] + 1) - np.repeat(ends - m, m)
+    times = np.empty(ends[-1] + 1)
+    times[0] = t[0]
+    times[1:] = t[owner] + h[owner] * j
+    times[ends] = t[1:]
+    rec = np.zeros(times.size, dtype=bool)
+    rec[0] = True
+    rec[ends] = True
+    return times, rec
+
+
 def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu, cv, motors):
     """Fixed-step RK4 through the compiled kernel; same substeps as the Python RK4."""
     if step is None or not math.isfinite(step) or not step > 0:
         raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
     from mecanum.simulate import _kernels  # numba: loaded only for compiled runs
 
-    pieces, record = [np.array([t[0]])], [np.array([True])]
-    for k in range(t.size - 1):
-        span = t[k + 1] - t[k]
-        m = max(1, math.ceil(span / step * (1 - 1e-12)))
-        h = span / m
-        inner = t[k] + h * np.arange(1, m + 1)
-        inner[-1] = t[k + 1]
-        pieces.append(inner)
-        flags = np.zeros(m, dtype=bool)
-        flags[-1] = True
-        record.append(flags)
-    times = np.concatenate(pieces)
-    rec = np.concatenate(record)
+    times, rec = _substep_grid(t, step)
     mids = times[:-1] + 0.5 * np.diff(times)
     n = J.shape[0]
     u_start = np.stack([sample_inputs(f, times) for f in funcs], axis=1)

@@ -1,0 +1,860 @@
+"""Dynamics benchmarks: a naive sympy + KKT fixed-step RK4 beside our compiled RK4, the whole
+``mecanum simulate`` command, and the real-time factor, measured side by side in one run.
+
+The yardstick is the route a researcher would take first: derive M(q), h(q, q̇), A(q) and
+Ȧ(q, q̇) q̇ of the four-wheel robot with sympy (Lagrange's equations with multipliers,
+``docs/theory/dynamics.md`` (D1)–(D5)), ``sympy.lambdify`` them, and at every RK4 stage
+solve the KKT system
+
+    [ M  −Aᵀ ] [ q̈ ]   [ Q − h  ]
+    [ A   0  ] [ λ  ] = [ −Ȧ q̇ ]
+
+with ``numpy.linalg.solve``, for the state (q, q̇) of size 2 (3 + n). It is derived here,
+from the wheel-centre positions and the roller-axis condition, independently of
+:mod:`mecanum.dynamics` (``tests/test_bench_dynamics.py`` checks it against
+:class:`mecanum.dynamics.kkt.KKTModel`, so the yardstick is a real one).
+
+Ours: :func:`mecanum.simulate.simulate_dynamics` with ``method="rk4"`` (the compiled
+kernel of ``mecanum.simulate._kernels``, reduced state (x, y, ψ, φ, ν)). Both use the same
+step and the same time-varying torques; their final states are compared with each other
+and with a tight adaptive (DOP853) reference.
+
+Targets (``docs/performance.md``): ours ≥ 1000× the naive route; the whole command
+(interpreter start-up included) ≤ 1 s. With ``--quick`` the naive route runs 2 s of
+simulated time, scaled linearly to 10 s (and says so), and every figure has fewer repeats.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from bench import Result, Row, benchmark, best_time
+from mecanum.geometry import RobotSpec, preset
+
+__all__ = [
+    "NaiveEquations",
+    "derive_naive",
+    "final_state",
+    "naive_rhs",
+    "naive_rk4",
+    "ours",
+    "plain_float_rk4",
+    "simulate_argv",
+    "state_difference",
+    "substep_grid",
+    "torque_expressions",
+    "torque_functions",
+]
+
+ROBOT = "thesis"
+#: Simulated time [s] and fixed RK4 step [s] of the comparison: 10 s at 1 kHz.
+T_END = 10.0
+STEP = 1e-3
+#: Simulated time of the naive baseline in --quick mode [s], scaled linearly to T_END.
+QUICK_NAIVE_T_END = 2.0
+#: Torque amplitude [N·m] of M_i(t) = A (1 + 0.5 sin(t + i)), i = 1..4: unequal and varying,
+#: so the robot turns (ψ̈ ≠ 0) while it drives.
+TORQUE = 1e-4
+TARGET_NAIVE_RATIO = 1000.0
+TARGET_COMMAND_S = 1.0
+#: Relative tolerance of the adaptive reference (DOP853), ten times tighter than the default.
+REFERENCE_RTOL = 1e-13
+#: How long a subprocess benchmark may take before it is abandoned [s].
+SUBPROCESS_TIMEOUT = 300
+
+
+def torque_expressions(n: int = 4) -> tuple[str, ...]:
+    """The wheel torques as ``mecanum`` CLI expressions in t: M_i(t) [N·m], i = 1..n."""
+    return tuple(f"{TORQUE:g}*(1 + 0.5*sin(t + {i}))" for i in range(1, n + 1))
+
+
+def torque_functions(n: int = 4) -> tuple[Callable, ...]:
+    """M_i(t) = 1e-4 (1 + 0.5 sin(t + i)) [N·m], i = 1..n; accept floats and arrays of t."""
+    return tuple(lambda t, i=i: TORQUE * (1.0 + 0.5 * np.sin(t + i)) for i in range(1, n + 1))
+
+
+# -- the naive route ------------------------------------------------------------------------
+@dataclass(frozen=True)
+class NaiveEquations:
+    """Lambdified Lagrange equations with multipliers of one robot (q of size 3 + n).
+
+    ``mass_matrix(*q)`` M (3 + n, 3 + n); ``velocity_terms(*q, *qd)`` h (3 + n,);
+    ``constraints(*q)`` A (n, 3 + n); ``constraint_rate_terms(*q, *qd)`` Ȧ q̇ (n,) — each
+    returns nested lists, as ``sympy.lambdify`` does.
+    """
+
+    n_wheels: int
+    mass_matrix: Callable
+    velocity_terms: Callable
+    constraints: Callable
+    constraint_rate_terms: Callable
+
+
+def derive_naive(robot: RobotSpec) -> NaiveEquations:
+    """Derive M, h, A, Ȧq̇ with sympy from the wheel-centre positions, then lambdify.
+
+    Plain symbols q = (x, y, ψ, φ_1..φ_n), q̇ and q̈; d/dt f(q, q̇) = ∂f/∂q q̇ + ∂f/∂q̇ q̈.
+
+    - Wheel centre O_i = G + R(ψ) r_i, v_Oi = (∂O_i/∂q) q̇; kinetic energy
+      T = ½ m_G |v_G|² + ½ J_Gzz ψ̇² + Σ (½ m_i |v_Oi|² + ½ J_w22,i ψ̇² + ½ J_w33,i φ̇_i²).
+    - Contact point velocity v_Qi = v_Oi − R_i φ̇_i e1_i (e1 the rolling direction); no slip
+      along the roller axis s_i = (sin θ_i, −cos θ_i), θ_i = ψ + h_i + δ_i: g_i = v_Qi·s_i = 0,
+      so A = ∂g/∂q̇ and Ȧ q̇ = (∂g/∂q) q̇.
+    - Lagrange: E = d/dt ∂T/∂q̇ − ∂T/∂q = M q̈ + h, M = ∂E/∂q̈, h = E at q̈ = 0.
+    """
+    import sympy as sp
+
+    n = len(robot.wheels)
+    q = sp.symbols(f"x y psi phi1:{n + 1}", real=True)
+    qd = sp.symbols(f"xd yd psid phid1:{n + 1}", real=True)
+    qdd = sp.symbols(f"xdd ydd psidd phidd1:{n + 1}", real=True)
+    qv, qdv, qddv = sp.Matrix(q), sp.Matrix(qd), sp.Matrix(qdd)
+    psi = q[2]
+    rot = sp.Matrix([[sp.cos(psi), -sp.sin(psi)], [sp.sin(psi), sp.cos(psi)]])
+    G = sp.Matrix([q[0], q[1]])
+    v_G = G.jacobian(qv) * qdv
+    body = robot.body
+    T = body.mass / 2 * (v_G.T * v_G)[0] + body.inertia / 2 * qd[2] ** 2
+    g = []
+    for i, w in enumerate(robot.wheels):
+        O = G + rot * sp.Matrix([w.x, w.y])
+        v_O = O.jacobian(qv) * qdv
+        T += w.mass / 2 * (v_O.T * v_O)[0]
+        T += w.inertia_vertical / 2 * qd[2] ** 2 + w.inertia_axle / 2 * qd[3 + i] ** 2
+        e1 = sp.Matrix([sp.cos(psi + w.heading), sp.sin(psi + w.heading)])
+        theta = psi + w.heading + w.roller_angle
+        s = sp.Matrix([sp.sin(theta), -sp.cos(theta)])
+        v_Q = v_O - w.radius * qd[3 + i] * e1
+        g.append((v_Q.T * s)[0])
+    g = sp.Matrix(g)
+
+    def ddt(f: sp.Expr) -> sp.Expr:
+        return sum(sp.diff(f, a) * b for a, b in zip(q + qd, qd + qdd, strict=True))
+
+    E = sp.Matrix([ddt(sp.diff(T, qd[a])) - sp.diff(T, q[a]) for a in range(3 + n)])
+    M = E.jacobian(qddv)
+    zero = dict.fromkeys(qdd, 0)
+    h = E.subs(zero)
+    A = g.jacobian(qdv)
+    A_rate = g.jacobian(qv) * qdv
+    return NaiveEquations(
+        n_wheels=n,
+        mass_matrix=sp.lambdify(q, M, "numpy"),
+        velocity_terms=sp.lambdify(q + qd, h, "numpy"),
+        constraints=sp.lambdify(q, A, "numpy"),
+        constraint_rate_terms=sp.lambdify(q + qd, A_rate, "numpy"),
+    )
+
+
+def naive_rhs(eqs: NaiveEquations, torques: Sequence[Callable]) -> Callable:
+    """y' = f(t, y) for y = (q, q̇): q̈ from the KKT system (D5), solved by numpy."""
+    n = eqs.n_wheels
+    size = 3 + n
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        q, qd = y[:size], y[size:]
+        M = np.array(eqs.mass_matrix(*q), dtype=float)
+        h = np.array(eqs.velocity_terms(*q, *qd), dtype=float).ravel()
+        A = np.array(eqs.constraints(*q), dtype=float)
+        a_rate = np.array(eqs.constraint_rate_terms(*q, *qd), dtype=float).ravel()
+        Q = np.zeros(size)
+        Q[3:] = [f(t) for f in torques]
+        K = np.block([[M, -A.T], [A, np.zeros((n, n))]])
+        sol = np.linalg.solve(K, np.concatenate([Q - h, -a_rate]))
+        return np.concatenate([qd, sol[:size]])
+
+    return rhs
+
+
+def naive_rk4(
+    eqs: NaiveEquations, torques: Sequence[Callable], y0: np.ndarray, t_end: float, step: float
+) -> np.ndarray:
+    """Classical RK4 of :func:`naive_rhs` from t = 0 to ``t_end`` with a fixed ``step``.
+
+    The stage times are k h, k h + h/2, (k + 1) h, as in ``simulate_dynamics``. Returns the
+    final state y = (q, q̇), shape (2 (3 + n),).
+    """
+    rhs = naive_rhs(eqs, torques)
+    steps = max(1, math.ceil(t_end / step * (1 - 1e-12)))
+    h = t_end / steps
+    y = np.array(y0, dtype=float)
+    for k in range(steps):
+        t = k * h
+        k1 = rhs(t, y)
+        k2 = rhs(t + h / 2, y + h / 2 * k1)
+        k3 = rhs(t + h / 2, y + h / 2 * k2)
+        k4 = rhs(t + h, y + h * k3)
+        y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    return y
+
+
+def ours(robot: RobotSpec, t_end: float, dt: float, **solver):
+    """Our dynamic run from rest under :func:`torque_functions`."""
+    from mecanum.simulate import simulate_dynamics
+
+    return simulate_dynamics(
+        robot, torques=torque_functions(robot.n_wheels), t_end=t_end, dt=dt, **solver
+    )
+
+
+def final_state(run) -> np.ndarray:
+    """(q, q̇) at the last row of a :class:`~mecanum.simulate.DynamicRun`, world frame."""
+    return np.concatenate(
+        [run.pose[-1], run.wheel_angles[-1], run.velocity_world[-1], run.wheel_rates[-1]]
+    )
+
+
+def substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """The RK4 substep boundaries of ``_rk4_compiled`` without a Python loop (proposed).
+
+    For output times ``t`` (N,): each interval [t_k, t_k+1] is cut into
+    m_k = max(1, ⌈(t_k+1 − t_k)/step⌉) equal substeps. Returns the boundaries (S + 1,) and
+    the flags (S + 1,) that are True at output rows — bit for bit what today's loop builds
+    (checked in :func:`rk4_vs_naive` before anything is timed).
+    """
+    span = np.diff(t)
+    m = np.maximum(1, np.ceil(span / step * (1 - 1e-12))).astype(np.int64)
+    h = span / m
+    ends = np.cumsum(m)
+    owner = np.repeat(np.arange(span.size), m)
+    j = np.arange(1, ends[-1] + 1) - np.repeat(ends - m, m)
+    times = np.empty(ends[-1] + 1)
+    times[0] = t[0]
+    times[1:] = t[owner] + h[owner] * j
+    times[ends] = t[1:]
+    record = np.zeros(times.size, dtype=bool)
+    record[0] = True
+    record[ends] = True
+    return times, record
+
+
+def _substep_grid_loop(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """Today's loop of ``mecanum.simulate.dynamic._rk4_compiled``, copied to be timed alone."""
+    pieces, record = [np.array([t[0]])], [np.array([True])]
+    for k in range(t.size - 1):
+        span = t[k + 1] - t[k]
+        m = max(1, math.ceil(span / step * (1 - 1e-12)))
+        h = span / m
+        inner = t[k] + h * np.arange(1, m + 1)
+        inner[-1] = t[k + 1]
+        pieces.append(inner)
+        flags = np.zeros(m, dtype=bool)
+        flags[-1] = True
+        record.append(flags)
+    return np.concatenate(pieces), np.concatenate(record)
+
+
+def plain_float_rk4(robot: RobotSpec, torques: Sequence[Callable], t_end: float, step: float):
+    """The reduced RK4 of the compiled kernel in plain Python floats (bench only).
+
+    The same equations (D7), stages and input sampling as ``_kernels.rk4_dynamics`` in
+    torque drive (pose, wheel angles, ν and the input work; no electrical energy, no
+    recorded rows), to show what a one-shot run costs without loading numba. Returns the
+    final state (q, q̇) in the world frame, as :func:`final_state`.
+    """
+    from mecanum.dynamics.reduced import DynamicModel
+
+    model = DynamicModel(robot)
+    J = model.kinematics.jacobian.tolist()
+    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = model.reduced_mass_inv.tolist()
+    m = model.mass.mass
+    bx, by = model.beta.tolist()
+    n = len(J)
+    steps = max(1, math.ceil(t_end / step * (1 - 1e-12)))
+    t = np.linspace(0.0, t_end, steps + 1)
+    mids = t[:-1] + 0.5 * np.diff(t)
+    u_start = np.stack([f(t) for f in torques], axis=1).tolist()
+    u_mid = np.stack([f(mids) for f in torques], axis=1).tolist()
+    t = t.tolist()
+    wheels = range(n)
+
+    def deriv(psi, vx, vy, w, u):
+        g0 = g1 = g2 = power = 0.0
+        rates = []
+        for i in wheels:
+            j0, j1, j2 = J[i]
+            rate = j0 * vx + j1 * vy + j2 * w
+            if abs(rate) > 1e5:
+                raise ArithmeticError("diverged")
+            tau = u[i]
+            rates.append(rate)
+            g0 += tau * j0
+            g1 += tau * j1
+            g2 += tau * j2
+            power += tau * rate
+        r0 = g0 + m * w * vy + w * w * by
+        r1 = g1 - m * w * vx - w * w * bx
+        r2 = g2 - w * (by * vx - bx * vy)
+        cp, sp = math.cos(psi), math.sin(psi)
+        return (cp * vx - sp * vy, sp * vx + cp * vy, w, rates,
+                a0 * r0 + a1 * r1 + a2 * r2, b0 * r0 + b1 * r1 + b2 * r2,
+                c0 * r0 + c1 * r1 + c2 * r2, power)  # fmt: skip
+
+    x = y = psi = vx = vy = w = work = 0.0
+    phi = [0.0] * n
+    for k in range(steps):
+        h = t[k + 1] - t[k]
+        h2, h6 = 0.5 * h, h / 6.0
+        d1 = deriv(psi, vx, vy, w, u_start[k])
+        d2 = deriv(psi + h2 * d1[2], vx + h2 * d1[4], vy + h2 * d1[5], w + h2 * d1[6], u_mid[k])
+        d3 = deriv(psi + h2 * d2[2], vx + h2 * d2[4], vy + h2 * d2[5], w + h2 * d2[6], u_mid[k])
+        d4 = deriv(psi + h * d3[2], vx + h * d3[4], vy + h * d3[5], w + h * d3[6], u_start[k + 1])
+        x += h6 * (d1[0] + 2.0 * d2[0] + 2.0 * d3[0] + d4[0])
+        y += h6 * (d1[1] + 2.0 * d2[1] + 2.0 * d3[1] + d4[1])
+        psi += h6 * (d1[2] + 2.0 * d2[2] + 2.0 * d3[2] + d4[2])
+        r1, r2, r3, r4 = d1[3], d2[3], d3[3], d4[3]
+        for i in wheels:
+            phi[i] += h6 * (r1[i] + 2.0 * r2[i] + 2.0 * r3[i] + r4[i])
+        vx += h6 * (d1[4] + 2.0 * d2[4] + 2.0 * d3[4] + d4[4])
+        vy += h6 * (d1[5] + 2.0 * d2[5] + 2.0 * d3[5] + d4[5])
+        w += h6 * (d1[6] + 2.0 * d2[6] + 2.0 * d3[6] + d4[6])
+        work += h6 * (d1[7] + 2.0 * d2[7] + 2.0 * d3[7] + d4[7])
+    cp, sp = math.cos(psi), math.sin(psi)
+    rates = [j0 * vx + j1 * vy + j2 * w for j0, j1, j2 in J]
+    return np.array([x, y, psi, *phi, cp * vx - sp * vy, sp * vx + cp * vy, w, *rates])
+
+
+def _kernel_arguments(robot: RobotSpec, t_end: float, dt: float) -> tuple:
+    """The arguments ``simulate_dynamics`` passes to the compiled kernel, captured once."""
+    from mecanum.simulate import _kernels
+
+    original = _kernels.rk4_dynamics
+    captured: list[tuple] = []
+
+    def capture(*args):
+        captured.append(args)
+        return original(*args)
+
+    _kernels.rk4_dynamics = capture
+    try:
+        ours(robot, t_end, dt, method="rk4", step=STEP)
+    finally:
+        _kernels.rk4_dynamics = original
+    return captured[0]
+
+
+def _groups(n: int) -> dict[str, slice]:
+    s = 3 + n
+    return {
+        "position": slice(0, 2),
+        "heading": slice(2, 3),
+        "wheel angles": slice(3, s),
+        "velocity": slice(s, s + 2),
+        "yaw rate": slice(s + 2, s + 3),
+        "wheel rates": slice(s + 3, 2 * s),
+    }
+
+
+def state_difference(y: np.ndarray, ref: np.ndarray, n: int) -> dict[str, float]:
+    """‖y − ref‖∞ / ‖ref‖∞ per group of the state (q, q̇): position, heading, ...
+
+    Position is measured against the distance from the start (the robot starts at the
+    origin), so the figure is a relative error of the motion, not of the coordinates.
+    """
+    return {
+        name: float(np.max(np.abs(y[sl] - ref[sl])) / np.max(np.abs(ref[sl])))
+        for name, sl in _groups(n).items()
+    }
+
+
+def _subprocess_json(code: str, env: dict[str, str] | None = None) -> dict:
+    """Run ``code`` in a fresh interpreter (cwd the repository) and parse its last line."""
+    root = Path(__file__).resolve().parents[1]
+    out = subprocess.run(
+        [sys.executable, "-c", code],
+        cwd=root,
+        env={**os.environ, **(env or {})},
+        capture_output=True,
+        text=True,
+        timeout=SUBPROCESS_TIMEOUT,
+        check=True,
+    )
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+_COLD = """
+import json, time
+t0 = time.perf_counter()
+from mecanum.geometry import preset
+import mecanum.simulate
+from bench.dynamics import ours
+t1 = time.perf_counter()
+from mecanum.simulate import _kernels
+t2 = time.perf_counter()
+robot = preset({robot!r})
+ours(robot, {t_end!r}, {dt!r}, method="rk4", step={step!r})
+t3 = time.perf_counter()
+ours(robot, {t_end!r}, {dt!r}, method="rk4", step={step!r})
+t4 = time.perf_counter()
+print(json.dumps(dict(import_s=t1 - t0, kernels_import_s=t2 - t1, first_s=t3 - t2,
+                      second_s=t4 - t3)))
+"""
+
+
+def _cold_runs() -> dict[str, float]:
+    """First calls in fresh interpreters: with an empty numba cache (compiling), then with
+    the cache that run left on disk (loading)."""
+    code = _COLD.format(robot=ROBOT, t_end=T_END, dt=1e-3, step=STEP)
+    cache = tempfile.mkdtemp(prefix="mecanum-bench-numba-")
+    try:
+        compiling = _subprocess_json(code, {"NUMBA_CACHE_DIR": cache})
+        loading = _subprocess_json(code, {"NUMBA_CACHE_DIR": cache})
+    finally:
+        shutil.rmtree(cache, ignore_errors=True)
+    return {
+        "compile_first_ms": compiling["first_s"] * 1e3,
+        "cached_first_ms": loading["first_s"] * 1e3,
+        "cached_second_ms": loading["second_s"] * 1e3,
+        "kernels_import_ms": loading["kernels_import_s"] * 1e3,
+    }
+
+
+@dataclass(frozen=True)
+class _Measured:
+    metrics: dict[str, float]
+    naive_t_end: float
+    naive_repeat: int
+
+
+_MEASURED: dict[bool, _Measured] = {}
+
+
+#: Output intervals [s] of our runs: every 10 ms (the headline: 1,001 rows, closest to the
+#: naive loop, which keeps only its final state) and every step (10,001 rows, as the command).
+OUTPUTS = {"": 1e-2, "_dt1ms": 1e-3}
+
+
+def _measure(quick: bool) -> _Measured:
+    """Everything the RK4 and real-time-factor tables show, measured once per mode."""
+    if quick in _MEASURED:
+        return _MEASURED[quick]
+    from mecanum.simulate import _kernels
+
+    robot = preset(ROBOT)
+    n = robot.n_wheels
+    torques = torque_functions(n)
+    naive_t_end = QUICK_NAIVE_T_END if quick else T_END
+    naive_repeat, repeat = (1, 5) if quick else (2, 20)
+
+    start = time.perf_counter()
+    eqs = derive_naive(robot)
+    derive_s = time.perf_counter() - start
+
+    g: dict = dict(
+        ours=ours,
+        robot=robot,
+        T_END=T_END,
+        STEP=STEP,
+        kernel=_kernels.rk4_dynamics,
+        grid_loop=_substep_grid_loop,
+        grid_vec=substep_grid,
+    )
+    statements = {}
+    for tag, dt in OUTPUTS.items():
+        # correctness before timing: both grid builders give the kernel's own grid
+        args = _kernel_arguments(robot, T_END, dt)
+        t_out = np.asarray(ours(robot, T_END, dt, method="rk4", step=STEP).t)
+        for build in (substep_grid, _substep_grid_loop):
+            times, record = build(t_out, STEP)
+            if not (np.array_equal(times, args[1]) and np.array_equal(record, args[4])):
+                raise AssertionError(f"{build.__name__} does not reproduce the kernel's grid")
+        g[f"args{tag}"], g[f"t_out{tag}"] = args, t_out
+        statements |= {
+            f"rk4_10s{tag}_ms": f"ours(robot, T_END, {dt!r}, method='rk4', step=STEP)",
+            f"rk4_kernel_10s{tag}_ms": f"kernel(*args{tag})",
+            f"rk4_grid_loop{tag}_ms": f"grid_loop(t_out{tag}, STEP)",
+            f"rk4_grid_vectorized{tag}_ms": f"grid_vec(t_out{tag}, STEP)",
+        }
+    best: dict[str, float] = {}
+    naive_s = math.inf
+    y0 = np.zeros(2 * (3 + n))
+    # interleaved: every naive run is followed by a round of ours, so that a burst of load
+    # on a shared machine hits both
+    for r in range(max(repeat, naive_repeat)):
+        if r < naive_repeat:
+            start = time.perf_counter()
+            y_naive = naive_rk4(eqs, torques, y0, naive_t_end, STEP)
+            naive_s = min(naive_s, time.perf_counter() - start)
+        for key, stmt in statements.items():
+            sample = best_time(stmt, globals=g, number=1, repeat=1)
+            best[key] = min(best.get(key, math.inf), sample)
+    m: dict = {k: v * 1e3 for k, v in best.items()}
+    naive = m["naive_rk4_10s_ms"] = naive_s * 1e3 * T_END / naive_t_end
+    m["naive_simulated_s"] = naive_t_end
+    m["naive_derive_s"] = derive_s
+    for tag in OUTPUTS:
+        projected = (
+            m[f"rk4_10s{tag}_ms"] - m[f"rk4_grid_loop{tag}_ms"] + m[f"rk4_grid_vectorized{tag}_ms"]
+        )
+        m[f"rk4_10s{tag}_projected_ms"] = projected
+        m[f"naive_over_ours{tag}"] = naive / m[f"rk4_10s{tag}_ms"]
+        m[f"naive_over_ours{tag}_projected"] = naive / projected
+        m[f"naive_over_kernel{tag}"] = naive / m[f"rk4_kernel_10s{tag}_ms"]
+        m[f"ours_realtime_factor{tag}"] = T_END / (m[f"rk4_10s{tag}_ms"] / 1e3)
+        m[f"ours_realtime_factor{tag}_projected"] = T_END / (projected / 1e3)
+    m["kernel_realtime_factor"] = T_END / (m["rk4_kernel_10s_ms"] / 1e3)
+    m["naive_realtime_factor"] = T_END / (naive / 1e3)
+    m["mujoco_realtime_factor"] = None
+    m.update({f"rk4_cold_{k}": v for k, v in _cold_runs().items()})
+
+    # final-state agreement at naive_t_end: naive, ours, and a tight adaptive reference
+    run = ours(robot, naive_t_end, 1e-3, method="rk4", step=STEP)
+    ref = ours(robot, naive_t_end, naive_t_end, method="adaptive", rtol=REFERENCE_RTOL)
+    y_ours, y_ref = final_state(run), final_state(ref)
+    for tag, a, b in (
+        ("naive_vs_ours", y_naive, y_ours),
+        ("naive_vs_reference", y_naive, y_ref),
+        ("ours_vs_reference", y_ours, y_ref),
+    ):
+        diff = state_difference(a, b, n)
+        m[f"{tag}_pose_rel"] = max(diff["position"], diff["heading"])
+        m[f"{tag}_state_rel"] = max(diff.values())
+    m["final_position_m"] = float(np.hypot(*y_ref[:2]))
+    m["final_heading_rad"] = float(y_ref[2])
+    _MEASURED[quick] = _Measured(metrics=m, naive_t_end=naive_t_end, naive_repeat=naive_repeat)
+    return _MEASURED[quick]
+
+
+@benchmark
+def rk4_vs_naive(quick: bool) -> Result:
+    """10 s at 1 kHz fixed-step RK4: the naive sympy + KKT route beside ours."""
+    res = _measure(quick)
+    m = res.metrics
+    naive = m["naive_rk4_10s_ms"]
+    scaled = (
+        f" (measured over {res.naive_t_end:g} s simulated, scaled ×{T_END / res.naive_t_end:g})"
+        if res.naive_t_end != T_END
+        else ""
+    )
+
+    def faster(ms: float) -> str:
+        return f"{naive / ms:,.0f}× faster than naive"
+
+    rows = [
+        Row(
+            "naive: lambdified M, h, A, Ȧq̇ + np.linalg.solve of the KKT system per stage",
+            naive,
+            "ms",
+            "1×" + scaled,
+        ),
+        Row(
+            "naive: sympy derivation + lambdify (once, before the run)",
+            m["naive_derive_s"],
+            "s",
+            "",
+        ),
+    ]
+    for tag, dt in OUTPUTS.items():
+        rows_out = round(T_END / dt) + 1
+        total = m[f"rk4_10s{tag}_ms"]
+        rows += [
+            Row(
+                f"ours: simulate_dynamics(rk4), output every {dt * 1e3:g} ms "
+                f"({rows_out:,} rows), warm",
+                total,
+                "ms",
+                faster(total),
+            ),
+            Row(
+                "  of which the compiled kernel (10,000 steps)",
+                m[f"rk4_kernel_10s{tag}_ms"],
+                "ms",
+                f"{m[f'rk4_kernel_10s{tag}_ms'] / total:.0%} of the call",
+            ),
+            Row(
+                "  of which the Python loop building the substep grid",
+                m[f"rk4_grid_loop{tag}_ms"],
+                "ms",
+                f"{m[f'rk4_grid_loop{tag}_ms'] / total:.0%} of the call",
+            ),
+            Row(
+                "  the same grid built with numpy (proposed substep_grid)",
+                m[f"rk4_grid_vectorized{tag}_ms"],
+                "ms",
+                "bit-identical grid",
+            ),
+            Row(
+                "  projected with the proposed grid",
+                m[f"rk4_10s{tag}_projected_ms"],
+                "ms",
+                faster(m[f"rk4_10s{tag}_projected_ms"]),
+            ),
+        ]
+    rows += [
+        Row(
+            "ours cold: first call in a fresh process, empty numba cache (compiles)",
+            m["rk4_cold_compile_first_ms"],
+            "ms",
+            "",
+        ),
+        Row(
+            "ours cold: first call in a fresh process, numba cache on disk",
+            m["rk4_cold_cached_first_ms"],
+            "ms",
+            "",
+        ),
+        Row("  the second call in that process", m["rk4_cold_cached_second_ms"], "ms", ""),
+        Row(
+            "import of the compiled kernels (numba) in a fresh process",
+            m["rk4_cold_kernels_import_ms"],
+            "ms",
+            "",
+        ),
+    ]
+    agree = [
+        ("naive vs ours", "naive_vs_ours"),
+        ("naive vs adaptive reference", "naive_vs_reference"),
+        ("ours vs adaptive reference", "ours_vs_reference"),
+    ]
+    for label, tag in agree:
+        rows.append(Row(f"final pose, {label}", m[f"{tag}_pose_rel"], "relative", ""))
+    for label, tag in agree:
+        rows.append(Row(f"final state (q, q̇), {label}", m[f"{tag}_state_rel"], "relative", ""))
+    ratio = m["naive_over_ours"]
+    verdict = "meets" if ratio >= TARGET_NAIVE_RATIO else "misses"
+    notes = [
+        f"Thesis robot, from rest, torques M_i(t) = {TORQUE:g} (1 + 0.5 sin(t + i)) N·m, "
+        f"i = 1..4; RK4 step {STEP * 1e3:g} ms for both. At t = {res.naive_t_end:g} s the "
+        f"robot is {m['final_position_m']:.3f} m from the start with ψ = "
+        f"{m['final_heading_rad']:.4f} rad.",
+        f"Naive: state (q, q̇) of size 14, one KKT solve (11 × 11) per stage, "
+        f"{T_END / STEP:,.0f} steps × 4 stages, only the final state kept; minimum of "
+        f"{res.naive_repeat} run(s){scaled}. Ours: minimum of interleaved repeats after a call "
+        "that loaded the compiled kernel; 'projected' = the call − the grid loop + the numpy "
+        "grid.",
+        f"Ours {verdict} the target of ≥ {TARGET_NAIVE_RATIO:,.0f}× with 10 ms output "
+        f"({ratio:,.0f}×; {m['naive_over_ours_projected']:,.0f}× projected with the proposed "
+        f"grid); with 1 ms output {m['naive_over_ours_dt1ms']:,.0f}× "
+        f"({m['naive_over_ours_dt1ms_projected']:,.0f}× projected); the kernel alone "
+        f"{m['naive_over_kernel']:,.0f}×.",
+        f"Agreement at t = {res.naive_t_end:g} s: ‖Δ‖∞/‖ref‖∞ per group of the state "
+        "(position relative to the distance travelled, heading, wheel angles, velocities); "
+        "'pose' is the worse of position and heading, 'state' the worst group. The reference "
+        f"is simulate_dynamics(method='adaptive', rtol={REFERENCE_RTOL:g}) (DOP853).",
+    ]
+    keys = [k for k in m if "realtime_factor" not in k or k == "ours_realtime_factor"]
+    return Result(
+        "dynamics.rk4_vs_naive",
+        f"Fixed-step RK4 of the four-wheel robot, {T_END:g} s at {1 / STEP:g} Hz",
+        rows,
+        {k: m[k] for k in keys},
+        notes,
+    )
+
+
+@benchmark
+def realtime_factor(quick: bool) -> Result:
+    """Simulated seconds per wall second, from the runs of :func:`rk4_vs_naive`."""
+    m = _measure(quick).metrics
+    unit = "sim s / s"
+    rows = [
+        Row("ours: simulate_dynamics(rk4), 10 ms output", m["ours_realtime_factor"], unit, ""),
+        Row("  projected with the proposed grid", m["ours_realtime_factor_projected"], unit, ""),
+        Row("ours: simulate_dynamics(rk4), 1 ms output", m["ours_realtime_factor_dt1ms"], unit, ""),
+        Row(
+            "  projected with the proposed grid",
+            m["ours_realtime_factor_dt1ms_projected"],
+            unit,
+            "",
+        ),
+        Row("ours: the compiled kernel alone", m["kernel_realtime_factor"], unit, ""),
+        Row("naive sympy + KKT RK4", m["naive_realtime_factor"], unit, ""),
+    ]
+    notes = [
+        f"RK4 at {STEP * 1e3:g} ms steps, the runs of the table above. MuJoCo: not measured "
+        "yet (mujoco_realtime_factor is null in --json).",
+    ]
+    metrics = {k: m[k] for k in m if "realtime_factor" in k}
+    return Result("dynamics.realtime_factor", "Real-time factor", rows, metrics, notes)
+
+
+def _mecanum_command() -> list[str]:
+    """The installed console script beside this interpreter, else ``python -m mecanum``."""
+    script = Path(sys.executable).with_name("mecanum")
+    return [str(script)] if script.exists() else [sys.executable, "-m", "mecanum"]
+
+
+def simulate_available() -> bool:
+    """Whether ``mecanum simulate --help`` exits 0."""
+    proc = subprocess.run(
+        [*_mecanum_command(), "simulate", "--help"],
+        capture_output=True,
+        timeout=SUBPROCESS_TIMEOUT,
+        check=False,
+    )
+    return proc.returncode == 0
+
+
+def simulate_argv(out: Path, t_end: float = T_END) -> list[str]:
+    """``mecanum simulate`` of the thesis robot under :func:`torque_expressions`, RK4 1 kHz."""
+    return [
+        *_mecanum_command(),
+        "simulate",
+        "--robot",
+        ROBOT,
+        "--torques",
+        *torque_expressions(),
+        "--t-end",
+        f"{t_end:g}",
+        "--dt",
+        f"{STEP:g}",
+        "--method",
+        "rk4",
+        "--step",
+        f"{STEP:g}",
+        "--out",
+        str(out),
+    ]
+
+
+def _wall(argv: list[str], env: dict[str, str]) -> float:
+    """Wall time [s] of one subprocess, from spawn to exit; it must succeed."""
+    start = time.perf_counter()
+    subprocess.run(argv, env=env, capture_output=True, timeout=SUBPROCESS_TIMEOUT, check=True)
+    return time.perf_counter() - start
+
+
+def _bytecode_envs(pycache: Path) -> tuple[dict[str, str], dict[str, str]]:
+    """Environments of the command's subprocesses: (with a bytecode cache, without).
+
+    With: Python writes and reads bytecode under ``pycache`` (``PYTHONPYCACHEPREFIX``) —
+    the steady state of an installed package, whose bytecode is compiled once — without
+    writing into the source tree. Without: ``PYTHONDONTWRITEBYTECODE=1`` and no prefix, so
+    every module lacking an up-to-date ``__pycache__`` entry is compiled at every start.
+    """
+    base = {k: v for k, v in os.environ.items()
+            if k not in ("PYTHONDONTWRITEBYTECODE", "PYTHONPYCACHEPREFIX")}  # fmt: skip
+    return {**base, "PYTHONPYCACHEPREFIX": str(pycache)}, {**base, "PYTHONDONTWRITEBYTECODE": "1"}
+
+
+def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, float]:
+    """Phases of the command timed in this process (minimum of ``repeat``): the run, writing
+    its CSV, and the plain-float RK4 of the same run for comparison."""
+    from mecanum.io.results import write_timeseries_csv
+
+    torques = torque_functions(robot.n_wheels)
+    run = ours(robot, T_END, STEP, method="rk4", step=STEP)  # kernels loaded
+    gap = state_difference(plain_float_rk4(robot, torques, T_END, STEP), final_state(run), 4)
+    if max(gap.values()) > 1e-12:  # the same RK4 arithmetic up to the order of sums
+        raise AssertionError(f"plain_float_rk4 disagrees with the kernel: {gap}")
+    best = dict.fromkeys(("run_s", "write_s", "plain_s"), math.inf)
+    for _ in range(repeat):
+        start = time.perf_counter()
+        run = ours(robot, T_END, STEP, method="rk4", step=STEP)
+        mid = time.perf_counter()
+        write_timeseries_csv(out, run.columns(), {"command": "bench"})
+        end = time.perf_counter()
+        plain_float_rk4(robot, torques, T_END, STEP)
+        last = time.perf_counter()
+        for key, value in (("run_s", mid - start), ("write_s", end - mid),
+                           ("plain_s", last - end)):  # fmt: skip
+            best[key] = min(best[key], value)
+    return best
+
+
+@benchmark
+def simulate_command(quick: bool) -> Result:
+    """``mecanum simulate ... --t-end 10 --dt 0.001 --method rk4``: wall time with start-up."""
+    title = f"The whole command: mecanum simulate, {T_END:g} s at {1 / STEP:g} Hz (subprocess)"
+    if not simulate_available():
+        metrics = {"simulate_command_s": None}
+        notes = ["`mecanum simulate --help` does not exit 0: the command is not there yet."]
+        return Result("dynamics.simulate_command", title, [], metrics, notes)
+    from mecanum.io.results import read_timeseries_csv
+
+    repeat = 3 if quick else 10
+    py = sys.executable
+    robot = preset(ROBOT)
+    with tempfile.TemporaryDirectory(prefix="mecanum-bench-") as tmp:
+        out = Path(tmp) / "run.csv"
+        short = Path(tmp) / "short.csv"
+        variants = {
+            "python_pass_s": [py, "-c", "pass"],
+            "python_import_mecanum_s": [py, "-c", "import mecanum"],
+            "python_import_cli_s": [py, "-c", "import mecanum.cli"],
+            "python_import_kernels_s": [py, "-c", "import mecanum.simulate._kernels"],
+            "simulate_command_short_s": simulate_argv(short, t_end=0.01),
+            "simulate_command_s": simulate_argv(out),
+        }
+        cached, uncached = _bytecode_envs(Path(tmp) / "pycache")
+        # the first run fills the bytecode cache and loads (or fills) the numba cache
+        first = _wall(variants["simulate_command_s"], cached)
+        best: dict[str, float] = {}
+        for _ in range(repeat):
+            for key, argv in variants.items():
+                best[key] = min(best.get(key, math.inf), _wall(argv, cached))
+            key = "simulate_command_no_bytecode_cache_s"
+            sample = _wall(variants["simulate_command_s"], uncached)
+            best[key] = min(best.get(key, math.inf), sample)
+        # the command computes what the library does
+        data = read_timeseries_csv(out)
+        run = ours(robot, T_END, STEP, method="rk4", step=STEP)
+        cols = run.columns()
+        if data["t_s"].shape != run.t.shape:
+            raise AssertionError(f"the command wrote {data['t_s'].size} rows, not {run.t.size}")
+        worst = max(
+            float(np.max(np.abs(data[k] - cols[k])) / max(np.max(np.abs(cols[k])), 1e-300))
+            for k in ("x_m", "y_m", "psi_rad")
+        )
+        rows_written = int(data["t_s"].size)
+        size_mb = out.stat().st_size / 1e6
+        phases = _in_process_phases(robot, Path(tmp) / "inproc.csv", repeat)
+    cold = _measure(quick).metrics
+    m: dict = dict(best)
+    m["simulate_command_first_s"] = first
+    m["simulate_command_vs_library_rel"] = worst
+    m["simulate_run_in_process_s"] = phases["run_s"]
+    m["simulate_csv_write_in_process_s"] = phases["write_s"]
+    m["plain_float_rk4_in_process_s"] = phases["plain_s"]
+    m["numba_cache_load_s"] = (
+        cold["rk4_cold_cached_first_ms"] - cold["rk4_cold_cached_second_ms"]
+    ) / 1e3
+    total = m["simulate_command_s"]
+    table = [
+        ("python -c pass (interpreter start-up)", "python_pass_s"),
+        ('python -c "import mecanum"', "python_import_mecanum_s"),
+        ('python -c "import mecanum.cli"', "python_import_cli_s"),
+        ('python -c "import mecanum.simulate._kernels" (numba)', "python_import_kernels_s"),
+        ("numba: loading the cached kernel (first call − second call, fresh process)",
+         "numba_cache_load_s"),
+        ("mecanum simulate … --t-end 0.01 (fixed cost: start-up, imports, kernel load)",
+         "simulate_command_short_s"),
+        ("in process: simulate_dynamics of the 10 s run (warm)", "simulate_run_in_process_s"),
+        (f"in process: write_timeseries_csv of {rows_written:,} rows ({size_mb:.1f} MB)",
+         "simulate_csv_write_in_process_s"),
+        ("in process: the same RK4 in plain Python floats (bench only, no numba)",
+         "plain_float_rk4_in_process_s"),
+    ]  # fmt: skip
+    rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command") for label, key in table]
+    rows += [
+        Row("mecanum simulate … --t-end 10 (the whole command)", total, "s",
+            f"target ≤ {TARGET_COMMAND_S:g} s"),
+        Row("  its first run in this benchmark (compiling the bytecode)", first, "s", ""),
+        Row("  with PYTHONDONTWRITEBYTECODE=1 and no bytecode cache for edited sources",
+            m["simulate_command_no_bytecode_cache_s"], "s", ""),
+    ]  # fmt: skip
+    verdict = "meets" if total <= TARGET_COMMAND_S else "misses"
+    argv = simulate_argv(Path("TMP.csv"))
+    shown = " ".join([Path(argv[0]).name, *argv[1:]])
+    notes = [
+        f"`{shown}`; wall time from spawn to exit, minimum of {repeat} interleaved repeats "
+        "after a first run that loads the numba cache. Subprocesses keep their bytecode "
+        "under a temporary PYTHONPYCACHEPREFIX (an installed package's steady state). "
+        f"In-process rows: minimum of {repeat}; the numba row comes from the cold runs of "
+        "the RK4 table.",
+        f"The command {verdict} the target of ≤ {TARGET_COMMAND_S:g} s ({total:.2f} s). Its "
+        f"CSV agrees with simulate_dynamics in process to {worst:.1e} relative (x, y, ψ).",
+    ]
+    return Result("dynamics.simulate_command", title, rows, m, notes)

@@ -1,0 +1,145 @@
+"""The yardstick of ``bench/dynamics.py`` is a real one: its naive sympy + KKT route computes
+the same physics as mecanum. Correctness only — timings never decide a test.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mecanum.dynamics.kkt import KKTModel
+from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot, preset
+
+try:
+    import bench.dynamics as bd
+except ModuleNotFoundError:  # pytest run as a script, not ``python -m pytest`` from the root
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+    import bench.dynamics as bd
+
+#: The same matrices evaluated by two routes (sympy's lambdified floats, numpy): round-off of
+#: O(1) trigonometry and products of the robot's numbers.
+EXACT = dict(rtol=1e-12, atol=1e-14)
+#: Two fixed-step RK4 runs of the same physics in different state variables ((q, q̇) against
+#: (x, y, ψ, φ, ν)) differ by O(h⁴) times the motion's derivatives; at h = 1 ms on a motion
+#: whose time scale is about 1 s that is ~1e-12 relative (measured: ~1e-14), round-off ~1e-15.
+RK4_AGREEMENT = 1e-12
+#: The global error of RK4 falls as h⁴: halving the step divides the difference by 16.
+#: Measured 16.1 at h = 20 → 10 ms; the band allows the next order's share.
+ORDER_FOUR = (12.0, 20.0)
+#: The same RK4 stages in plain floats and in the compiled kernel: only the order of the
+#: sums differs (and the substep times by an ulp), so round-off.
+SAME_ARITHMETIC = 1e-13
+SHORT_RUN = 0.2  # s
+N_STATES = 5
+
+
+def off_centre_robot() -> RobotSpec:
+    """G off the wheels' centroid (β ≠ 0, so h ≠ 0 and M depends on ψ), unequal rollers."""
+    return mecanum_robot(
+        l1=0.12, l2=0.08, d1=0.06, d2=0.04, radius=0.03, roller_angles_deg=(40, -50, -45, 45),
+        body=BodySpec(mass=2.0, inertia=3.0), wheel_mass=0.5, wheel_inertia_vertical=0.2,
+        wheel_inertia_axle=0.3,
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def thesis_naive():
+    robot = preset("thesis")
+    return robot, bd.derive_naive(robot)
+
+
+@pytest.fixture(scope="module")
+def off_centre_naive():
+    robot = off_centre_robot()
+    return robot, bd.derive_naive(robot)
+
+
+@pytest.mark.parametrize("which", ["thesis_naive", "off_centre_naive"])
+def test_naive_derivation_equals_kkt_model(which, request):
+    robot, eqs = request.getfixturevalue(which)
+    kkt = KKTModel(robot)
+    rng = np.random.default_rng(20261213)
+    for _ in range(N_STATES):
+        q = np.concatenate([rng.uniform(-1, 1, 2), [rng.uniform(-np.pi, np.pi)],
+                            rng.uniform(-10, 10, 4)])  # fmt: skip
+        qd = rng.uniform(-2, 2, 7)
+        np.testing.assert_allclose(np.array(eqs.mass_matrix(*q)), kkt.mass_matrix(q), **EXACT)
+        np.testing.assert_allclose(np.array(eqs.constraints(*q)), kkt.constraints(q), **EXACT)
+        np.testing.assert_allclose(
+            np.array(eqs.velocity_terms(*q, *qd)).ravel(), kkt.velocity_terms(q, qd), **EXACT
+        )
+        np.testing.assert_allclose(
+            np.array(eqs.constraint_rate_terms(*q, *qd)).ravel(),
+            kkt.constraint_rate_terms(q, qd),
+            **EXACT,
+        )
+
+
+def test_off_centre_robot_terms_closed_form(off_centre_naive):
+    # docs/theory/dynamics.md (D2), (D4): M[0:2, 2] = b = R(ψ) β and h[0:2] = ψ̇² E b with
+    # β = Σ m_i (−y_i, x_i) = 0.5 kg × (−0.04, 0.08) m here — so the comparison above is not
+    # one of zeros: h ≠ 0 and M depends on ψ.
+    _, eqs = off_centre_naive
+    psi, w = 0.7, 1.5
+    q, qd = np.array([0, 0, psi, 0, 0, 0, 0]), np.array([0.1, -0.2, w, 0, 0, 0, 0])
+    beta = 0.5 * np.array([-0.04, 0.08])
+    c, s = np.cos(psi), np.sin(psi)
+    b = np.array([c * beta[0] - s * beta[1], s * beta[0] + c * beta[1]])
+    np.testing.assert_allclose(np.array(eqs.mass_matrix(*q))[0:2, 2], b, **EXACT)
+    h = np.array(eqs.velocity_terms(*q, *qd)).ravel()
+    np.testing.assert_allclose(h, [-w * w * b[1], w * w * b[0], 0, 0, 0, 0, 0], **EXACT)
+
+
+def test_naive_kkt_rk4_agrees_with_ours(thesis_naive):
+    robot, eqs = thesis_naive
+    y0 = np.zeros(14)
+    naive = bd.naive_rk4(eqs, bd.torque_functions(), y0, SHORT_RUN, bd.STEP)
+    ours = bd.final_state(bd.ours(robot, SHORT_RUN, bd.STEP, method="rk4", step=bd.STEP))
+    ref = bd.final_state(bd.ours(robot, SHORT_RUN, SHORT_RUN, method="adaptive", rtol=1e-13))
+    assert abs(ref[2]) > 1e-3  # the robot turns: ψ̈ ≠ 0 is exercised
+    for a, b in ((naive, ours), (naive, ref), (ours, ref)):
+        diff = bd.state_difference(a, b, 4)
+        assert max(diff.values()) < RK4_AGREEMENT, diff
+
+
+def test_plain_float_rk4_is_the_kernel_arithmetic(thesis_naive):
+    robot, _ = thesis_naive
+    plain = bd.plain_float_rk4(robot, bd.torque_functions(), SHORT_RUN, bd.STEP)
+    ours = bd.final_state(bd.ours(robot, SHORT_RUN, SHORT_RUN, method="rk4", step=bd.STEP))
+    assert max(bd.state_difference(plain, ours, 4).values()) < SAME_ARITHMETIC
+
+
+def test_naive_and_ours_differ_at_order_four(thesis_naive):
+    robot, eqs = thesis_naive
+    gaps = []
+    for h in (0.02, 0.01):
+        naive = bd.naive_rk4(eqs, bd.torque_functions(), np.zeros(14), SHORT_RUN, h)
+        ours = bd.final_state(bd.ours(robot, SHORT_RUN, SHORT_RUN, method="rk4", step=h))
+        gaps.append(max(bd.state_difference(naive, ours, 4).values()))
+    assert ORDER_FOUR[0] < gaps[0] / gaps[1] < ORDER_FOUR[1], gaps
+
+
+def test_substep_grid_is_todays_grid():
+    # the proposed vectorised grid is bit-identical to the loop in _rk4_compiled
+    from mecanum.simulate import output_times
+
+    for t_end, dt, step in ((1.0, 1e-3, 1e-3), (1.0, 0.01, 1e-3), (0.95, 0.1, 0.03)):
+        t = output_times(0.0, t_end, dt)
+        times, record = bd.substep_grid(t, step)
+        loop_times, loop_record = bd._substep_grid_loop(t, step)
+        assert np.array_equal(times, loop_times) and np.array_equal(record, loop_record)
+        np.testing.assert_array_equal(times[record], t)
+
+
+def test_command_argv_uses_the_same_torques():
+    argv = bd.simulate_argv(Path("run.csv"))
+    i = argv.index("--torques")
+    texts = argv[i + 1 : i + 5]
+    from mecanum.expressions import parse_expression
+
+    t = np.linspace(0, 10, 7)
+    for text, f in zip(texts, bd.torque_functions(), strict=True):
+        np.testing.assert_allclose(parse_expression(text)(t), f(t), rtol=1e-15, atol=0)
