@@ -749,9 +749,16 @@ def test_cli_doc_examples_run(tmp_path, capsys, monkeypatch, argv):
     assert argv[0] == "mecanum"
     monkeypatch.chdir(tmp_path)
     code, out, err = run(capsys, *argv[1:])
-    assert (code, err) == (0, "")
-    assert out.splitlines()[-1].startswith("wrote ")
+    assert code == 0, err
+    # simulate warns (stderr) where a wheel slips; nothing else may appear there
+    assert all(line.startswith("mecanum: warning: ") for line in err.splitlines()), err
+    if "--out" in argv:
+        assert out.splitlines()[-1].startswith("wrote ")
+    else:  # layout, equations: the result is printed
+        assert out.strip()
 
 
 def test_cli_doc_has_examples_of_every_command():
-    assert {a[1] for a in doc_examples()} == {"forward", "inverse", "roller-study", "demo"}
+    assert {a[1] for a in doc_examples()} == {
+        "forward", "inverse", "simulate", "equations", "layout", "roller-study", "demo",
+    }  # fmt: skip

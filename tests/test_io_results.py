@@ -82,7 +82,8 @@ def test_csv_round_trip_across_write_chunks(tmp_path, monkeypatch):
 def test_csv_text_layout(tmp_path):
     path = tmp_path / "run.csv"
     write_timeseries_csv(path, {"t_s": [0.0, 0.5], "n": np.array([1, 2]), "b": [True, False]})
-    assert path.read_text() == "t_s,n,b\n0.0,1.0,1.0\n0.5,2.0,0.0\n"
+    # Integer and boolean columns (flags such as slip{i}) are written as integers.
+    assert path.read_text() == "t_s,n,b\n0.0,1,1\n0.5,2,0\n"
 
 
 def test_zero_rows(tmp_path):

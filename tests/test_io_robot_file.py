@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -129,7 +130,7 @@ ERROR_CASES = {
     "unknown top-level key": (
         ('name = "base"', 'name = "base"\ncolour = "red"'),
         "robot.toml: unknown top-level key 'colour' (known: schema_version, name, "
-        "description, body, wheels, motor)",
+        "description, friction_coefficient, body, wheels, motor)",
     ),
     "unknown wheel key (wrong unit)": (
         (
@@ -246,7 +247,8 @@ ERROR_CASES = {
         ),
         "robot.toml: wheels[3] (rear_left): motor: unknown key 'voltage' (known: "
         "nominal_voltage_V, nominal_torque_Nm, nominal_speed_rad_s, stall_torque_Nm, "
-        "gear_ratio, efficiency)",
+        "resistance_ohm, torque_constant_Nm_A, back_emf_constant_V_s_rad, gear_ratio, "
+        "efficiency, max_current_A, max_speed_rad_s)",
     ),
     "wheel motor range": (
         (
@@ -256,6 +258,48 @@ ERROR_CASES = {
             "gear_ratio = 0",
         ),
         "robot.toml: wheels[3] (rear_left): motor.gear_ratio must be > 0, got 0.0",
+    ),
+    "friction coefficient negative": (
+        ('name = "base"', 'name = "base"\nfriction_coefficient = -0.5'),
+        "robot.toml: friction_coefficient must be > 0, got -0.5 (μ between the rollers and the "
+        "ground)",
+    ),
+    "friction coefficient a string": (
+        ('name = "base"', 'name = "base"\nfriction_coefficient = "high"'),
+        "robot.toml: friction_coefficient must be a number, got 'high' (a string)",
+    ),
+    "friction coefficient nan": (
+        ('name = "base"', 'name = "base"\nfriction_coefficient = nan'),
+        "robot.toml: friction_coefficient must be finite, got nan (μ between the rollers and the "
+        "ground)",
+    ),
+    "motor in both forms": (
+        ("stall_torque_Nm = 10.5e-3", "stall_torque_Nm = 10.5e-3\nresistance_ohm = 4.16"),
+        "robot.toml: motor: give either the datasheet values (nominal_torque_Nm, "
+        "nominal_speed_rad_s, stall_torque_Nm) or the electrical constants (resistance_ohm, "
+        "torque_constant_Nm_A, back_emf_constant_V_s_rad), not both; got nominal_torque_Nm, "
+        "nominal_speed_rad_s, stall_torque_Nm and resistance_ohm",
+    ),
+    "motor in neither form": (
+        (BASE[BASE.index("nominal_torque_Nm") :], "gear_ratio = 2\n"),
+        "robot.toml: motor: give the motor's datasheet values (nominal_torque_Nm, "
+        "nominal_speed_rad_s, stall_torque_Nm) or its electrical constants (resistance_ohm, "
+        "torque_constant_Nm_A, optional back_emf_constant_V_s_rad), with nominal_voltage_V",
+    ),
+    "electrical motor key missing": (
+        (BASE[BASE.index("nominal_torque_Nm") :], "resistance_ohm = 4.16\n"),
+        "robot.toml: motor.torque_constant_Nm_A is missing (the torque constant k_t [N·m/A])",
+    ),
+    "electrical motor range": (
+        (
+            BASE[BASE.index("nominal_torque_Nm") :],
+            "resistance_ohm = 4.16\ntorque_constant_Nm_A = 7.3e-3\nback_emf_constant_V_s_rad = 0",
+        ),
+        "robot.toml: motor.back_emf_constant_V_s_rad must be > 0, got 0.0",
+    ),
+    "motor limit range": (
+        ("stall_torque_Nm = 10.5e-3", "stall_torque_Nm = 10.5e-3\nmax_current_A = -2"),
+        "robot.toml: motor.max_current_A must be > 0, got -2.0",
     ),
 }
 
@@ -498,12 +542,112 @@ def test_exact_degrees_prefers_short_values():
     assert _exact_degrees(-0.0) == 0.0 and math.copysign(1, _exact_degrees(-0.0)) == 1
 
 
-def test_the_example_of_docs_formats_md_loads():
+def doc_toml_blocks() -> list[str]:
     import re
 
     doc = (Path(__file__).parents[1] / "docs" / "formats.md").read_text(encoding="utf-8")
-    (example,) = re.findall(r"```toml\n(.*?)```", doc, re.S)
+    return re.findall(r"```toml\n(.*?)```", doc, re.S)
+
+
+def test_the_example_of_docs_formats_md_loads():
+    example = doc_toml_blocks()[0]
     robot = parse_robot_toml(example, source="formats.md")
     assert robot.n_wheels == 4 and robot.body == BodySpec(mass=3.0, inertia=0.05)
     assert robot.motor_of(3).gear_ratio == 19.0 and robot.motor_of(0).nominal_voltage == 6.0
     assert robot.wheels[0].inertia_axle == 3.75e-4
+    assert robot.friction_coefficient == 0.6
+
+
+def test_the_electrical_motor_example_of_docs_formats_md_loads():
+    # The other toml blocks of formats.md are [motor] tables: each completes BASE.
+    blocks = doc_toml_blocks()[1:]
+    assert blocks
+    for block in blocks:
+        text = BASE[: BASE.index("[motor]")] + block
+        motor = parse_robot_toml(text, source="formats.md").motor
+        assert motor.form == "electrical"
+        assert motor.back_emf_constant == pytest.approx(7.284e-3, rel=1e-3)  # ERRATA S7
+
+
+# -- friction coefficient and motors by electrical constants --------------------------------
+
+
+def test_friction_coefficient_loads_and_round_trips():
+    robot = parse_robot_toml(
+        edited(('name = "base"', 'name = "base"\nfriction_coefficient = 1')), source="mu.toml"
+    )
+    assert robot.friction_coefficient == 1.0 and isinstance(robot.friction_coefficient, float)
+    text = robot_to_toml(robot)
+    assert "friction_coefficient = 1.0" in text.splitlines()
+    assert parse_robot_toml(text, source="again.toml") == robot
+    assert "friction_coefficient" not in robot_to_toml(parse_robot_toml(BASE, source="b.toml"))
+    assert robot_from_dict(robot_to_dict(robot)) == robot
+
+
+def test_electrical_motor_file_is_the_thesis_motor():
+    # tests/data/thesis_electrical_robot.toml gives the DCX 16 S by R_a, k_t, k_e (ERRATA S7)
+    robot = load_robot(DATA / "thesis_electrical_robot.toml")
+    thesis = preset("thesis")
+    assert robot.friction_coefficient == 0.5
+    m, ref = robot.motor, thesis.motor
+    assert m.form == "electrical" and ref.form == "datasheet"
+    fields = ("resistance", "torque_constant", "back_emf_constant", "nominal_voltage")
+    assert [getattr(m, f) for f in fields] == [getattr(ref, f) for f in fields]
+    assert (m.torque_constant_per_volt, m.speed_constant) == (
+        ref.torque_constant_per_volt,
+        ref.speed_constant,
+    )
+    # wheel 1 keeps the datasheet form and carries the limits
+    own = robot.motor_of(0)
+    assert own.form == "datasheet" and (own.max_current, own.max_speed) == (1.5, 1200.0)
+    assert dataclasses.replace(own, max_current=None, max_speed=None) == ref
+    assert robot.wheels == tuple(
+        dataclasses.replace(w, motor=own if i == 0 else None) for i, w in enumerate(thesis.wheels)
+    )
+
+
+def test_motors_round_trip_in_the_form_they_were_given():
+    robot = load_robot(DATA / "thesis_electrical_robot.toml")
+    text = robot_to_toml(robot)
+    motor_table = text[text.index("\n[motor]") :]
+    assert "resistance_ohm = 4.162169998228179" in motor_table
+    assert "stall_torque_Nm" not in motor_table
+    wheel_table = text[
+        text.index("[wheels.motor]") : text.index("[[wheels]]", 40 + text.index("[wheels.motor]"))
+    ]
+    assert "stall_torque_Nm = 0.0105" in wheel_table and "resistance_ohm" not in wheel_table
+    assert "max_current_A = 1.5" in wheel_table and "max_speed_rad_s = 1200.0" in wheel_table
+    again = parse_robot_toml(text, source="again.toml")
+    assert again == robot
+    assert robot_from_dict(json.loads(json.dumps(robot_to_dict(robot)))) == robot
+
+
+def test_an_electrical_motor_without_back_emf_constant_takes_the_torque_constant():
+    text = edited(
+        (
+            BASE[BASE.index("nominal_torque_Nm") :],
+            "resistance_ohm = 2\ntorque_constant_Nm_A = 0.02\n",
+        )
+    )
+    motor = parse_robot_toml(text, source="e.toml").motor
+    assert (motor.resistance, motor.torque_constant, motor.back_emf_constant) == (2.0, 0.02, 0.02)
+    assert motor.nominal_voltage == 6.0
+
+
+def test_every_motor_problem_of_a_file_is_reported_together():
+    text = edited(
+        ('name = "base"', 'name = "base"\nfriction_coefficient = 0'),
+        (
+            BASE[BASE.index("nominal_torque_Nm") :],
+            "resistance_ohm = -1\ntorque_constant_Nm_A = true\nefficiency = 1.5\n"
+            "max_speed_rad_s = 0\n",
+        ),
+    )
+    assert problems_of(text) == (
+        "robot.toml: friction_coefficient must be > 0, got 0 (μ between the rollers and the "
+        "ground)",
+        "robot.toml: motor.torque_constant_Nm_A must be a number, got true (a boolean)",
+        "robot.toml: motor.resistance_ohm must be > 0, got -1.0",
+        "robot.toml: motor.efficiency must be <= 1, got 1.5",
+        "robot.toml: motor.max_speed_rad_s must be > 0, got 0.0",
+    )

@@ -17,8 +17,10 @@ Expressions and numbers may begin with a minus sign (``--rates -0.02+0.01*t 0.5`
 next flag this command knows (:func:`_join_values`).
 
 Start-up stays light: this module imports the standard library and
-:mod:`mecanum.errors` only; each command imports what it needs when it runs, and
-``forward``/``inverse`` never import matplotlib, sympy or numba.
+:mod:`mecanum.errors` only; each command imports what it needs when it runs:
+``forward``, ``inverse`` and ``simulate`` never import matplotlib or sympy (sympy is
+for ``equations`` only), and numba is loaded only by the compiled RK4 of
+``simulate --method rk4``.
 """
 
 from __future__ import annotations
@@ -196,6 +198,69 @@ def _build_parser() -> tuple[_Parser, dict[str, dict[str, str]]]:
     _add_solver(f)
     _add_out(f)
     f.parser.set_defaults(handler=_cmd_inverse)
+
+    f = command(
+        "simulate",
+        "drive with wheel torques or motor voltages, integrate the dynamics",
+        "Give the torque on every wheel, or the voltage of every motor, as expressions in "
+        "t; integrate the robot's dynamics (docs/theory/dynamics.md (D7)) with the no-slip "
+        "roller constraints, and report the traction forces against the friction limit.",
+    )
+    _add_robot(f)
+    f.many(
+        "--torques",
+        metavar="E",
+        help="torque [N·m] on each wheel 1..n, an expression in t (e.g. 1e-4, 1e-4*t)",
+    )
+    f.many(
+        "--voltages",
+        metavar="E",
+        help="voltage [V] of each wheel's motor 1..n, an expression in t; needs [motor]",
+    )
+    _add_times(f)
+    f.one("--x0", default="0", metavar="X0", help="initial x [m]; default 0")
+    f.one("--y0", default="0", metavar="Y0", help="initial y [m]; default 0")
+    f.one("--psi0", default="0", metavar="PSI0", help="initial heading psi [rad]; default 0")
+    f.one("--xdot0", default="0", metavar="V", help="initial world velocity x' [m/s]; default 0")
+    f.one("--ydot0", default="0", metavar="V", help="initial world velocity y' [m/s]; default 0")
+    f.one("--psidot0", default="0", metavar="W", help="initial yaw rate psi' [rad/s]; default 0")
+    _add_solver(f)
+    f.one(
+        "--mu",
+        metavar="MU",
+        help="friction coefficient between rollers and ground, > 0, for the slip check; "
+        "default the robot file's friction_coefficient (none: no check)",
+    )
+    _add_out(f)
+    f.parser.set_defaults(handler=_cmd_simulate)
+
+    f = command(
+        "equations",
+        "print the equations of motion, derived symbolically",
+        "Derive the robot's equations of motion with Lagrange's method and multipliers "
+        "(thesis §2.4, corrected: ERRATA D1-D4) and print them as Markdown or LaTeX.",
+    )
+    _add_robot(f)
+    f.one(
+        "--format",
+        default="markdown",
+        choices=("markdown", "latex"),
+        help="markdown (default: headings and $$...$$ maths) or latex (a document body)",
+    )
+    f.one("--out", metavar="FILE", help="write to FILE instead of printing")
+    f.parser.set_defaults(handler=_cmd_equations)
+
+    f = command(
+        "layout",
+        "what a wheel layout can do: degrees of freedom, conditioning",
+        "Describe the robot's kinematics in words: the motions its wheels control, the "
+        "conditioning of the wheel Jacobian, uncontrolled motions and the compatibility "
+        "relations among the wheel rates (docs/theory/kinematics.md (K10)).",
+    )
+    _add_robot(f)
+    f.kinds["--json"] = _SWITCH
+    f.parser.add_argument("--json", action="store_true", help="print the report as JSON")
+    f.parser.set_defaults(handler=_cmd_layout)
 
     f = command(
         "demo",
@@ -429,7 +494,16 @@ def _fmt(value: float) -> str:
 # -- commands -------------------------------------------------------------------------------
 
 
-def _write_run(run, out: Path, args: argparse.Namespace, inputs: dict[str, Any]) -> Path:
+def _write_run(
+    run,
+    out: Path,
+    args: argparse.Namespace,
+    inputs: dict[str, Any],
+    *,
+    columns: dict[str, Any] | None = None,
+    extra: dict[str, Any] | None = None,
+) -> Path:
+    """Write ``columns`` (default ``run.columns()``) and the sidecar; exit 2 if it fails."""
     from mecanum.io.results import robot_to_dict, write_timeseries_csv
 
     t_start, t_end, dt = args.times
@@ -443,9 +517,10 @@ def _write_run(run, out: Path, args: argparse.Namespace, inputs: dict[str, Any])
         "t_end_s": t_end,
         "dt_s": dt,
         "solver": run.solver,
+        **(extra or {}),
     }
     try:
-        write_timeseries_csv(out, run.columns(), sidecar)
+        write_timeseries_csv(out, run.columns() if columns is None else columns, sidecar)
     except OSError as exc:
         raise _UsageError(f"--out {out}: cannot write: {exc.strerror or exc}") from exc
     return out
@@ -522,6 +597,246 @@ def _cmd_inverse(args: argparse.Namespace) -> int:
         f"wrote {out} ({run.t.size} rows, {len(run.columns())} columns); max |wheel rate| "
         f"{_fmt(rates[row, wheel])} rad/s (wheel {wheel + 1} at t={_fmt(run.t[row])} s)"
     )
+    return EXIT_OK
+
+
+def _drive(args: argparse.Namespace, robot, problems: list[str]):
+    """(drive, parsed expressions) of --torques / --voltages, checked against the robot."""
+    flags = (("--torques", args.torques), ("--voltages", args.voltages))
+    given = [(flag, texts) for flag, texts in flags if texts]
+    if len(given) != 1:
+        problems.append(
+            "give either --torques E... (N·m) or --voltages E... (V), one expression per wheel"
+            + (", not both" if given else "")
+        )
+        return None
+    ((flag, texts),) = given
+    exprs = [_expression(text, f"{flag}[{i}]", problems) for i, text in enumerate(texts, 1)]
+    drive = "torque" if flag == "--torques" else "voltage"
+    if robot is not None:
+        if len(texts) != robot.n_wheels:
+            problems.append(
+                f"{flag} gives {len(texts)} expression(s) but robot {robot.name!r} has "
+                f"{robot.n_wheels} wheels; give one per wheel, in the order 1..{robot.n_wheels}"
+            )
+        if drive == "voltage":
+            missing = [
+                f"{i + 1} ({w.name})"
+                for i, w in enumerate(robot.wheels)
+                if robot.motor_of(i) is None
+            ]
+            if missing:
+                problems.append(
+                    f"--voltages: robot {robot.name!r} has no motor for wheel(s) "
+                    f"{', '.join(missing)}: add [motor] (or [wheels.motor]) to the robot file "
+                    "(docs/formats.md), or drive with --torques"
+                )
+    return drive, exprs
+
+
+def _mass_properties(robot, problems: list[str]) -> None:
+    """Record that dynamics cannot run without [body], in the library's words."""
+    from mecanum.dynamics.reduced import MassProperties
+
+    try:
+        MassProperties.of(robot)
+    except InputError as exc:
+        problems.extend(_lines(exc))
+
+
+def _friction(args: argparse.Namespace, robot, problems: list[str]):
+    """(μ, where it came from) for the slip check, or None; the loads checked beforehand."""
+    mu = _number(args.mu, "--mu", problems)
+    if mu is not None and not mu > 0:
+        problems.append(f"--mu must be > 0 (the friction coefficient), got {args.mu}")
+        return None
+    if args.mu is not None and mu is None:
+        return None
+    if mu is not None:
+        source = "--mu"
+    elif robot is not None and robot.friction_coefficient is not None:
+        mu, source = robot.friction_coefficient, "robot"
+    else:
+        return None
+    if robot is not None and robot.body is not None:
+        from mecanum.dynamics.traction import static_normal_loads
+
+        try:
+            static_normal_loads(robot)
+        except InputError as exc:
+            problems.extend(_lines(exc))
+            return None
+    return mu, source
+
+
+def _slip_warnings(robot, report, run) -> list[str]:
+    """One line per slipping wheel: from when, and how far beyond the friction limit."""
+    import numpy as np
+
+    lines = []
+    for i, wheel in enumerate(robot.wheels):
+        slipping = report.slipping[:, i]
+        if not slipping.any():
+            continue
+        first = int(np.argmax(slipping))
+        peak = float(np.max(report.utilisation[:, i]))
+        limit = report.friction_coefficient * float(report.normal_loads[i])
+        lines.append(
+            f"wheel {i + 1} ({wheel.name}) slips from t = {_fmt(run.t[first])} s: "
+            f"|λ| reaches {peak:.3g} μN ({np.max(np.abs(run.traction[:, i])):.3g} N > "
+            f"μN = {limit:.3g} N)"
+        )
+    return lines
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    problems: list[str] = []
+    args.times = _times(args, problems)
+    solver = _solver(args, args.times[2] if args.times else None, problems)
+    pose0 = [_number(getattr(args, k), f"--{k}", problems) for k in ("x0", "y0", "psi0")]
+    vel0 = [_number(getattr(args, k), f"--{k}", problems) for k in ("xdot0", "ydot0", "psidot0")]
+    out = _out_path(args.out, "--out", problems)
+    robot = _robot(args.robot, problems)
+    drive = _drive(args, robot, problems)
+    if robot is not None:
+        _mass_properties(robot, problems)
+    friction = _friction(args, robot, problems)
+    if problems:
+        raise _UsageError(problems=problems)
+    kind, exprs = drive
+
+    from mecanum.simulate import simulate_dynamics
+
+    t_start, t_end, dt = args.times
+    run = simulate_dynamics(
+        robot,
+        **{"torques" if kind == "torque" else "voltages": exprs},
+        t_end=t_end,
+        dt=dt,
+        t_start=t_start,
+        initial_pose=tuple(pose0),
+        initial_velocity_world=tuple(vel0),
+        **solver,
+    )
+    columns = run.columns()
+    traction = None
+    warnings: list[str] = []
+    if friction is not None:
+        from mecanum.dynamics.traction import check_traction
+
+        mu, source = friction
+        report = check_traction(robot, run.t, run.traction, friction_coefficient=mu)
+        for i in range(robot.n_wheels):
+            columns[f"slip{i + 1}"] = report.slipping[:, i]
+        traction = _traction_summary(robot, report, run, source)
+        warnings = _slip_warnings(robot, report, run)
+    inputs = {
+        "drive": kind,
+        "torques" if kind == "torque" else "voltages": [e.text for e in exprs],
+        "initial_pose": {"x_m": pose0[0], "y_m": pose0[1], "psi_rad": pose0[2]},
+        "initial_velocity_world": {
+            "xdot_m_s": vel0[0],
+            "ydot_m_s": vel0[1],
+            "psidot_rad_s": vel0[2],
+        },
+    }
+    extra = {"checks": run.checks, "traction": traction}
+    _write_run(run, out, args, inputs, columns=columns, extra=extra)
+    x, y, psi = run.pose[-1]
+    print(
+        f"wrote {out} ({run.t.size} rows, {len(columns)} columns); final pose "
+        f"x={_fmt(x)} m, y={_fmt(y)} m, psi={_fmt(psi)} rad; power balance error "
+        f"{run.checks['power_balance_error']:.2g}"
+        + ("" if friction is None else f"; slip check with μ = {_fmt(friction[0])}")
+    )
+    for line in warnings:
+        print(f"mecanum: warning: {line}", file=sys.stderr)
+    return EXIT_OK
+
+
+def _traction_summary(robot, report, run, source: str) -> dict[str, Any]:
+    """The sidecar's ``traction`` entry: μ, loads, first slip, per-wheel peaks."""
+    import numpy as np
+
+    wheels = []
+    for i, wheel in enumerate(robot.wheels):
+        slipping = report.slipping[:, i]
+        wheels.append(
+            {
+                "wheel": i + 1,
+                "name": wheel.name,
+                "normal_load_N": float(report.normal_loads[i]),
+                "peak_traction_N": float(np.max(np.abs(run.traction[:, i]))),
+                "peak_utilisation": float(np.max(report.utilisation[:, i])),
+                "first_slip_time_s": float(run.t[np.argmax(slipping)]) if slipping.any() else None,
+                "slip_fraction": float(np.mean(slipping)),
+            }
+        )
+    return {
+        "friction_coefficient": report.friction_coefficient,
+        "friction_source": source,
+        "normal_loads_N": [float(v) for v in report.normal_loads],
+        "first_slip_time_s": report.first_slip_time,
+        "wheels": wheels,
+    }
+
+
+def _cmd_equations(args: argparse.Namespace) -> int:
+    problems: list[str] = []
+    out = _out_path(args.out, "--out", problems) if args.out else None
+    robot = _robot(args.robot, problems)
+    if robot is not None:
+        _mass_properties(robot, problems)
+    if problems:
+        raise _UsageError(problems=problems)
+    # sympy (~1 s to import) is loaded here only.
+    from mecanum.dynamics.symbolic import derive_equations, format_equations
+
+    text = format_equations(derive_equations(robot), style=args.format)
+    if not text.endswith("\n"):
+        text += "\n"
+    if out is None:
+        sys.stdout.write(text)
+        return EXIT_OK
+    from mecanum.io.atomic import atomic_write_text
+
+    try:
+        atomic_write_text(out, text)
+    except OSError as exc:
+        raise _UsageError(f"--out {out}: cannot write: {exc.strerror or exc}") from exc
+    print(f"wrote {out} ({args.format}, {text.count(chr(10))} lines)")
+    return EXIT_OK
+
+
+def _cmd_layout(args: argparse.Namespace) -> int:
+    problems: list[str] = []
+    robot = _robot(args.robot, problems)
+    if problems:
+        raise _UsageError(problems=problems)
+    from mecanum.kinematics import KinematicModel
+
+    report = KinematicModel.of(robot).report()
+    text = report.describe()
+    if not args.json:
+        print(f"robot {robot.name!r}: {text}")
+        return EXIT_OK
+    import json
+
+    data = {
+        "robot": robot.name,
+        "n_wheels": report.n_wheels,
+        "degrees_of_freedom": report.dof,
+        "rank": report.rank,
+        "singular_values": list(report.singular_values),
+        "condition_number": report.condition_number
+        if math.isfinite(report.condition_number)
+        else None,
+        "length_scale_m": report.length_scale,
+        "uncontrolled_twists": [list(v) for v in report.uncontrolled],
+        "compatibility": [[float(c) for c in row] for row in report.compatibility],
+        "description": text,
+    }
+    print(json.dumps(data, indent=2, ensure_ascii=False, allow_nan=False))
     return EXIT_OK
 
 

@@ -9,6 +9,8 @@ after a failure neither exists.
 
 Numbers are written as Python's ``repr`` of the float64 value: the shortest text
 that reads back as exactly the same float, so a CSV round trip is bit-exact.
+Integer and boolean columns (flags such as ``slip1``) are written as integers
+(``0``, ``1``).
 """
 
 from __future__ import annotations
@@ -99,7 +101,11 @@ def _check_columns(columns: Mapping[str, Any]) -> tuple[list[str], list[np.ndarr
             problems.append(f"columns must have the same length, got {sizes}")
     if problems:
         raise ShapeError("\n".join(problems))
-    return names, [a.astype(np.float64, copy=False) for a in arrays]
+    # Integer and boolean columns (flags such as slip{i}) stay integers: written 0, 1, ...
+    return names, [
+        a.astype(np.float64 if np.issubdtype(a.dtype, np.floating) else np.int64, copy=False)
+        for a in arrays
+    ]
 
 
 def write_timeseries_csv(
@@ -115,6 +121,8 @@ def write_timeseries_csv(
         The CSV file; its directory must exist. Existing files are replaced.
     columns : mapping of str to array_like, shape (N,)
         Column name (unit-suffixed, ``docs/formats.md``) → values, in CSV order.
+        Float columns are written as ``repr`` of float64, integer and boolean ones as
+        integers (``True`` → ``1``).
     sidecar : mapping, optional
         JSON-ready entries merged into the sidecar (``command``, ``robot`` — see
         :func:`robot_to_dict` —, ``solver``, ...); numpy scalars and arrays and
@@ -171,10 +179,18 @@ def write_timeseries_csv(
         + "\n"
     ).encode("utf-8")
 
+    all_float = all(a.dtype == np.float64 for a in arrays)
+
     def write_csv(fh: BinaryIO) -> None:
+        # float.__repr__ (the shortest round-trip text) is ~0.5 µs a value and dominates;
+        # numpy's own formatting (astype(str), Dragon4) is slower, %.17g is not shortest.
         fh.write((",".join(names) + "\n").encode("ascii", "backslashreplace"))
         for start in range(0, rows, _CHUNK_ROWS):
-            block = np.column_stack([a[start : start + _CHUNK_ROWS] for a in arrays]).tolist()
+            parts = [a[start : start + _CHUNK_ROWS] for a in arrays]
+            if all_float:
+                block = np.column_stack(parts).tolist()
+            else:  # Python ints and floats side by side
+                block = zip(*[a.tolist() for a in parts], strict=True)
             text = "\n".join([",".join(map(repr, row)) for row in block])
             fh.write((text + "\n").encode("ascii"))
 

@@ -5,6 +5,7 @@ A robot file (schema 1)::
     schema_version = 1
     name = "my-robot"
     description = "optional free text"
+    friction_coefficient = 0.6   # optional: μ between rollers and ground, > 0
     [body]                       # optional: the chassis without its wheels
     mass_kg = 3.0
     inertia_kg_m2 = 0.05         # J_Gzz about G
@@ -21,12 +22,17 @@ A robot file (schema 1)::
     [wheels.motor]               # optional: this wheel's own drive
     ...
     [motor]                      # optional: the drive of every other wheel
-    nominal_voltage_V = 6.0
+    nominal_voltage_V = 6.0      # U_n, and either the datasheet values ...
     nominal_torque_Nm = 4.04e-3
     nominal_speed_rad_s = 506.8
     stall_torque_Nm = 10.5e-3
+    # ... or the electrical constants instead:
+    # resistance_ohm = 4.16, torque_constant_Nm_A = 7.284e-3,
+    # back_emf_constant_V_s_rad = 7.284e-3 (optional, default the torque constant)
     gear_ratio = 1.0             # optional, default 1
     efficiency = 1.0             # optional, default 1
+    max_current_A = 1.5          # optional limits, > 0
+    max_speed_rad_s = 1200.0     # (motor shaft)
 
 Every problem of a file is collected and raised once, as a :class:`ConfigError`
 whose ``problems`` name the file and the key, e.g.
@@ -48,7 +54,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-from mecanum._validation import check_finite
+from mecanum._validation import check_finite, check_positive
 from mecanum.errors import ConfigError
 from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, preset, preset_names
 from mecanum.motor import MotorSpec
@@ -83,14 +89,34 @@ _WHEEL_OPTIONAL = {
     "inertia_vertical_kg_m2": "inertia_vertical",
 }
 _WHEEL_KEYS = ("name", *_WHEEL_REQUIRED, *_WHEEL_OPTIONAL, "motor")
-_MOTOR_REQUIRED = {
-    "nominal_voltage_V": ("nominal_voltage", "the nominal voltage U_n [V]"),
+_MOTOR_VOLTAGE = {"nominal_voltage_V": ("nominal_voltage", "the nominal voltage U_n [V]")}
+# A motor is given by its datasheet values or by its electrical constants (MotorSpec).
+_MOTOR_DATASHEET = {
     "nominal_torque_Nm": ("nominal_torque", "the torque at the nominal point [N·m]"),
     "nominal_speed_rad_s": ("nominal_speed", "the motor speed at the nominal point [rad/s]"),
     "stall_torque_Nm": ("stall_torque", "the stall torque at U_n [N·m]"),
 }
-_MOTOR_OPTIONAL = {"gear_ratio": "gear_ratio", "efficiency": "efficiency"}
-_TOP_KEYS = ("schema_version", "name", "description", "body", "wheels", "motor")
+_MOTOR_ELECTRICAL = {
+    "resistance_ohm": ("resistance", "the armature resistance R_a [Ω]"),
+    "torque_constant_Nm_A": ("torque_constant", "the torque constant k_t [N·m/A]"),
+}
+_MOTOR_ELECTRICAL_OPTIONAL = {"back_emf_constant_V_s_rad": "back_emf_constant"}
+_MOTOR_OPTIONAL = {
+    "gear_ratio": "gear_ratio",
+    "efficiency": "efficiency",
+    "max_current_A": "max_current",
+    "max_speed_rad_s": "max_speed",
+}
+_MOTOR_KEYS = (
+    *_MOTOR_VOLTAGE,
+    *_MOTOR_DATASHEET,
+    *_MOTOR_ELECTRICAL,
+    *_MOTOR_ELECTRICAL_OPTIONAL,
+    *_MOTOR_OPTIONAL,
+)
+_TOP_KEYS = (
+    "schema_version", "name", "description", "friction_coefficient", "body", "wheels", "motor",
+)  # fmt: skip
 _DEGREE_KEYS = {"roller_angle_deg", "heading_deg"}
 
 
@@ -243,6 +269,19 @@ def robot_from_dict(data: Mapping[str, Any], *, source: str = "robot") -> RobotS
         report(f"description must be a string, got {_show(description)}")
         description = ""
 
+    friction = None
+    if "friction_coefficient" in data:
+        friction = data["friction_coefficient"]
+        if isinstance(friction, str | bool) or not isinstance(friction, int | float):
+            report(f"friction_coefficient must be a number, got {_show(friction)}")
+            friction = None
+        else:
+            # The check of RobotSpec, made here so that it is reported with the others.
+            found = check_positive("friction_coefficient", friction)
+            for p in found:
+                report(f"{p} (μ between the rollers and the ground)")
+            friction = None if found else float(friction)
+
     body = None
     if "body" in data:
         body = _body(data["body"], report)
@@ -274,7 +313,12 @@ def robot_from_dict(data: Mapping[str, Any], *, source: str = "robot") -> RobotS
     if problems:
         raise ConfigError(problems=problems)
     return RobotSpec(
-        name=name, wheels=tuple(wheels), body=body, motor=motor, description=description
+        name=name,
+        wheels=tuple(wheels),
+        body=body,
+        motor=motor,
+        friction_coefficient=friction,
+        description=description,
     )
 
 
@@ -345,7 +389,8 @@ _PLACEHOLDERS = {
     "x": 0.0, "y": 0.0, "radius": 1.0, "roller_angle": math.pi / 2, "heading": 0.0,
     "inertia_axle": 0.0, "inertia_vertical": 0.0,
     "nominal_voltage": 1.0, "nominal_torque": 1.0, "nominal_speed": 1.0, "stall_torque": 2.0,
-    "gear_ratio": 1.0, "efficiency": 1.0,
+    "resistance": 1.0, "torque_constant": 1.0, "back_emf_constant": 1.0,
+    "gear_ratio": 1.0, "efficiency": 1.0, "max_current": 1.0, "max_speed": 1.0,
 }  # fmt: skip
 
 
@@ -381,8 +426,40 @@ def _motor(raw: Any, where: str, report) -> MotorSpec | None:
     if not isinstance(raw, Mapping):
         report(f"{where}motor must be a table ([motor]), got {_show(raw)}")
         return None
-    _unknown_keys(raw, (*_MOTOR_REQUIRED, *_MOTOR_OPTIONAL), f"{where}motor: unknown key", report)
-    kwargs, bad = _numbers(raw, _MOTOR_REQUIRED, _MOTOR_OPTIONAL, where, "motor.", report)
+    _unknown_keys(raw, _MOTOR_KEYS, f"{where}motor: unknown key", report)
+    sheet = [k for k in _MOTOR_DATASHEET if k in raw]
+    elec = [k for k in (*_MOTOR_ELECTRICAL, *_MOTOR_ELECTRICAL_OPTIONAL) if k in raw]
+    if sheet and elec:
+        form = None
+        report(
+            f"{where}motor: give either the datasheet values (nominal_torque_Nm, "
+            "nominal_speed_rad_s, stall_torque_Nm) or the electrical constants (resistance_ohm, "
+            f"torque_constant_Nm_A, back_emf_constant_V_s_rad), not both; got {', '.join(sheet)}"
+            f" and {', '.join(elec)}"
+        )
+    elif elec:
+        form = "electrical"
+        required = {**_MOTOR_VOLTAGE, **_MOTOR_ELECTRICAL}
+        optional = {**_MOTOR_ELECTRICAL_OPTIONAL, **_MOTOR_OPTIONAL}
+    elif sheet:
+        form = "datasheet"
+        required = {**_MOTOR_VOLTAGE, **_MOTOR_DATASHEET}
+        optional = _MOTOR_OPTIONAL
+    else:
+        form = None
+        report(
+            f"{where}motor: give the motor's datasheet values (nominal_torque_Nm, "
+            "nominal_speed_rad_s, stall_torque_Nm) or its electrical constants (resistance_ohm, "
+            "torque_constant_Nm_A, optional back_emf_constant_V_s_rad), with nominal_voltage_V"
+        )
+    if form is None:  # still check every number given
+        others = {k: v for k, v in _MOTOR_DATASHEET.items() if k in raw}
+        others.update({k: v for k, v in _MOTOR_ELECTRICAL.items() if k in raw})
+        optional = {k: v[0] for k, v in others.items()}
+        optional.update({**_MOTOR_ELECTRICAL_OPTIONAL, **_MOTOR_OPTIONAL})
+        _numbers(raw, _MOTOR_VOLTAGE, optional, where, "motor.", report)
+        return None
+    kwargs, bad = _numbers(raw, required, optional, where, "motor.", report)
     # MotorSpec names the keys without the table: "nominal_voltage_V must be > 0, ...".
     return _build(MotorSpec, kwargs, bad, report, f"{where}motor.")
 
@@ -435,6 +512,8 @@ def robot_to_dict(robot: RobotSpec) -> dict[str, Any]:
         "name": robot.name,
         "description": robot.description,
     }
+    if robot.friction_coefficient is not None:
+        out["friction_coefficient"] = float(robot.friction_coefficient)
     if robot.body is not None:
         out["body"] = {
             "mass_kg": float(robot.body.mass),
@@ -463,14 +542,28 @@ def robot_to_dict(robot: RobotSpec) -> dict[str, Any]:
 
 
 def _motor_dict(m: MotorSpec) -> dict[str, float]:
-    return {
-        "nominal_voltage_V": float(m.nominal_voltage),
-        "nominal_torque_Nm": float(m.nominal_torque),
-        "nominal_speed_rad_s": float(m.nominal_speed),
-        "stall_torque_Nm": float(m.stall_torque),
-        "gear_ratio": float(m.gear_ratio),
-        "efficiency": float(m.efficiency),
-    }
+    """The motor's table, in the form it was given: datasheet values or electrical constants."""
+    if m.form == "datasheet":
+        out = {
+            "nominal_voltage_V": float(m.nominal_voltage),
+            "nominal_torque_Nm": float(m.nominal_torque),
+            "nominal_speed_rad_s": float(m.nominal_speed),
+            "stall_torque_Nm": float(m.stall_torque),
+        }
+    else:
+        out = {
+            "resistance_ohm": float(m.resistance),
+            "torque_constant_Nm_A": float(m.torque_constant),
+            "back_emf_constant_V_s_rad": float(m.back_emf_constant),
+            "nominal_voltage_V": float(m.nominal_voltage),
+        }
+    out["gear_ratio"] = float(m.gear_ratio)
+    out["efficiency"] = float(m.efficiency)
+    if m.max_current is not None:
+        out["max_current_A"] = float(m.max_current)
+    if m.max_speed is not None:
+        out["max_speed_rad_s"] = float(m.max_speed)
+    return out
 
 
 def _exact_degrees(rad: float) -> float:

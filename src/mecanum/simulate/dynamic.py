@@ -119,7 +119,9 @@ def _motors(robot: RobotSpec, required: bool):
             raise ConfigError(
                 f"robot {robot.name!r}: voltage drive needs a motor for every wheel; wheels "
                 f"{', '.join(missing)} have none: add [motor] (or [wheels.motor]) with "
-                "nominal_voltage_V, nominal_torque_Nm, nominal_speed_rad_s, stall_torque_Nm")
+                "nominal_voltage_V and either the datasheet values (nominal_torque_Nm, "
+                "nominal_speed_rad_s, stall_torque_Nm) or the electrical constants "
+                "(resistance_ohm, torque_constant_Nm_A)")
         return None
     return motors
 
