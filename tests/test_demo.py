@@ -2,13 +2,16 @@
 
 The CSV numbers are checked against the closed forms of the thesis' examples, the
 Table 2.1 replay against the independent re-derivation (ERRATA.md R2), the printed
-dynamics (8)–(10) against the power balance (ERRATA.md D11) and the voltage-driven
-run against the first-order lag of the motor model.
+dynamics (8)–(10) against the power balance (ERRATA.md D11), the voltage-driven
+run against the first-order lag of the motor model, and the §2.5 sections against the
+corrected closed form of the symmetric robot (S4–S6), the voltage identity (S9), the
+zero torque of uniform motion (S12) and an independent time scaling.
 """
 
 from __future__ import annotations
 
 import base64
+import dataclasses
 import html
 import json
 import math
@@ -17,10 +20,13 @@ from html.parser import HTMLParser
 
 import numpy as np
 import pytest
+from scipy.integrate import simpson
 
-from mecanum.geometry import preset
+from mecanum.allocation import ActuatorLimits, time_scaling
+from mecanum.geometry import BodySpec, mecanum_robot, preset
 from mecanum.io.results import read_sidecar, read_timeseries_csv
 from mecanum.kinematics import KinematicModel
+from mecanum.motor import MAXON_DCX16S
 from mecanum.report import demo as demo_module
 from mecanum.report.demo import build_demo
 from mecanum.report.html import Report, ReportFigure, ReportTable
@@ -39,7 +45,18 @@ KEYS = [
     "fig2_11",
     "printed_vs_corrected",
     "voltage_drive",
+    "fig2_13",
+    "fig2_12",
+    "allocation_energy",
+    "feasibility",
 ]
+#: The sections of thesis §2.5 (keys above) and the start of their headings.
+S25_SECTIONS = {
+    "fig2_13": "'Figure 11' and Fig 2.13",
+    "fig2_12": "Figs 2.12 and 2.14",
+    "allocation_energy": "Energy — the min-ΣM² allocation",
+    "feasibility": "Feasibility on the Maxon DCX 16 S",
+}
 SECTIONS = [
     "The robot and the conventions",
     "Fig 2.4",
@@ -53,6 +70,7 @@ SECTIONS = [
     "Fig 2.11",
     "The printed equations (8)–(10) against the corrected ones",
     "Voltage drive",
+    *S25_SECTIONS.values(),
 ]
 #: The demo's dynamic runs are DOP853 at rtol 1e-12; what the report promises (and the
 #: tests hold it to) is 1e-9 relative. Measured: ≤ 2e-14 for the polynomial closed forms of
@@ -419,6 +437,261 @@ def test_report_explains_the_dynamics_with_the_numbers_of_the_run(out):
         assert phrase in text, phrase
     assert "x(10 s) = 3.968253968 mm, closed form 0.4 t²/(2·5.04) = 3.968253968 mm" in text
     assert "printed ΔT = 113.34 J but W = 67.25 J" in text
+
+
+# -- thesis §2.5: inverse dynamics, energy-optimal torques and voltages, motor limits -----------
+
+#: Linear algebra on float64 data: the closed form (A18) and the pseudo-inverse agree to
+#: round-off, as a fraction of the peak torque; the brief's absolute bound is 1e-12 N·m.
+EXACT = 1e-12
+#: The thesis preset's DCX 16 S (ERRATA S7): back-EMF constant k_e = C_v/C_u [V·s/rad].
+K_E = C_V / C_U
+#: The 100 mm-wheel robot of the feasibility example (tests/test_allocation.py robot_a).
+R_A = 0.05
+
+
+def _sections(out) -> dict[str, str]:
+    """Each section's HTML by the start of its heading."""
+    text = (out / "report.html").read_text(encoding="utf-8")
+    parts = text.split("<section id=")[1:]
+    return {html.unescape(part.split("<h2>", 1)[1].split("</h2>", 1)[0]): part for part in parts}
+
+
+def _section(out, start: str) -> str:
+    found = [body for title, body in _sections(out).items() if title.startswith(start)]
+    assert len(found) == 1, start
+    return found[0]
+
+
+def _text(out, start: str) -> str:
+    return html.unescape(_section(out, start))
+
+
+def dcx16s_robot_for_test(gear_ratio: float = 1.0):
+    """Built here from the documented numbers, not by the demo: nexus100 geometry and masses
+    (3 kg chassis, four 0.3 kg 100 mm wheels), the DCX 16 S behind an ideal gearbox."""
+    return mecanum_robot(
+        l1=0.15,
+        l2=0.15,
+        d1=0.15,
+        d2=0.15,
+        radius=R_A,
+        body=BodySpec(mass=3.0, inertia=0.05),
+        motor=dataclasses.replace(MAXON_DCX16S, gear_ratio=float(gear_ratio)),
+        wheel_mass=0.3,
+        wheel_inertia_axle=3.75e-4,
+        wheel_inertia_vertical=2.275e-4,
+    )
+
+
+@pytest.mark.parametrize("key", list(S25_SECTIONS))
+def test_section_2_5_has_its_figure(out, key):
+    body = _section(out, S25_SECTIONS[key])
+    srcs = [m.split('"', 1)[0] for m in body.split('<img src="')[1:]]
+    assert len(srcs) == 1
+    data = base64.b64decode(srcs[0].split(",", 1)[1])
+    assert data == (out / f"{key}.png").read_bytes() and data.startswith(_PNG)
+    assert f'href="{key}.csv"' in body
+
+
+def test_x_equals_y_equals_t_needs_no_torque_and_pure_back_emf(out):
+    """ERRATA S12: x = y = t, ψ ≡ 0 on the thesis preset. ν = (1, 1, 0) and ν̇ = 0 exactly, so
+    b = M_r ν̇ + c(ν) is zero in floating point (every term of c(ν) has a factor ω = 0, M_r·0
+    = 0), and M = (J_Bᵀ)⁺ b = 0: exact algebra, no round-off to allow for. 1e-12 is the bound
+    asked for; the run gives 0. The voltages are the back-EMF k_e φ̇ with φ̇2 = φ̇3 = 2/R."""
+    cols = read_timeseries_csv(out / "fig2_13.csv")
+    t = cols["t_s"]
+    assert t[0] == 0.0 and t[-1] == 10.0
+    for i in range(1, 5):
+        assert np.max(np.abs(cols[f"M{i}_Nm"])) <= 1e-12
+        assert np.max(np.abs(cols[f"I{i}_A"])) <= 1e-12
+    np.testing.assert_allclose(cols["psi_rad"], 0.0, atol=0)
+    for i in (2, 3):
+        np.testing.assert_allclose(cols[f"phidot{i}_rad_s"], 2 / SI_R, rtol=1e-14)
+        for name in (f"U{i}_V", f"minU_U{i}_V"):
+            np.testing.assert_allclose(cols[name], K_E * 2 / SI_R, rtol=1e-12)  # 1.4568 V
+    for i in (1, 4):
+        # J_B holds 1/tan(π/4) ≠ 1 by an ulp: wheels 1, 4 turn at ~1e-14 rad/s.
+        assert np.max(np.abs(cols[f"U{i}_V"])) <= 1e-12
+        assert np.max(np.abs(cols[f"minU_U{i}_V"])) <= 1e-12
+    assert round(K_E * 2 / SI_R, 4) == 1.4568
+    np.testing.assert_allclose(cols["P_el_W"], 0.0, atol=1e-12)
+    # ERRATA S12's SI robot (R = 50 mm): 40 rad/s, 0.2914 V.
+    np.testing.assert_allclose(cols["dcx16s_robot_U2_V"], K_E * 2 / R_A, rtol=1e-12)
+    assert round(float(cols["dcx16s_robot_U2_V"][0]), 4) == 0.2914
+    text = _text(out, S25_SECTIONS["fig2_13"])
+    assert "max |M_i| = 0 N·m, exactly" in text and "no friction" in text
+    assert "U = (0, 1.4568, 1.4568, 0) V" in text and "U2 = U3 = 0.2914 V" in text
+
+
+def test_x_equals_y_equals_t_variants_need_torque(out):
+    """x = y = t with ψ = 0.5 t: M1 = M4 = (2J ψ̇/R) cos ψ, M2 = M3 = −(2J ψ̇/R) sin ψ (the
+    wheels' spin inertia, ERRATA S2). x = y = t²/2: M2 = M3 = R m_eff/2, M1 = M4 = 0, and
+    U2 = U3 = M/C_u + k_e 2t/R (m_eff = m + 4J/R² = 0.92 kg on the thesis preset)."""
+    cols = read_timeseries_csv(out / "fig2_13.csv")
+    t = cols["t_s"]
+    psi = 0.5 * t
+    np.testing.assert_allclose(cols["turning_psi_rad"], psi, rtol=1e-15, atol=0)
+    amp = 2 * SI_J * 0.5 / SI_R  # 1e-4 N·m
+    for i, expected in ((1, amp * np.cos(psi)), (2, -amp * np.sin(psi)), (3, -amp * np.sin(psi))):
+        np.testing.assert_allclose(cols[f"turning_M{i}_Nm"], expected, rtol=0, atol=EXACT * amp)
+    np.testing.assert_allclose(cols["turning_M4_Nm"], amp * np.cos(psi), rtol=0, atol=EXACT * amp)
+    m_eff = SI_M + 4 * SI_J / SI_R**2
+    assert m_eff == pytest.approx(0.92, rel=1e-15)
+    M = SI_R * m_eff / 2
+    for i in (2, 3):
+        np.testing.assert_allclose(cols[f"accelerating_M{i}_Nm"], M, rtol=EXACT)
+        U = M / C_U + K_E * 2 * t / SI_R
+        np.testing.assert_allclose(cols[f"accelerating_U{i}_V"], U, rtol=EXACT)
+        np.testing.assert_allclose(cols[f"accelerating_minU_U{i}_V"], U, rtol=EXACT)
+    for i in (1, 4):
+        assert np.max(np.abs(cols[f"accelerating_M{i}_Nm"])) <= EXACT * M
+    text = _text(out, S25_SECTIONS["fig2_13"])
+    assert f"U2 = U3 = M/C_u + k_e·2t/R = {M / C_U:.5g} + {2 * K_E / SI_R:.5g}·t V" in text
+    assert f"t = {(6.0 - M / C_U) / (2 * K_E / SI_R):.4g} s" in text  # 6 V reached
+
+
+def _closed_form_a18(t, yaw: float):
+    """(A18) for x = cos 2t, y = sin t, ψ = yaw·sin t on the thesis preset, the derivatives
+    written out by hand: thesis §2.5 with ERRATA S4 (double dots) and S5 (the C corrected)."""
+    robot = preset("thesis")
+    w = robot.wheels[0]
+    R, l, d = w.radius, w.x, w.y
+    m, J = robot.body.mass + 4 * w.mass, w.inertia_axle
+    Jc = robot.body.inertia + 4 * w.inertia_vertical + 4 * w.mass * (l**2 + d**2)  # S1
+    xd, xdd = -2 * np.sin(2 * t), -4 * np.cos(2 * t)
+    yd, ydd = np.cos(t), -np.sin(t)
+    psi, psd, psdd = yaw * np.sin(t), yaw * np.cos(t), -yaw * np.sin(t)
+    k = 4 * J / R**2
+    X = xdd * (m + k) + k * yd * psd
+    Y = ydd * (m + k) - k * xd * psd
+    c, s = np.cos(psi + np.pi / 4), np.sin(psi + np.pi / 4)
+    A = R * math.sqrt(2) / 2 * (X * c + Y * s)
+    B = R * math.sqrt(2) / 2 * (X * s - Y * c)
+    C = R / (l + d) * psdd * (Jc + 4 * J * (l + d) ** 2 / R**2)
+    return np.stack([B / 2 - C / 4, A / 2 + C / 4, A / 2 - C / 4, B / 2 + C / 4], axis=1)
+
+
+def test_fig_2_12_min_norm_is_the_corrected_closed_form(out):
+    """ERRATA S6: M1 = B/2 − C/4, M2 = A/2 + C/4, M3 = A/2 − C/4, M4 = B/2 + C/4 (A, B, C
+    corrected by S4, S5) is the minimum-norm allocation; to round-off, ≤ 1e-12 of the peak."""
+    cols = read_timeseries_csv(out / "fig2_12.csv")
+    t = cols["t_s"]
+    assert t.size == 629 and t[-1] == pytest.approx(2 * np.pi, rel=1e-15)
+    for prefix, yaw in (("", 0.0), ("yaw_", 0.3)):
+        expected = _closed_form_a18(t, yaw)
+        M = np.column_stack([cols[f"{prefix}M{i}_Nm"] for i in range(1, 5)])
+        peak = np.max(np.abs(expected))
+        assert peak > 0.01  # 11.5 mN·m, 13.1 mN·m
+        np.testing.assert_allclose(M, expected, rtol=0, atol=EXACT * peak)
+        assert np.max(np.abs(M - expected)) <= 1e-12  # the absolute bound, N·m
+        shown = np.column_stack([cols[f"{prefix}closed_form_M{i}_Nm"] for i in range(1, 5)])
+        np.testing.assert_allclose(shown, expected, rtol=0, atol=EXACT * peak)
+    text = _text(out, S25_SECTIONS["fig2_12"])
+    assert "is exactly the minimum-norm allocation" in text
+    assert "the largest difference over the run is " in text and "ERRATA S11" in text
+
+
+def test_fig_2_14_min_voltage_is_the_motor_model_of_the_min_torques(out):
+    """ERRATA S9: argmin ΣU² = (argmin ΣM²/(ηN) + C_v N φ̇)/C_u (N = 1, η = 1 here)."""
+    cols = read_timeseries_csv(out / "fig2_12.csv")
+    U = np.column_stack([cols[f"minU_U{i}_V"] for i in range(1, 5)])
+    M = np.column_stack([cols[f"M{i}_Nm"] for i in range(1, 5)])
+    rates = np.column_stack([cols[f"phidot{i}_rad_s"] for i in range(1, 5)])
+    expected = (M + C_V * rates) / C_U
+    np.testing.assert_allclose(U, expected, rtol=0, atol=EXACT * np.max(np.abs(expected)))
+    assert np.max(np.abs(U)) == pytest.approx(6.862, abs=5e-4)  # 14.4 % over the 6 V nominal
+    # Currents I = M/k_t (k_t = k_e), copper loss and energy: E − copper = W (S8).
+    np.testing.assert_allclose(cols["I1_A"], M[:, 0] / K_E, rtol=0, atol=1e-12)
+    e_el, e_cu, work = (
+        cols[k][-1] for k in ("electrical_energy_J", "copper_energy_J", "input_work_J")
+    )
+    assert e_el == pytest.approx(88.658, rel=1e-4)
+    assert abs(e_el - e_cu - work) <= 1e-9 * e_el and abs(work) <= 1e-9 * e_el
+    # The closed loop, torque and voltage drive: feed-forward tracking to round-off.
+    for drive in ("torque", "voltage"):
+        err = cols[f"closed_loop_{drive}_position_error_m"]
+        assert err[0] == 0.0 and np.max(err) <= 1e-10  # path 9.29 m; measured 2e-13 m
+    text = _text(out, S25_SECTIONS["fig2_12"])
+    assert "torque drive: max position error" in text and "voltage drive" in text
+
+
+def test_energy_section_compares_the_allocations(out, page):
+    """compare_allocations on Fig 2.12: every allocation meets the same dynamics and costs
+    exactly |z|² more ΣM² than min-norm; the preload z₀ w/|w| adds R_a/k_t² z₀² per second."""
+    cols = read_timeseries_csv(out / "allocation_energy.csv")
+    side = read_sidecar(out / "allocation_energy.csv")
+    t = cols["t_s"]
+    rows = {r["name"]: r for r in side["allocations"]}
+    assert list(rows) == [
+        "min-norm",
+        "proportional",
+        "min-voltage",
+        "min-max",
+        "idle-wheel",
+        "preload",
+    ]
+    r_a = K_E / C_U
+    for name, row in rows.items():
+        slug = name.replace("-", "_")
+        copper = simpson(cols[f"{slug}_copper_loss_W"], x=t)
+        assert copper == pytest.approx(row["copper_energy_J"], rel=1e-9)
+        M = np.column_stack([cols[f"{slug}_M{i}_Nm"] for i in range(1, 5)])
+        np.testing.assert_allclose(
+            cols[f"{slug}_copper_loss_W"], r_a / K_E**2 * np.sum(M**2, 1), rtol=1e-12
+        )
+        assert row["copper_energy_J"] >= rows["min-norm"]["copper_energy_J"] * (1 - 1e-12)
+        assert row["dynamics_residual"] < 1e-10
+    z = cols["preload_M1_Nm"] - cols["min_norm_M1_Nm"]  # z₀/2 on each wheel, constant
+    np.testing.assert_allclose(z, z[0], rtol=1e-12)
+    extra = rows["preload"]["copper_energy_J"] - rows["min-norm"]["copper_energy_J"]
+    assert extra == pytest.approx(r_a / K_E**2 * (2 * z[0]) ** 2 * 2 * np.pi, rel=1e-9)
+    assert rows["idle-wheel"]["copper_energy_J"] == pytest.approx(
+        2 * rows["min-norm"]["copper_energy_J"], rel=1e-6
+    )
+    for name in rows:
+        assert name in page.cells
+    text = _text(out, S25_SECTIONS["allocation_energy"])
+    assert f"saves {extra:.5g} J" in text and "ERRATA S8" in text
+
+
+def test_feasibility_section_states_k_and_the_duration(out):
+    """The DCX 16 S at 6 V on 100 mm wheels, x = cos 2t, y = sin t: infeasible everywhere,
+    171.43 V at t = π/2; time_scaling recomputed here gives the k and duration the page shows;
+    no gear ratio 1…60 makes the original speed feasible, and the power bound says why."""
+    cols = read_timeseries_csv(out / "feasibility.csv")
+    t = cols["t_s"]
+    text = _text(out, S25_SECTIONS["feasibility"])
+    limits = ActuatorLimits()
+    res = time_scaling(dcx16s_robot_for_test(), thesis_lissajous(), t, limits=limits)
+    assert res.k == pytest.approx(5.3454, abs=1e-4)
+    assert f"the smallest feasible slow-down is k = {res.k:.5g}" in text
+    assert f"becomes {res.duration:.5g} s" in text
+    np.testing.assert_allclose(res.duration, res.k * 2 * np.pi, rtol=1e-12)
+    side = read_sidecar(out / "feasibility.csv")
+    assert side["time_scaling"]["k"] == pytest.approx(res.k, rel=1e-9)
+    np.testing.assert_allclose(cols["scaled_t_s"], res.k * t, rtol=1e-9)
+    assert np.max(np.abs([cols[f"scaled_U{i}_V"] for i in range(1, 5)])) <= 6.0 * (1 + 1e-9)
+    # Before scaling: every sample over the limit; the peak at t = π/2 (at rest) is
+    # M/C_u with M = R m_eff (ẍ − ÿ)/4 = 0.05 · 4.8 · 5/4 N·m.
+    assert not np.any(cols["feasible"])
+    peak = np.max(np.abs([cols[f"U{i}_V"] for i in range(1, 5)]))
+    assert peak == pytest.approx(R_A * 4.8 * 5 / 4 / C_U, rel=1e-9)  # 171.43 V
+    assert "|U| = 171.43 V" in text and "infeasible at 629 of 629 samples" in text
+    # Gear ratios: none gives k = 1; the best is the one the page names.
+    ks = {
+        n: time_scaling(dcx16s_robot_for_test(n), thesis_lissajous(), t, limits=limits).k
+        for n in demo_module.GEAR_RATIOS
+    }
+    assert min(ks.values()) > 1.0
+    best = min(ks, key=ks.get)
+    assert best == side["gear_scan"]["best_gear_ratio"] == 17
+    assert f"The least slow-down is k = {ks[best]:.5g} at N = {best}" in text
+    # The power bound: Σ M φ̇ = bᵀν ≤ 4 U²/(4 R_a), and it scales as 1/k³ under slowing down.
+    r_a = K_E / C_U
+    k_bound = (np.max(cols["P_mech_W"]) / (4 * 6.0**2 / (4 * r_a))) ** (1 / 3)
+    assert all(k >= k_bound for k in ks.values())
+    assert f"k ≥ ({np.max(cols['P_mech_W']):.4g}/" in text
 
 
 # -- writing -----------------------------------------------------------------------------------

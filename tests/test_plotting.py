@@ -5,6 +5,7 @@ Figures are :class:`matplotlib.figure.Figure` objects rendered through Agg; no p
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import subprocess
 import sys
@@ -15,23 +16,31 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
+from mecanum.allocation import allocate, closed_loop, compare_allocations
 from mecanum.dynamics.printed import simulate_printed
-from mecanum.errors import DomainError, ShapeError
+from mecanum.errors import ConfigError, DomainError, ShapeError
 from mecanum.expressions import parse_expression
 from mecanum.geometry import BodySpec, mecanum_robot, preset
 from mecanum.plotting import (
     ENERGY_LABELS,
+    POWER_LABELS,
     draw_robot,
     figure_png,
     new_figure,
+    plot_allocation,
+    plot_allocation_comparison,
+    plot_currents,
     plot_energy,
     plot_path,
     plot_paths_compared,
     plot_pose,
+    plot_power,
     plot_roller_study,
     plot_run,
     plot_torques,
+    plot_tracking_error,
     plot_traction,
+    plot_voltages,
     plot_wheel_angles,
     plot_wheel_rates,
     robot_outline,
@@ -39,7 +48,7 @@ from mecanum.plotting import (
 )
 from mecanum.simulate import inverse_trajectory, simulate_dynamics, simulate_forward
 from mecanum.studies.roller_angle import roller_study
-from mecanum.trajectory import circle
+from mecanum.trajectory import circle, thesis_lissajous
 
 #: Plotted data are the run's arrays, unchanged.
 SAME = dict(rtol=0, atol=0)
@@ -373,3 +382,152 @@ def test_rendering_draws_dotted_symbols_through_mathtext(dyn_run):
     legend = [t.get_text() for t in ax.get_legend().get_texts()]
     assert legend[1] == r"W = ∫ Σ M_i $\dot{\varphi}$_i dt"  # the rendered text
     assert _line(ax, ENERGY_LABELS["work"]).get_label() == "W = ∫ Σ M_i φ̇_i dt"  # the data
+
+
+# -- allocations (thesis §2.5) ------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def lissajous_allocation(thesis):
+    """Thesis Fig 2.12 on the thesis preset: min ΣM² torques, their voltages and currents."""
+    return allocate(thesis, thesis_lissajous(), np.linspace(0.0, 2 * np.pi, 64))
+
+
+def test_plot_voltages_are_the_allocation_voltages_with_the_limit(lissajous_allocation):
+    res = lissajous_allocation
+    ax = plot_voltages(res, limit=6.0)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "U [V]"
+    for i, w in enumerate(WHEELS):
+        line = _line(ax, f"U{i + 1} ({w})")
+        np.testing.assert_allclose(line.get_xdata(), res.t, **SAME)
+        np.testing.assert_allclose(line.get_ydata(), res.voltages[:, i], **SAME)
+    limits = [ln for ln in ax.get_lines() if ln.get_gid() == "limit"]
+    assert sorted(float(ln.get_ydata()[0]) for ln in limits) == [-6.0, 6.0]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend[-1] == "±U_max = 6 V" and len(legend) == 5
+    assert not [ln for ln in plot_voltages(res).get_lines() if ln.get_gid() == "limit"]
+    with pytest.raises(DomainError, match="limit must be a voltage > 0"):
+        plot_voltages(res, limit=-1.0)
+
+
+def test_plot_voltages_and_currents_of_a_voltage_driven_run(thesis):
+    volts = [parse_expression("6") for _ in range(4)]
+    run = simulate_dynamics(thesis, voltages=volts, t_end=1.0, dt=0.1)
+    np.testing.assert_allclose(plot_voltages(run).get_lines()[0].get_ydata(), 6.0, **SAME)
+    np.testing.assert_allclose(
+        plot_currents(run).get_lines()[2].get_ydata(), run.currents[:, 2], **SAME
+    )
+
+
+def test_plot_currents_are_the_allocation_currents(lissajous_allocation):
+    res = lissajous_allocation
+    ax = plot_currents(res)
+    assert ax.get_ylabel() == "I [A]"
+    lines = ax.get_lines()
+    assert [ln.get_label() for ln in lines] == [f"I{i + 1} ({w})" for i, w in enumerate(WHEELS)]
+    for i, ln in enumerate(lines):
+        np.testing.assert_allclose(ln.get_ydata(), res.currents[:, i], **SAME)
+
+
+def test_motor_plots_refuse_a_robot_without_motors(thesis):
+    bare = dataclasses.replace(thesis, motor=None)
+    res = allocate(bare, thesis_lissajous(), np.linspace(0.0, 1.0, 5))
+    for plot in (plot_voltages, plot_currents):
+        with pytest.raises(ConfigError, match=r"no motor on the wheels.*\[motor\]"):
+            plot(res)
+    # Power and the composite figure fall back to what exists.
+    assert [ln.get_label() for ln in plot_power(res).get_lines()] == [POWER_LABELS["mechanical"]]
+    fig = plot_allocation(res)
+    assert [a.get_ylabel() for a in fig.axes] == ["M [N·m]", "φ̇ [rad/s]", "power [W]", "energy [J]"]
+
+
+def test_plot_power_is_the_allocation_power(lissajous_allocation):
+    res = lissajous_allocation
+    ax = plot_power(res)
+    assert ax.get_xlabel() == "t [s]" and ax.get_ylabel() == "power [W]"
+    for key, data in (
+        ("electrical", res.electrical_power),
+        ("copper", res.copper_loss),
+        ("mechanical", res.mechanical_power),
+    ):
+        np.testing.assert_allclose(_line(ax, POWER_LABELS[key]).get_ydata(), data, **SAME)
+    # (A7), k_t = k_e, η = 1: P_el − copper loss = P_mech, sample by sample.
+    gap = _line(ax, POWER_LABELS["electrical"]).get_ydata() - res.copper_loss
+    np.testing.assert_allclose(
+        gap, res.mechanical_power, rtol=0, atol=1e-12 * res.copper_loss.max()
+    )
+
+
+def test_plot_energy_of_an_allocation_adds_the_copper_loss(lissajous_allocation):
+    res = lissajous_allocation
+    ax = plot_energy(res)
+    np.testing.assert_allclose(
+        _line(ax, ENERGY_LABELS["copper"]).get_ydata(), res.copper_energy, **SAME
+    )
+    np.testing.assert_allclose(
+        _line(ax, ENERGY_LABELS["electrical"]).get_ydata(), res.electrical_energy, **SAME
+    )
+
+
+def test_plot_allocation_has_six_panels(lissajous_allocation):
+    res = lissajous_allocation
+    fig = plot_allocation(res, title="Fig 2.12", limit=6.0)
+    assert isinstance(fig, Figure) and fig.get_suptitle() == "Fig 2.12"
+    a_m, a_u, a_i, a_rate, a_p, a_e = fig.axes
+    assert [a.get_ylabel() for a in fig.axes] == [
+        "M [N·m]",
+        "U [V]",
+        "I [A]",
+        "φ̇ [rad/s]",
+        "power [W]",
+        "energy [J]",
+    ]
+    np.testing.assert_allclose(a_m.get_lines()[1].get_ydata(), res.torques[:, 1], **SAME)
+    np.testing.assert_allclose(a_rate.get_lines()[3].get_ydata(), res.wheel_rates[:, 3], **SAME)
+    np.testing.assert_allclose(a_i.get_lines()[0].get_ydata(), res.currents[:, 0], **SAME)
+    np.testing.assert_allclose(
+        _line(a_p, POWER_LABELS["copper"]).get_ydata(), res.copper_loss, **SAME
+    )
+    np.testing.assert_allclose(
+        _line(a_e, ENERGY_LABELS["copper"]).get_ydata(), res.copper_energy, **SAME
+    )
+    assert len([ln for ln in a_u.get_lines() if ln.get_gid() == "limit"]) == 2
+    assert figure_png(fig, dpi=20).startswith(b"\x89PNG")
+
+
+def test_plot_allocation_comparison_draws_one_bar_per_allocation(thesis):
+    cmp = compare_allocations(thesis, thesis_lissajous(), np.linspace(0.0, 2 * np.pi, 65))
+    ax = plot_allocation_comparison(cmp)
+    bars = [p for p in ax.patches if p.get_gid() == "allocation-bar"]
+    assert [t.get_text() for t in ax.get_yticklabels()] == [r.name for r in cmp.rows]
+    np.testing.assert_allclose(
+        [b.get_width() for b in bars], [r.copper_energy for r in cmp.rows], **SAME
+    )
+    texts = [t.get_text() for t in ax.texts]
+    assert texts[0].endswith("(1.000×)") and texts[-1].endswith(
+        f"({cmp.rows[-1].copper_energy / cmp.rows[0].copper_energy:.3f}×)"
+    )
+    assert ax.get_xlabel() == "copper loss ∫ Σ R_a I² dt [J]"
+    # Without motors: the torque cost.
+    bare = dataclasses.replace(thesis, motor=None)
+    cmp0 = compare_allocations(bare, thesis_lissajous(), np.linspace(0.0, 2 * np.pi, 65))
+    ax0 = plot_allocation_comparison(cmp0)
+    assert ax0.get_xlabel() == "Σ ∫ τ² dt [N²·m²·s]"
+    np.testing.assert_allclose(
+        [p.get_width() for p in ax0.patches if p.get_gid() == "allocation-bar"],
+        [r.torque_cost for r in cmp0.rows],
+        **SAME,
+    )
+
+
+def test_plot_tracking_error_is_the_closed_loop_error(thesis, lissajous_allocation):
+    loop = closed_loop(thesis, lissajous_allocation)
+    ax = plot_tracking_error(loop)
+    line = _line(ax, "torque drive")
+    assert ax.get_yscale() == "log" and ax.get_ylabel() == "position error |Δ(x, y)| [m]"
+    err = loop.position_error
+    shown = line.get_ydata()
+    np.testing.assert_allclose(shown[err > 0], err[err > 0], **SAME)
+    assert np.all(np.isnan(shown[err == 0]))  # the log scale cannot show exact zeros
+    np.testing.assert_allclose(line.get_xdata(), loop.run.t, **SAME)
+    assert _line(plot_tracking_error(loop, label="x"), "x") is not None
