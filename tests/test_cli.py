@@ -12,7 +12,8 @@ import pytest
 
 import mecanum
 from mecanum import SimulationError, preset
-from mecanum.cli import _join_values, main
+from mecanum.cli import main
+from mecanum.cli._common import join_values
 from mecanum.io.results import read_sidecar, read_timeseries_csv, robot_to_dict
 from mecanum.io.robot_file import robot_from_dict
 
@@ -294,7 +295,7 @@ def test_join_values():
         "--t-end",
         "3",
     ]
-    assert _join_values(argv, kinds) == [
+    assert join_values(argv, kinds) == [
         "--debug",
         "forward",
         "--rates=-t",
@@ -306,7 +307,7 @@ def test_join_values():
         "--dt",
         "--t-end=3",
     ]
-    assert _join_values(["forward", "--x0", "-h"], kinds) == ["forward", "--x0", "-h"]
+    assert join_values(["forward", "--x0", "-h"], kinds) == ["forward", "--x0", "-h"]
 
 
 # -- invalid input: exit 2, one line naming the problem, no traceback, no file ---------------
@@ -760,5 +761,5 @@ def test_cli_doc_examples_run(tmp_path, capsys, monkeypatch, argv):
 
 def test_cli_doc_has_examples_of_every_command():
     assert {a[1] for a in doc_examples()} == {
-        "forward", "inverse", "simulate", "equations", "layout", "roller-study", "demo",
+        "forward", "inverse", "simulate", "allocate", "equations", "layout", "roller-study", "demo",
     }  # fmt: skip

@@ -1,0 +1,140 @@
+"""The ``mecanum`` command line (``docs/cli.md``).
+
+The command line only parses, checks, calls the library and writes files; the
+physics lives in the library. Exit codes:
+
+* 0 — success;
+* 2 — invalid input: one ``mecanum: error: ...`` line per problem on stderr;
+* 1 — a computation on valid input failed (integrator failure, divergence), with
+  the time reached.
+
+No traceback is printed unless ``--debug`` is given. Outputs are written only
+after the computation succeeded, atomically (``mecanum.io.atomic``): a failed run
+leaves no file behind.
+
+Expressions and numbers may begin with a minus sign (``--rates -0.02+0.01*t 0.5``,
+``--x0 -0.5``): every token after a flag that takes values is a value, up to the
+next flag this command knows (:func:`mecanum.cli._common.join_values`).
+
+This package assembles the parser from one module per group of commands —
+:mod:`~mecanum.cli.kinematics` (forward, inverse, layout), :mod:`~mecanum.cli.dynamics`
+(simulate, equations), :mod:`~mecanum.cli.allocate`, :mod:`~mecanum.cli.studies`
+(roller-study), :mod:`~mecanum.cli.demo` — each with ``add_parser(commands)`` and its
+handlers; what they share is in :mod:`mecanum.cli._common`.
+
+Start-up stays light: these modules import the standard library and
+:mod:`mecanum.errors` only; each command imports what it needs when it runs:
+``forward``, ``inverse`` and ``simulate`` never import matplotlib or sympy (sympy is
+for ``equations`` only), and numba is loaded only by the compiled RK4 of
+``simulate --method rk4``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable, Sequence
+
+from mecanum.cli import allocate, demo, dynamics, kinematics, studies
+from mecanum.cli._common import (
+    EXIT_COMPUTATION,
+    EXIT_INPUT,
+    EXIT_OK,
+    SWITCH,
+    Commands,
+    Flags,
+    Parser,
+    join_values,
+    lines,
+)
+from mecanum.errors import ComputationError, InputError
+
+__all__ = ["EXIT_COMPUTATION", "EXIT_INPUT", "EXIT_OK", "main"]
+
+#: The command modules, in the order of ``mecanum --help``.
+_COMMAND_MODULES = (kinematics, dynamics, allocate, studies, demo)
+
+
+def _build_parser() -> tuple[Parser, dict[str, dict[str, str]]]:
+    """The parser, and for each command the kind of each of its options."""
+    kinds: dict[str, dict[str, str]] = {"": {}}
+    parser = Parser(
+        prog="mecanum",
+        description="Model, simulate and verify omnidirectional (Mecanum / omni-wheel) robots.",
+        epilog="Exit codes: 0 success, 2 invalid input, 1 computation failed. "
+        "Details: docs/cli.md.",
+        allow_abbrev=False,
+    )
+    top = Flags(parser, kinds[""])
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of errors")
+    top.kinds["--version"] = SWITCH
+    from mecanum import __version__
+
+    parser.add_argument("--version", action="version", version=f"mecanum {__version__}")
+    sub = parser.add_subparsers(
+        dest="command", required=True, metavar="COMMAND", parser_class=Parser
+    )
+    commands = Commands(sub, kinds)
+    for module in _COMMAND_MODULES:
+        module.add_parser(commands)
+    return parser, kinds
+
+
+def _error(line: str) -> None:
+    print(f"mecanum: error: {line}", file=sys.stderr)
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line with ``argv`` (default ``sys.argv[1:]``); return the exit code.
+
+    Parameters
+    ----------
+    argv : sequence of str, optional
+        The arguments after the program name.
+
+    Returns
+    -------
+    int
+        0 success, 2 invalid input, 1 a computation that failed.
+
+    Examples
+    --------
+    >>> main(["forward", "--rates", "0", "t", "--t-end", "1", "--dt", "0.5", "--out", "/no/x.csv"])
+    2
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
+    debug = "--debug" in argv[: argv.index("--")] if "--" in argv else "--debug" in argv
+    parser, kinds = _build_parser()
+    try:
+        try:
+            args = parser.parse_args(join_values(argv, kinds))
+        except SystemExit as exc:  # --help, --version
+            return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
+        args.argv = argv
+        handler: Callable[[argparse.Namespace], int] = args.handler
+        return handler(args)
+    except InputError as exc:
+        if debug:
+            raise
+        for line in lines(exc):
+            _error(line)
+        return EXIT_INPUT
+    except ComputationError as exc:
+        if debug:
+            raise
+        for line in lines(exc):
+            _error(line)
+        return EXIT_COMPUTATION
+    except KeyboardInterrupt:
+        if debug:
+            raise
+        _error("interrupted")
+        return 130
+    except Exception as exc:  # a bug: say so in one line, never a traceback without --debug
+        if debug:
+            raise
+        _error(
+            f"internal error: {type(exc).__name__}: {exc} (run with --debug for the "
+            "traceback, and please report it)"
+        )
+        return EXIT_COMPUTATION
