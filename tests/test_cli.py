@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -654,11 +655,21 @@ def test_demo_refuses_a_missing_parent_directory(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "argv",
-    [["forward", "--rates", "0", "t", "t"], ["inverse", "--x", "t", "--y", "-t", "--psi", "t"]],
-    ids=["forward", "inverse"],
+    [
+        ["forward", "--rates", "0", "t", "t"],
+        ["inverse", "--x", "t", "--y", "-t", "--psi", "t"],
+        [
+            "trailer",
+            "--trailer",
+            str(DATA / "trailer_conventional_fixed.toml"),
+            *"--rates t t t --known 1 2 3 --theta0 0.5".split(),
+        ],
+    ],
+    ids=["forward", "inverse", "trailer"],
 )
 def test_python_m_mecanum_and_light_startup(tmp_path, argv):
-    # forward and inverse must not import matplotlib, sympy or numba (DESIGN §3: a fast start).
+    # forward, inverse and trailer must not import matplotlib, sympy or numba (DESIGN §3: a
+    # fast start).
     out = tmp_path / "o.csv"
     proc = subprocess.run(
         [
@@ -749,6 +760,8 @@ def doc_examples() -> list[str]:
 def test_cli_doc_examples_run(tmp_path, capsys, monkeypatch, argv):
     assert argv[0] == "mecanum"
     monkeypatch.chdir(tmp_path)
+    # The examples run from the repository root: its tests/data files (trailer files).
+    shutil.copytree(DATA, tmp_path / "tests" / "data")
     code, out, err = run(capsys, *argv[1:])
     assert code == 0, err
     # simulate warns (stderr) where a wheel slips; nothing else may appear there
@@ -761,5 +774,6 @@ def test_cli_doc_examples_run(tmp_path, capsys, monkeypatch, argv):
 
 def test_cli_doc_has_examples_of_every_command():
     assert {a[1] for a in doc_examples()} == {
-        "forward", "inverse", "simulate", "allocate", "equations", "layout", "roller-study", "demo",
+        "forward", "inverse", "simulate", "allocate", "trailer", "equations", "layout",
+        "roller-study", "demo",
     }  # fmt: skip
