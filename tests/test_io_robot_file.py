@@ -436,7 +436,7 @@ def test_kiwi_file_matches_the_preset_layout():
     np.testing.assert_allclose(wheel_jacobian(robot), wheel_jacobian(preset("kiwi")), **EXACT)
 
 
-@pytest.mark.parametrize("path", sorted(DATA.glob("*.toml")), ids=lambda p: p.name)
+@pytest.mark.parametrize("path", sorted(DATA.glob("*_robot.toml")), ids=lambda p: p.name)
 def test_data_files_round_trip(path):
     robot = load_robot(path)
     again = parse_robot_toml(robot_to_toml(robot), source=path.name)
