@@ -608,3 +608,83 @@ def test_every_problem_of_the_command_line_is_reported(tmp_path, capsys):
         expect="--dt must be > 0 s, got -1",
         lines=3,  # --dt, the known count, β0 ≠ θ0
     )
+
+
+# -- --dynamics (docs/theory/trailers.md §6) -------------------------------------------------
+
+#: Scenario 2 with the trailer's mass and inertia (m_T = 0.5 kg, J_T = 4e-3 kg·m²).
+MASSIVE = DATA / "trailer_conventional_fixed_massive.toml"
+
+
+def test_dynamics_prescribed_straight_motion_follows_the_closed_form(tmp_path, capsys):
+    # A robot moved straight along x at 0.1 m/s tows the trailer as the kinematics says, (T13):
+    # the dynamics only adds the forces that the motion needs.
+    out = tmp_path / "towed.csv"
+    argv = ["trailer", "--dynamics", "--trailer", str(MASSIVE), "--x", "0.1*t", "--y", "0"]
+    argv += ["--theta0", "0.5", "--t-end", "2", "--dt", "0.5", "--out", str(out)]
+    code, summary, err = run(capsys, *argv)
+    assert (code, err) == (0, ""), err
+    cols = read_timeseries_csv(out)
+    np.testing.assert_array_equal(cols["t_s"], np.arange(5) * 0.5)
+    x = 0.1 * cols["t_s"]
+    np.testing.assert_allclose(cols["x_m"], x, rtol=0, atol=ROUND_OFF)
+    theta = 2 * np.arctan(math.tan(0.25) * np.exp(-x / L))
+    np.testing.assert_allclose(cols["theta_rad"], theta, rtol=ADAPTIVE, atol=0)
+    for name in ("lambda_side_N", "hitch_Fx_N", "source_Fx_N", "source_Mz_Nm"):
+        assert name in cols
+    side = read_sidecar(out)
+    assert side["drive"] == "trajectory"
+    assert side["robot_trajectory"] == {"x": "0.1*t", "y": "0", "psi": "0"}
+    assert side["initial_state"]["theta_rad"] == 0.5 and side["scenario"] == 2
+    assert side["columns"] == list(cols)
+    assert summary.count("\n") == 1 and summary.startswith(f"wrote {out} (5 rows, ")
+    assert f"theta={theta[-1]:.6g} rad; power balance error " in summary
+
+
+def test_dynamics_torque_drive_balances_power(tmp_path, capsys):
+    out = tmp_path / "pushed.csv"
+    torques = ["1e-4", "1e-4", "2e-4", "0"]
+    argv = ["trailer", "--dynamics", "--trailer", str(MASSIVE), "--torques", *torques]
+    argv += ["--theta0", "0.5", "--bearing-friction", "1e-5", "--xdot0", "0.01"]
+    argv += ["--t-end", "1", "--dt", "0.25", "--out", str(out)]
+    code, summary, err = run(capsys, *argv)
+    assert (code, err) == (0, ""), err
+    side = read_sidecar(out)
+    assert side["drive"] == "torque" and side["torques"] == torques
+    assert side["bearing_friction_N_m_s_rad"] == 1e-5
+    assert side["initial_state"]["xdot_m_s"] == 0.01
+    assert side["checks"]["power_balance_error"] < 1e-8
+    assert side["checks"]["constraint_residual_m_s"] < 1e-12
+    assert "kkt_reduced_difference" in side["checks"] and side["solver"]["method"] == "DOP853"
+    cols = read_timeseries_csv(out)
+    assert cols["dissipated_energy_J"][-1] > 0
+    np.testing.assert_array_equal(cols["M3_Nm"], 2e-4)
+    assert summary.count("\n") == 1 and "; power balance error " in summary
+
+
+def test_dynamics_without_trailer_masses_names_the_keys(tmp_path, capsys):
+    argv = ["trailer", "--dynamics", "--trailer", str(FILES[2]), "--torques", "0", "0", "0"]
+    argv += ["0", *TIMES, "--out", str(tmp_path / "x.csv")]
+    err = assert_error(capsys, tmp_path, *argv, code=2, expect="trailer.mass_kg", lines=2)
+    assert "trailer.inertia_kg_m2" in err
+
+
+@pytest.mark.parametrize(
+    "extra, expect",
+    [
+        (("--known", "1", "2", "3"), "--known belong to a kinematic run"),
+        (("--rates", "1", "--known", "1"), "--rates, --known belong to a kinematic run"),
+    ],
+)
+def test_dynamics_refuses_the_flags_of_a_kinematic_run(tmp_path, capsys, extra, expect):
+    argv = ["trailer", "--dynamics", "--trailer", str(MASSIVE), "--x", "t", "--y", "0"]
+    argv += [*extra, *TIMES, "--out", str(tmp_path / "x.csv")]
+    assert_error(capsys, tmp_path, *argv, code=2, expect=expect)
+
+
+def test_dynamics_reaching_the_hitch_angle_limit_exits_1(tmp_path, capsys):
+    trailer = tmp_path / "limited.toml"
+    trailer.write_text(MASSIVE.read_text() + "hitch_angle_limit_deg = 20\n")
+    argv = ["trailer", "--dynamics", "--trailer", str(trailer), "--x", "0.1*t", "--y", "0"]
+    argv += ["--psi", "t", *TIMES, "--out", str(tmp_path / "x.csv")]
+    assert_error(capsys, tmp_path, *argv, code=1, expect="t = 0.34906585 s: the articulation")

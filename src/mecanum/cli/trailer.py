@@ -6,7 +6,9 @@ drives robot and trailer with the rates of the known wheels and writes the motio
 (:func:`mecanum.articulated.simulate_trailer`). The known set is checked at the initial
 configuration before anything is integrated: a set that never works, or does not work
 there, is invalid input (exit 2); a singular configuration reached during the run is a
-failed computation (exit 1) with the time and the angles.
+failed computation (exit 1) with the time and the angles. With ``--dynamics`` the command
+integrates the dynamics of robot and trailer (:func:`mecanum.trailer_dynamics.simulate_towing`)
+under robot wheel torques, motor voltages or a prescribed robot motion.
 """
 
 from __future__ import annotations
@@ -19,18 +21,21 @@ from mecanum.cli._common import (
     Commands,
     UsageError,
     add_initial_pose,
+    add_initial_velocity,
     add_out,
     add_robot,
     add_solver,
     expression,
     fmt,
     initial_pose,
+    initial_velocity,
     lines,
     load_robot,
     number,
     out_path,
     solver,
     times,
+    wheels_without_motor,
     write_run,
 )
 from mecanum.errors import InputError, SingularConfigurationError
@@ -55,6 +60,20 @@ _RUN_ONLY = (
     "--rtol",
     "--out",
 )
+#: Flags of a dynamics run only: a kinematic run and --analyze refuse them.
+_DYNAMICS_ONLY = (
+    "--torques",
+    "--voltages",
+    "--x",
+    "--y",
+    "--psi",
+    "--bearing-friction",
+    "--xdot0",
+    "--ydot0",
+    "--psidot0",
+)
+#: Flags of a kinematic run only: a dynamics run refuses them.
+_KINEMATIC_ONLY = ("--rates", "--known")
 
 
 def add_parser(commands: Commands) -> None:
@@ -118,6 +137,32 @@ def add_parser(commands: Commands) -> None:
         help="initial trailer heading theta [rad]; default beta0 (trailer aligned with the "
         "rod); with a fixed joint (beta = theta) give this one",
     )
+    f.switch(
+        "--dynamics",
+        help="integrate the dynamics of robot and trailer (needs the trailer's mass_kg and "
+        "inertia_kg_m2) under --torques, --voltages or a prescribed robot motion --x, --y",
+    )
+    f.many(
+        "--torques",
+        metavar="E",
+        help="--dynamics: torque [N·m] on each robot wheel 1..n, an expression in t",
+    )
+    f.many(
+        "--voltages",
+        metavar="E",
+        help="--dynamics: voltage [V] of each robot wheel's motor 1..n, an expression in t",
+    )
+    f.one("--x", metavar="E", help="--dynamics: prescribed robot x(t) [m] of G, world frame")
+    f.one("--y", metavar="E", help="--dynamics: prescribed robot y(t) [m] of G, world frame")
+    f.one("--psi", metavar="E", help="--dynamics: prescribed robot heading psi(t) [rad]; default 0")
+    f.one(
+        "--bearing-friction",
+        default="0",
+        metavar="B",
+        help="--dynamics: viscous friction of the trailer wheel bearings [N·m·s/rad], >= 0; "
+        "default 0",
+    )
+    add_initial_velocity(f)
     add_solver(f)
     add_out(f, required=False, help="output CSV file (a run needs it)")
     f.parser.set_defaults(handler=run_trailer)
@@ -221,7 +266,15 @@ def run_trailer(args: argparse.Namespace) -> int:
     """``mecanum trailer``: describe a scenario (--analyze), or drive robot and trailer."""
     if args.analyze:
         return _run_analyze(args)
+    if args.dynamics:
+        return _run_dynamics(args)
     problems: list[str] = []
+    extra = [flag for flag in _DYNAMICS_ONLY if flag in _given(args)]
+    if extra:
+        problems.append(
+            f"{', '.join(extra)} belong to a dynamics run: give --dynamics (and drop "
+            "--rates, --known), or drop them"
+        )
     missing = [flag for flag in _RUN_FLAGS if getattr(args, flag[2:].replace("-", "_")) is None]
     if missing:
         problems.append(
@@ -326,7 +379,7 @@ def _summary(out: Path, run, n_columns: int, *, fixed: bool) -> str:
 def _run_analyze(args: argparse.Namespace) -> int:
     """``mecanum trailer --analyze``: the scenario in words."""
     problems: list[str] = []
-    extra = [flag for flag in _RUN_ONLY if flag in _given(args)]
+    extra = [flag for flag in (*_RUN_ONLY, "--dynamics", *_DYNAMICS_ONLY) if flag in _given(args)]
     if extra:
         problems.append(
             f"--analyze describes the scenario and runs nothing: {', '.join(extra)} "
@@ -339,4 +392,182 @@ def _run_analyze(args: argparse.Namespace) -> int:
     if problems:
         raise UsageError(problems=problems)
     print(model.analyze(known))
+    return EXIT_OK
+
+
+# -- dynamics -------------------------------------------------------------------------------
+
+
+def _dynamic_drive(args: argparse.Namespace, robot, problems: list[str]):
+    """(kind, texts, inputs) of --torques / --voltages / --x --y [--psi], checked; or None."""
+    given = _given(args)
+    drives = [
+        flag
+        for flag, value in (
+            ("--torques", args.torques),
+            ("--voltages", args.voltages),
+            ("--x/--y", args.x is not None or args.y is not None or args.psi is not None),
+        )
+        if value
+    ]
+    if len(drives) != 1:
+        problems.append(
+            "--dynamics needs exactly one drive: --torques E... (N·m), --voltages E... (V), "
+            "one per robot wheel, or a prescribed robot motion --x E --y E [--psi E]"
+            + (f"; got {', '.join(drives)}" if drives else "")
+        )
+        return None
+    (drive,) = drives
+    if drive == "--x/--y":
+        missing = [f for f, v in (("--x", args.x), ("--y", args.y)) if v is None]
+        if missing:
+            problems.append(
+                f"a prescribed robot motion needs --x E and --y E; missing: {', '.join(missing)}"
+            )
+        velocity = [f for f in ("--xdot0", "--ydot0", "--psidot0") if f in given]
+        if velocity:
+            problems.append(
+                f"{', '.join(velocity)}: a prescribed robot motion gives its own initial "
+                "velocity; drop them"
+            )
+        texts = {"--x": args.x, "--y": args.y, "--psi": "0" if args.psi is None else args.psi}
+        for flag, text in texts.items():
+            if text is not None:
+                expression(text, flag, problems)
+        return "trajectory", texts, None
+    flag = drive
+    texts = args.torques if flag == "--torques" else args.voltages
+    exprs = [expression(text, f"{flag}[{i}]", problems) for i, text in enumerate(texts, 1)]
+    kind = "torque" if flag == "--torques" else "voltage"
+    if robot is not None:
+        if len(texts) != robot.n_wheels:
+            problems.append(
+                f"{flag} gives {len(texts)} expression(s) but robot {robot.name!r} has "
+                f"{robot.n_wheels} wheels; give one per robot wheel, in the order "
+                f"1..{robot.n_wheels}"
+            )
+        if kind == "voltage":
+            missing = wheels_without_motor(robot)
+            if missing:
+                problems.append(
+                    f"--voltages: robot {robot.name!r} has no motor for wheel(s) "
+                    f"{', '.join(missing)}: add [motor] (or [wheels.motor]) to the robot file "
+                    "(docs/formats.md), or drive with --torques"
+                )
+    return kind, list(texts), exprs
+
+
+def _run_dynamics(args: argparse.Namespace) -> int:
+    """``mecanum trailer --dynamics``: robot and trailer under torques, voltages or a motion."""
+    problems: list[str] = []
+    given = _given(args)
+    extra = [flag for flag in _KINEMATIC_ONLY if flag in given]
+    if extra:
+        problems.append(
+            f"{', '.join(extra)} belong to a kinematic run (known wheel rates): drop them with "
+            "--dynamics, which is driven by --torques, --voltages or --x/--y"
+        )
+    missing = [
+        f for f in ("--t-end", "--dt", "--out") if getattr(args, f[2:].replace("-", "_")) is None
+    ]
+    if missing:
+        problems.append(f"a dynamics run needs --t-end, --dt, --out; missing: {', '.join(missing)}")
+    args.times = times(args, problems) if args.t_end is not None and args.dt is not None else None
+    options = solver(args, args.times[2] if args.times else None, problems)
+    pose0 = initial_pose(args, problems)
+    vel0 = initial_velocity(args, problems)
+    beta0 = number(args.beta0, "--beta0", problems, " [rad]")
+    theta0 = number(args.theta0, "--theta0", problems, " [rad]")
+    friction = number(args.bearing_friction, "--bearing-friction", problems, " [N·m·s/rad]")
+    if friction is not None and not friction >= 0:
+        problems.append(f"--bearing-friction must be >= 0 N·m·s/rad, got {args.bearing_friction}")
+    out = out_path(args.out, "--out", problems) if args.out is not None else None
+    robot = load_robot(args.robot, problems)
+    trailer = _trailer(args, problems)
+    drive = _dynamic_drive(args, robot, problems)
+    model = None
+    if robot is not None and trailer is not None:
+        from mecanum.trailer_dynamics import TowingModel
+
+        try:  # the masses the dynamics needs, in the library's words (the trailer's keys)
+            model = TowingModel.of(robot, trailer)
+        except InputError as exc:
+            problems.extend(lines(exc))
+    if (
+        model is not None
+        and model.kinematics.fixed
+        and beta0 is not None
+        and theta0 is not None
+        and beta0 != theta0
+    ):
+        problems.append(
+            f"--beta0 {args.beta0} differs from --theta0 {args.theta0}, but the rod–trailer "
+            f"joint of {args.trailer} is fixed (β = θ): give --theta0 only"
+        )
+    if problems:
+        raise UsageError(problems=problems)
+
+    from mecanum.io.trailer_file import trailer_to_dict
+    from mecanum.trailer_dynamics import simulate_towing
+
+    kind, texts, exprs = drive
+    t_start, t_end, dt = args.times
+    keywords: dict = {}
+    if kind == "trajectory":
+        from mecanum.trajectory import ExpressionTrajectory
+
+        keywords["robot_trajectory"] = ExpressionTrajectory.from_strings(
+            texts["--x"], texts["--y"], texts["--psi"], names=tuple(texts)
+        )
+        if any(flag in given for flag in ("--x0", "--y0", "--psi0")):
+            keywords["initial_pose"] = tuple(pose0)  # a check: it must match the motion
+    else:
+        keywords["torques" if kind == "torque" else "voltages"] = exprs
+        keywords["initial_pose"] = tuple(pose0)
+        keywords["initial_velocity_world"] = tuple(vel0)
+    run = simulate_towing(
+        robot,
+        trailer,
+        t_end=t_end,
+        dt=dt,
+        t_start=t_start,
+        beta0=beta0,
+        theta0=theta0,
+        bearing_friction=friction,
+        **keywords,
+        **options,
+    )
+    x0, y0, psi_0 = (float(v) for v in run.pose[0])
+    xd0, yd0, psid0 = (float(v) for v in run.velocity_world[0])
+    inputs = {
+        "trailer_source": args.trailer,
+        "trailer": trailer_to_dict(trailer),
+        "scenario": model.kinematics.scenario,
+        "drive": kind,
+        {"torque": "torques", "voltage": "voltages", "trajectory": "robot_trajectory"}[kind]: (
+            {"x": texts["--x"], "y": texts["--y"], "psi": texts["--psi"]}
+            if kind == "trajectory"
+            else texts
+        ),
+        "bearing_friction_N_m_s_rad": friction,
+        "initial_state": {
+            "x_m": x0,
+            "y_m": y0,
+            "psi_rad": psi_0,
+            "beta_rad": float(run.beta[0]),
+            "theta_rad": float(run.theta[0]),
+            "xdot_m_s": xd0,
+            "ydot_m_s": yd0,
+            "psidot_rad_s": psid0,
+        },
+    }
+    columns = run.columns()
+    write_run(run, out, args, inputs, columns=columns, extra={"checks": run.checks})
+    x, y, psi = run.pose[-1]
+    print(
+        f"wrote {out} ({run.t.size} rows, {len(columns)} columns); final pose x={fmt(x)} m, "
+        f"y={fmt(y)} m, psi={fmt(psi)} rad; beta={fmt(run.beta[-1])} rad, "
+        f"theta={fmt(run.theta[-1])} rad; power balance error "
+        f"{run.checks['power_balance_error']:.2g}"
+    )
     return EXIT_OK
