@@ -53,7 +53,6 @@ __all__ = [
     "plain_float_rk4",
     "simulate_argv",
     "state_difference",
-    "substep_grid",
     "torque_expressions",
     "torque_functions",
 ]
@@ -214,46 +213,6 @@ def final_state(run) -> np.ndarray:
     return np.concatenate(
         [run.pose[-1], run.wheel_angles[-1], run.velocity_world[-1], run.wheel_rates[-1]]
     )
-
-
-def substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """The RK4 substep boundaries of ``_rk4_compiled`` without a Python loop (proposed).
-
-    For output times ``t`` (N,): each interval [t_k, t_k+1] is cut into
-    m_k = max(1, ⌈(t_k+1 − t_k)/step⌉) equal substeps. Returns the boundaries (S + 1,) and
-    the flags (S + 1,) that are True at output rows — bit for bit what today's loop builds
-    (checked in :func:`rk4_vs_naive` before anything is timed).
-    """
-    span = np.diff(t)
-    m = np.maximum(1, np.ceil(span / step * (1 - 1e-12))).astype(np.int64)
-    h = span / m
-    ends = np.cumsum(m)
-    owner = np.repeat(np.arange(span.size), m)
-    j = np.arange(1, ends[-1] + 1) - np.repeat(ends - m, m)
-    times = np.empty(ends[-1] + 1)
-    times[0] = t[0]
-    times[1:] = t[owner] + h[owner] * j
-    times[ends] = t[1:]
-    record = np.zeros(times.size, dtype=bool)
-    record[0] = True
-    record[ends] = True
-    return times, record
-
-
-def _substep_grid_loop(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """Today's loop of ``mecanum.simulate.dynamic._rk4_compiled``, copied to be timed alone."""
-    pieces, record = [np.array([t[0]])], [np.array([True])]
-    for k in range(t.size - 1):
-        span = t[k + 1] - t[k]
-        m = max(1, math.ceil(span / step * (1 - 1e-12)))
-        h = span / m
-        inner = t[k] + h * np.arange(1, m + 1)
-        inner[-1] = t[k + 1]
-        pieces.append(inner)
-        flags = np.zeros(m, dtype=bool)
-        flags[-1] = True
-        record.append(flags)
-    return np.concatenate(pieces), np.concatenate(record)
 
 
 def plain_float_rk4(robot: RobotSpec, torques: Sequence[Callable], t_end: float, step: float):
@@ -458,24 +417,13 @@ def _measure(quick: bool) -> _Measured:
         T_END=T_END,
         STEP=STEP,
         kernel=_kernels.rk4_dynamics,
-        grid_loop=_substep_grid_loop,
-        grid_vec=substep_grid,
     )
     statements = {}
     for tag, dt in OUTPUTS.items():
-        # correctness before timing: both grid builders give the kernel's own grid
-        args = _kernel_arguments(robot, T_END, dt)
-        t_out = np.asarray(ours(robot, T_END, dt, method="rk4", step=STEP).t)
-        for build in (substep_grid, _substep_grid_loop):
-            times, record = build(t_out, STEP)
-            if not (np.array_equal(times, args[1]) and np.array_equal(record, args[4])):
-                raise AssertionError(f"{build.__name__} does not reproduce the kernel's grid")
-        g[f"args{tag}"], g[f"t_out{tag}"] = args, t_out
+        g[f"args{tag}"] = _kernel_arguments(robot, T_END, dt)
         statements |= {
             f"rk4_10s{tag}_ms": f"ours(robot, T_END, {dt!r}, method='rk4', step=STEP)",
             f"rk4_kernel_10s{tag}_ms": f"kernel(*args{tag})",
-            f"rk4_grid_loop{tag}_ms": f"grid_loop(t_out{tag}, STEP)",
-            f"rk4_grid_vectorized{tag}_ms": f"grid_vec(t_out{tag}, STEP)",
         }
     best: dict[str, float] = {}
     naive_s = math.inf
@@ -495,15 +443,9 @@ def _measure(quick: bool) -> _Measured:
     m["naive_simulated_s"] = naive_t_end
     m["naive_derive_s"] = derive_s
     for tag in OUTPUTS:
-        projected = (
-            m[f"rk4_10s{tag}_ms"] - m[f"rk4_grid_loop{tag}_ms"] + m[f"rk4_grid_vectorized{tag}_ms"]
-        )
-        m[f"rk4_10s{tag}_projected_ms"] = projected
         m[f"naive_over_ours{tag}"] = naive / m[f"rk4_10s{tag}_ms"]
-        m[f"naive_over_ours{tag}_projected"] = naive / projected
         m[f"naive_over_kernel{tag}"] = naive / m[f"rk4_kernel_10s{tag}_ms"]
         m[f"ours_realtime_factor{tag}"] = T_END / (m[f"rk4_10s{tag}_ms"] / 1e3)
-        m[f"ours_realtime_factor{tag}_projected"] = T_END / (projected / 1e3)
     m["kernel_realtime_factor"] = T_END / (m["rk4_kernel_10s_ms"] / 1e3)
     m["naive_realtime_factor"] = T_END / (naive / 1e3)
     m["mujoco_realtime_factor"] = None
@@ -573,24 +515,6 @@ def rk4_vs_naive(quick: bool) -> Result:
                 "ms",
                 f"{m[f'rk4_kernel_10s{tag}_ms'] / total:.0%} of the call",
             ),
-            Row(
-                "  of which the Python loop building the substep grid",
-                m[f"rk4_grid_loop{tag}_ms"],
-                "ms",
-                f"{m[f'rk4_grid_loop{tag}_ms'] / total:.0%} of the call",
-            ),
-            Row(
-                "  the same grid built with numpy (proposed substep_grid)",
-                m[f"rk4_grid_vectorized{tag}_ms"],
-                "ms",
-                "bit-identical grid",
-            ),
-            Row(
-                "  projected with the proposed grid",
-                m[f"rk4_10s{tag}_projected_ms"],
-                "ms",
-                faster(m[f"rk4_10s{tag}_projected_ms"]),
-            ),
         ]
     rows += [
         Row(
@@ -632,13 +556,10 @@ def rk4_vs_naive(quick: bool) -> Result:
         f"Naive: state (q, q̇) of size 14, one KKT solve (11 × 11) per stage, "
         f"{T_END / STEP:,.0f} steps × 4 stages, only the final state kept; minimum of "
         f"{res.naive_repeat} run(s){scaled}. Ours: minimum of interleaved repeats after a call "
-        "that loaded the compiled kernel; 'projected' = the call − the grid loop + the numpy "
-        "grid.",
+        "that loaded the compiled kernel.",
         f"Ours {verdict} the target of ≥ {TARGET_NAIVE_RATIO:,.0f}× with 10 ms output "
-        f"({ratio:,.0f}×; {m['naive_over_ours_projected']:,.0f}× projected with the proposed "
-        f"grid); with 1 ms output {m['naive_over_ours_dt1ms']:,.0f}× "
-        f"({m['naive_over_ours_dt1ms_projected']:,.0f}× projected); the kernel alone "
-        f"{m['naive_over_kernel']:,.0f}×.",
+        f"({ratio:,.0f}×); with 1 ms output {m['naive_over_ours_dt1ms']:,.0f}×; the kernel "
+        f"alone {m['naive_over_kernel']:,.0f}×.",
         f"Agreement at t = {res.naive_t_end:g} s: ‖Δ‖∞/‖ref‖∞ per group of the state "
         "(position relative to the distance travelled, heading, wheel angles, velocities); "
         "'pose' is the worse of position and heading, 'state' the worst group. The reference "
@@ -661,14 +582,7 @@ def realtime_factor(quick: bool) -> Result:
     unit = "sim s / s"
     rows = [
         Row("ours: simulate_dynamics(rk4), 10 ms output", m["ours_realtime_factor"], unit, ""),
-        Row("  projected with the proposed grid", m["ours_realtime_factor_projected"], unit, ""),
         Row("ours: simulate_dynamics(rk4), 1 ms output", m["ours_realtime_factor_dt1ms"], unit, ""),
-        Row(
-            "  projected with the proposed grid",
-            m["ours_realtime_factor_dt1ms_projected"],
-            unit,
-            "",
-        ),
         Row("ours: the compiled kernel alone", m["kernel_realtime_factor"], unit, ""),
         Row("naive sympy + KKT RK4", m["naive_realtime_factor"], unit, ""),
     ]

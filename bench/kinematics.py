@@ -17,25 +17,6 @@ N_BATCH = 1_000_000
 TARGET_FLOOR_RATIO = 1.5
 
 
-#: Rows per chunk of the chunked product: 32,768 × 4 wheels × 8 B = 1 MB of output, which
-#: stays in L2 while BLAS writes it, so memory sees one read of ν and one write of φ̇.
-CHUNK = 32_768
-
-
-def inverse_chunked(JT: np.ndarray, nu: np.ndarray, out: np.ndarray | None = None) -> np.ndarray:
-    """The proposed ``KinematicModel.inverse(twist, out=None)``: φ̇ = ν J_Bᵀ, chunk by chunk.
-
-    ``JT`` is J_Bᵀ, C-contiguous (3, n); ``nu`` (..., 3) float64 C-contiguous; ``out``
-    (..., n) float64 C-contiguous or None. numpy only (the core's import contract).
-    """
-    n = JT.shape[1]
-    flat = nu.reshape(-1, 3)
-    res = np.empty((flat.shape[0], n)) if out is None else out.reshape(-1, n)
-    for start in range(0, flat.shape[0], CHUNK):
-        np.matmul(flat[start : start + CHUNK], JT, out=res[start : start + CHUNK])
-    return res.reshape(*nu.shape[:-1], n)
-
-
 def _numba_kernel():
     """A compiled loop writing J ν into a preallocated output (bench only: the core may not
     import numba)."""
@@ -68,7 +49,8 @@ def batch_inverse(quick: bool) -> Result:
     np.copyto(dst, src)
 
     def fused_out(nu, J, out, tmp):
-        # today's algorithm of KinematicModel.inverse, with preallocated outputs
+        # the former algorithm of KinematicModel.inverse (three broadcast multiply-adds),
+        # with preallocated outputs
         np.multiply(nu[:, 0, None], J[:, 0], out=out)
         np.multiply(nu[:, 1, None], J[:, 1], out=tmp)
         np.add(out, tmp, out=out)
@@ -83,14 +65,14 @@ def batch_inverse(quick: bool) -> Result:
     checks = {
         "fused": lambda: fused_out(nu[:100_000], J, out[:100_000], tmp[:100_000]),
         "matmul": lambda: np.matmul(nu[:100_000], JT, out=out[:100_000]),
-        "chunked": lambda: inverse_chunked(JT, nu[:100_000], out[:100_000]),
+        "inverse_out": lambda: model.inverse(nu[:100_000], out=out[:100_000]),
         "numba": lambda: kernel(nu[:100_000], J, out[:100_000]),
     }
     for name, fill in checks.items():
         out.fill(np.nan)
         fill()
         np.testing.assert_allclose(out[:100_000], ref, rtol=1e-13, atol=1e-12, err_msg=name)
-    np.testing.assert_allclose(inverse_chunked(JT, nu[:100_000]), ref, rtol=1e-13, atol=1e-12)
+    np.testing.assert_allclose(nu[:100_000] @ JT, ref, rtol=1e-13, atol=1e-12)
 
     g = dict(
         model=model,
@@ -104,22 +86,20 @@ def batch_inverse(quick: bool) -> Result:
         np=np,
         fused_out=fused_out,
         kernel=kernel,
-        chunked=inverse_chunked,
     )
     variants = {  # key: (statement, label)
         "copy_floor": ("np.copyto(dst, src)", "np.copyto of an (N, 4) float64 array (floor)"),
-        "ik_batch": ("model.inverse(nu)", "KinematicModel.inverse(nu) (today)"),
+        "ik_batch": ("model.inverse(nu)", "KinematicModel.inverse(nu) (chunked matmul)"),
+        "ik_out": (
+            "model.inverse(nu, out=out)",
+            "KinematicModel.inverse(nu, out=out) (chunked matmul, preallocated)",
+        ),
         "ik_out_fused": (
             "fused_out(nu, J, out, tmp)",
-            "today's algorithm into preallocated out= arrays",
+            "broadcast multiply-adds into out= (former algorithm)",
         ),
-        "ik_matmul": ("nu @ JT", "nu @ J.T, allocating"),
-        "ik_out_matmul": ("np.matmul(nu, JT, out=out)", "np.matmul(nu, J.T, out=out), one call"),
-        "ik_chunked": ("chunked(JT, nu)", f"chunked np.matmul ({CHUNK:,} rows), allocating"),
-        "ik_out_chunked": (
-            "chunked(JT, nu, out)",
-            f"chunked np.matmul ({CHUNK:,} rows) into out= (proposed)",
-        ),
+        "ik_matmul": ("nu @ JT", "single unchunked matmul nu @ J.T, allocating"),
+        "ik_out_matmul": ("np.matmul(nu, JT, out=out)", "single unchunked matmul into out="),
         "ik_out_numba": ("kernel(nu, J, out)", "numba loop into out= (bench only)"),
     }
     per_sample = 1e9 / N_BATCH
@@ -144,9 +124,9 @@ def batch_inverse(quick: bool) -> Result:
         f"{N_BATCH * 4 * 8 / 1e6:.0f} MB, the size of the output. Minimum of {repeat} "
         "interleaved repeats.",
         f"KinematicModel.inverse {verdict} the target of ≤ {TARGET_FLOOR_RATIO}× the floor "
-        f"({ik / floor:.2f}×). The proposed chunked matmul reaches "
-        f"{ns['ik_out_chunked'] / floor:.2f}× into out= and {ns['ik_chunked'] / floor:.2f}× "
-        "allocating.",
+        f"({ik / floor:.2f}× allocating, {ns['ik_out'] / floor:.2f}× into out=); the former "
+        f"broadcast multiply-adds take {ns['ik_out_fused'] / floor:.2f}×, a single unchunked "
+        f"matmul {ns['ik_out_matmul'] / floor:.2f}× into out=.",
     ]
     return Result(
         "kinematics.batch_inverse",

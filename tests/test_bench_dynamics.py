@@ -122,16 +122,31 @@ def test_naive_and_ours_differ_at_order_four(thesis_naive):
     assert ORDER_FOUR[0] < gaps[0] / gaps[1] < ORDER_FOUR[1], gaps
 
 
-def test_substep_grid_is_todays_grid():
-    # the proposed vectorised grid is bit-identical to the loop in _rk4_compiled
+@pytest.mark.parametrize(
+    ("t_end", "dt", "step"),
+    [(1.0, 1e-3, 1e-3), (1.0, 0.01, 1e-3), (0.95, 0.1, 0.03), (10.0, 1e-3, 1e-3), (0.3, 0.1, 0.07)],
+)
+def test_substep_grid_partitions_each_output_interval(t_end, dt, step):
+    # a property check of mecanum's grid, independent of how it is built: every output
+    # interval is cut into equal substeps no longer than the step, and the output times are
+    # boundaries exactly (and the only flagged ones)
     from mecanum.simulate import output_times
+    from mecanum.simulate.dynamic import _substep_grid
 
-    for t_end, dt, step in ((1.0, 1e-3, 1e-3), (1.0, 0.01, 1e-3), (0.95, 0.1, 0.03)):
-        t = output_times(0.0, t_end, dt)
-        times, record = bd.substep_grid(t, step)
-        loop_times, loop_record = bd._substep_grid_loop(t, step)
-        assert np.array_equal(times, loop_times) and np.array_equal(record, loop_record)
-        np.testing.assert_array_equal(times[record], t)
+    t = output_times(0.0, t_end, dt)
+    times, record = _substep_grid(t, step)
+    assert times.shape == record.shape and record.dtype == bool
+    np.testing.assert_array_equal(times[record], t)
+    assert np.all(np.diff(times) > 0)
+    rows = np.flatnonzero(record)
+    for k in range(t.size - 1):
+        inner = times[rows[k] : rows[k + 1] + 1]
+        span = t[k + 1] - t[k]
+        substeps = np.diff(inner)
+        assert substeps.max() <= step * (1 + 1e-9), (k, substeps.max())
+        np.testing.assert_allclose(substeps, span / substeps.size, rtol=1e-9, atol=0)
+        # as few substeps as the step allows
+        assert substeps.size == max(1, int(np.ceil(span / step * (1 - 1e-12))))
 
 
 def test_command_argv_uses_the_same_torques():
