@@ -15,6 +15,7 @@ import dataclasses
 import html
 import json
 import math
+import re
 import shutil
 from html.parser import HTMLParser
 
@@ -30,6 +31,7 @@ from mecanum.motor import MAXON_DCX16S
 from mecanum.report import demo as demo_module
 from mecanum.report.demo import build_demo
 from mecanum.report.html import Report, ReportFigure, ReportTable
+from mecanum.report.sections import kinematics as kinematics_sections
 from mecanum.trajectory import circle, diagonal_line, thesis_lissajous
 
 R, L, D = 0.01, 0.1, 0.05
@@ -49,6 +51,10 @@ KEYS = [
     "fig2_12",
     "allocation_energy",
     "feasibility",
+    "trailer_matrices",
+    "trailer_singularity",
+    "fig2_16",
+    "fig2_19",
 ]
 #: The sections of thesis §2.5 (keys above) and the start of their headings.
 S25_SECTIONS = {
@@ -56,6 +62,13 @@ S25_SECTIONS = {
     "fig2_12": "Figs 2.12 and 2.14",
     "allocation_energy": "Energy — the min-ΣM² allocation",
     "feasibility": "Feasibility on the Maxon DCX 16 S",
+}
+#: The sections of thesis §2.6 (keys above) and the start of their headings.
+S26_SECTIONS = {
+    "trailer_matrices": "Robot–trailer constraint matrices (§2.6)",
+    "trailer_singularity": "Scenario 1 — the rod folds onto the trailer axle",
+    "fig2_16": "Figs 2.16–2.18 — scenario 2",
+    "fig2_19": "Figs 2.19–2.21 — scenario 4",
 }
 SECTIONS = [
     "The robot and the conventions",
@@ -71,6 +84,7 @@ SECTIONS = [
     "The printed equations (8)–(10) against the corrected ones",
     "Voltage drive",
     *S25_SECTIONS.values(),
+    *S26_SECTIONS.values(),
 ]
 #: The demo's dynamic runs are DOP853 at rtol 1e-12; what the report promises (and the
 #: tests hold it to) is 1e-9 relative. Measured: ≤ 2e-14 for the polynomial closed forms of
@@ -694,6 +708,236 @@ def test_feasibility_section_states_k_and_the_duration(out):
     assert f"k ≥ ({np.max(cols['P_mech_W']):.4g}/" in text
 
 
+# -- thesis §2.6: the robot towing a trailer ---------------------------------------------------
+
+#: ERRATA TR3 (tests/test_articulated.py): scenario 1, known {1, 2, 3, 5}, φ̇5 = 0.05 t,
+#: β0 = 0.4, θ0 = 0.1 meets β − θ = −90° at t* = 9.78413919 s.
+T_STAR = 9.78413919
+#: ERRATA TR11, the demo's trailer: rod, half track, wheel radius [m]; rollers ±45°.
+L_ROD, P_HALF, R_T = 0.3, 0.1, 0.0645
+#: The towed start of Figs 2.16–2.18, θ0 [rad] (the demo's choice).
+THETA0 = 0.5
+
+
+class _Tables(HTMLParser):
+    """The tables of some HTML: caption, header, rows of cells and the marked cells."""
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.tables: list[dict] = []
+        self._tag: str | None = None
+        self._text = ""
+        self._marked = False
+        self._row: list[str] = []
+
+    def handle_starttag(self, tag, attrs):
+        if tag == "table":
+            self.tables.append({"caption": "", "header": [], "rows": [], "marked": set()})
+        elif tag == "tr":
+            self._row = []
+        elif tag in ("caption", "th", "td"):
+            self._tag, self._text = tag, ""
+            self._marked = "marked" in (dict(attrs).get("class") or "").split()
+
+    def handle_endtag(self, tag):
+        table = self.tables[-1] if self.tables else None
+        if tag == self._tag and table is not None:
+            text = self._text.strip()
+            if tag == "caption":
+                table["caption"] = text
+            elif tag == "th":
+                table["header"].append(text)
+            else:
+                if self._marked:
+                    table["marked"].add((len(table["rows"]), len(self._row)))
+                self._row.append(text)
+            self._tag = None
+        elif tag == "tr" and table is not None and self._row:
+            table["rows"].append(self._row)
+
+    def handle_data(self, data):
+        if self._tag:
+            self._text += data
+
+
+def _tables(out, start: str) -> list[dict]:
+    parser = _Tables()
+    parser.feed(_section(out, start))
+    parser.close()
+    return parser.tables
+
+
+@pytest.mark.parametrize("key", list(S26_SECTIONS))
+def test_section_2_6_has_its_figure(out, key):
+    body = _section(out, S26_SECTIONS[key])
+    srcs = [m.split('"', 1)[0] for m in body.split('<img src="')[1:]]
+    assert len(srcs) == 1
+    data = base64.b64decode(srcs[0].split(",", 1)[1])
+    assert data == (out / f"{key}.png").read_bytes() and data.startswith(_PNG)
+    assert f'href="{key}.csv"' in body
+
+
+def test_towed_straight_csv_follows_the_closed_form(out):
+    """Figs 2.16–2.18, ERRATA TR4: φ̇1..3 = 0.5 t drive G along x = R t²/4 and the trailer
+    obeys tan(θ/2) = tan(θ0/2) e^(−x_G/l) (docs/theory/trailers.md (T13)) — exact, so the
+    report's 1e-9 relative promise is the tolerance."""
+    cols = read_timeseries_csv(out / "fig2_16.csv")
+    t, x, theta = cols["t_s"], cols["x_m"], cols["theta_rad"]
+    np.testing.assert_allclose(x, R * t**2 / 4, rtol=CLOSED_FORM, atol=0)
+    towed = 2 * np.arctan(math.tan(THETA0 / 2) * np.exp(-x / L_ROD))
+    np.testing.assert_allclose(theta, towed, rtol=CLOSED_FORM, atol=0)
+    assert theta[-1] == pytest.approx(0.2210379, abs=1e-7)  # ERRATA TR4: 0.221
+    # T = G − l e1(θ) (hitch at G, joint at T).
+    np.testing.assert_allclose(cols["xT_m"], x - L_ROD * np.cos(theta), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(cols["yT_m"], -L_ROD * np.sin(theta), rtol=0, atol=1e-15)
+    # Rolling rows with θ̇ = −ẋ sin θ / l: φ̇5,6 = ẋ (cos θ ± (p/l) sin θ) / R_t.
+    xd = cols["xdot_m_s"]
+    for k, sign in ((5, 1), (6, -1)):
+        rate = xd * (np.cos(theta) + sign * P_HALF / L_ROD * np.sin(theta)) / R_T
+        np.testing.assert_allclose(cols[f"phidot{k}_rad_s"], rate, rtol=0, atol=1e-12)
+    side = read_sidecar(out / "fig2_16.csv")
+    assert side["inputs"]["theta0_rad"] == THETA0 and side["inputs"]["known_wheels"] == [1, 2, 3]
+    assert side["trailer"]["trailer"]["rod_length_m"] == L_ROD
+
+
+def test_the_printed_lateral_row_pushes_the_trailer_away(out):
+    """ERRATA TR4: with +l the trailer obeys tan(θ/2) = tan(θ0/2) e^(+x_G/l) and swings out."""
+    cols = read_timeseries_csv(out / "fig2_16.csv")
+    x, theta = cols["printed_x_m"], cols["printed_theta_rad"]
+    # The robot does not feel the trailer (the steps differ: the trailer's state sets them).
+    np.testing.assert_allclose(x, R * cols["t_s"] ** 2 / 4, rtol=CLOSED_FORM, atol=0)
+    assert np.all(np.diff(theta) > 0)
+    pushed = 2 * np.arctan(math.tan(THETA0 / 2) * np.exp(+x / L_ROD))
+    np.testing.assert_allclose(theta, pushed, rtol=CLOSED_FORM, atol=0)
+    assert theta[-1] == pytest.approx(1.0624082, abs=1e-7)  # ERRATA TR4: 1.06
+    text = _text(out, S26_SECTIONS["fig2_16"])
+    assert "θ(10 s) = 1.06241 rad" in text and "instead of 0.221038 rad" in text
+
+
+def test_singularity_section_reports_the_time_and_the_message(out):
+    text = _text(out, S26_SECTIONS["trailer_singularity"])
+    found = re.search(r"So t\* = ([0-9.]+) s", text)
+    assert found is not None
+    assert abs(float(found.group(1)) - T_STAR) <= 1e-6
+    # mecanum's own message, verbatim (SingularConfigurationError).
+    assert "t = 9.78413919 s: the motion reaches a singular configuration" in text
+    assert "β − θ = -90°" in text and "known wheels {1, 2, 3, 5} no longer determine it" in text
+    cols = read_timeseries_csv(out / "trailer_singularity.csv")
+    gamma = cols["beta_minus_theta_rad"]
+    np.testing.assert_array_equal(gamma, cols["beta_rad"] - cols["theta_rad"])
+    assert np.all(np.diff(gamma) < 0)
+    assert T_STAR - cols["t_s"][-1] == pytest.approx(1e-6, abs=1e-8)
+    # At 1 µs before the fold, cos(β − θ) ≈ 1.14 √(t* − t): β − θ is 0.065° from −90°.
+    assert gamma[-1] == pytest.approx(-math.pi / 2, abs=2e-3)
+    side = read_sidecar(out / "trailer_singularity.csv")
+    assert abs(side["singular_configuration"]["t_star_s"] - T_STAR) <= 1e-6
+
+
+def test_dof_table_reads_4_3_5_4(out):
+    """The model's DOF from the rank, the thesis' counts beside them, and TR10."""
+    tables = _tables(out, S26_SECTIONS["trailer_matrices"])
+    dof = next(t for t in tables if t["caption"].startswith("Degrees of freedom"))
+    column = {h: [row[j] for row in dof["rows"]] for j, h in enumerate(dof["header"])}
+    assert column["scenario"] == ["1", "2", "3", "4"]
+    assert column["DOF (model)"] == ["4", "3", "5", "4"]
+    assert column["DOF (thesis)"] == ["4", "3", "5", "4"]
+    assert column["trailer wheel rates needed"] == ["1", "0", "2", "1"]  # TR10
+    assert column["known sets of DOF wheels (model)"][0].startswith("15: 0 always, 14 except")
+    side = read_sidecar(out / "trailer_matrices.csv")
+    assert side["dof"] == {"scenario_1": 4, "scenario_2": 3, "scenario_3": 5, "scenario_4": 4}
+
+
+def _marked(table) -> set[tuple[str, str]]:
+    return {(table["rows"][i][1], table["header"][j]) for i, j in table["marked"]}
+
+
+def test_matrix_tables_mark_where_the_printed_rows_differ(out):
+    """At ψ = 0.3, β = 0.9, θ = 0.2 rad: the marked cells are exactly the errata's entries."""
+    tables = _tables(out, S26_SECTIONS["trailer_matrices"])
+    by = {int(t["caption"].split()[1]): t for t in tables if t["caption"].startswith("Scenario ")}
+    rhs = "× φ̇_k on the right"
+    assert _marked(by[1]) == {("printed: scalar equation (line 819)", "β̇")}  # TR1
+    assert _marked(by[2]) == {("printed: matrix, row 7 (lines 866, 870)", "θ̇")}  # TR4
+    assert _marked(by[3]) == {  # TR6, TR7
+        ("printed: matrix, row 5 (line 899)", "θ̇"),
+        ("printed: matrix, row 5 (line 899)", rhs),
+        ("printed: scalar equation (line 893), ẋ_G for ẋ_O5", rhs),
+        ("printed: matrix, row 6 (line 899)", "β̇"),
+        ("printed: matrix, row 6 (line 899)", "θ̇"),
+        ("printed: matrix, row 6 (line 899)", rhs),
+        ("printed: scalar equation (line 895), ẋ_G for ẋ_O6", "β̇"),
+        ("printed: scalar equation (line 895), ẋ_G for ẋ_O6", "θ̇"),
+        ("printed: scalar equation (line 895), ẋ_G for ẋ_O6", rhs),
+    }
+    assert _marked(by[4]) == {  # TR9: the matrix is right; its scalar equations use R
+        ("printed: scalar equation (line 909), ẋ_G for ẋ_O5", rhs),
+        ("printed: scalar equation (line 911), ẋ_G for ẋ_O6", rhs),
+    }
+    robot = next(t for t in tables if t["caption"].startswith("Rows 1–4"))
+    assert not robot["marked"]
+    # The cells' numbers, computed here: l sin(β − θ) = 0.3 sin 0.7, and the lateral −l.
+    cells = {(row[1], h): row[j] for row in by[1]["rows"] for j, h in enumerate(by[1]["header"])}
+    assert cells[("printed: scalar equation (line 819)", "β̇")] == (
+        f"−l sin(β − θ) = {-L_ROD * math.sin(0.7):.5g}"
+    )
+    lateral = next(row for row in by[2]["rows"] if row[0].startswith("wheel 5 no side slip"))
+    assert lateral[1] == "model (T7)" and lateral[5] == "−l = -0.3"
+
+
+def test_determinant_sweeps(out):
+    """det A_U of the thesis' known sets (docs/theory/trailers.md §4), model and printed."""
+    cols = read_timeseries_csv(out / "trailer_matrices.csv")
+    a = cols["angle_rad"]
+    exact = dict(rtol=0, atol=1e-12)  # normalised determinants of 7 × 7 blocks, κ ≲ 1e3
+    # Scenario 1, {1, 2, 3, 5}: det ∝ cos(β − θ); printed the same.
+    np.testing.assert_allclose(np.abs(cols["s1_det_model_normalised"]), np.abs(np.cos(a)), **exact)
+    np.testing.assert_allclose(
+        cols["s1_det_printed_normalised"], cols["s1_det_model_normalised"], **exact
+    )
+    # Scenario 3, {1, 2, 3, 5, 6}: det ∝ sin(β − θ) (TR8); the printed rows never solve.
+    np.testing.assert_allclose(np.abs(cols["s3_det_model_normalised"]), np.abs(np.sin(a)), **exact)
+    assert np.max(np.abs(cols["s3_det_printed_normalised"])) < 1e-9
+    # Scenario 4, {1, 2, 3, 6}: constant, l cos δ6 + p sin δ6 ≠ 0 (TR9); printed the same.
+    assert np.ptp(cols["s4_det_model_normalised"]) < 1e-12
+    np.testing.assert_allclose(
+        cols["s4_det_printed_normalised"], cols["s4_det_model_normalised"], **exact
+    )
+    # Scenario 2, {1, 2, 5}: singular at ψ − θ = −atan(p/l) (TR5); +l mirrors it.
+    sweeps = read_sidecar(out / "trailer_matrices.csv")["sweeps"]["scenario_2"]
+    at = math.atan(P_HALF / L_ROD)
+    for zeros, expect in (
+        (sweeps["zeros_model_rad"], [-at, math.pi - at]),
+        (sweeps["zeros_printed_rad"], [at - math.pi, at]),
+    ):
+        np.testing.assert_allclose(sorted(zeros), expect, rtol=0, atol=1e-12)
+
+
+def test_scenario_4_follows_row_6(out):
+    """Figs 2.19–2.21: φ̇6 = 0.05 t given; θ from an independent integration of row 6 in
+    s = x_G, dθ/ds = (a − sin(θ + δ6))/k6 (the demo uses the closed form of the same ODE)."""
+    from scipy.integrate import solve_ivp
+
+    cols = read_timeseries_csv(out / "fig2_19.csv")
+    t, theta = cols["t_s"], cols["theta_rad"]
+    np.testing.assert_allclose(cols["phidot6_rad_s"], 0.05 * t, rtol=1e-15, atol=0)
+    phi4 = cols["phidot1_rad_s"] + cols["phidot2_rad_s"] - cols["phidot3_rad_s"]
+    np.testing.assert_allclose(cols["phidot4_rad_s"], phi4, rtol=0, atol=1e-12)  # Fig 2.21
+    d6 = -math.pi / 4
+    a = 2 * 0.05 * R_T * math.sin(d6) / R
+    k6 = L_ROD * math.cos(d6) + P_HALF * math.sin(d6)
+    sol = solve_ivp(
+        lambda s, th: (a - np.sin(th + d6)) / k6,
+        (0.0, cols["x_m"][-1]),
+        [0.0],
+        method="DOP853",
+        rtol=1e-13,
+        atol=1e-15,
+    )
+    assert theta[-1] == pytest.approx(sol.y[0, -1], rel=CLOSED_FORM)
+    assert np.all(np.diff(theta) > 0) and theta[-1] < math.asin(a) - d6  # below the crab angle
+    np.testing.assert_allclose(cols["theta_closed_form_rad"], theta, rtol=0, atol=1e-10)
+
+
 # -- writing -----------------------------------------------------------------------------------
 
 
@@ -712,7 +956,7 @@ def test_a_failed_computation_writes_nothing(tmp_path, monkeypatch):
     def fail(*args, **kwargs):
         raise RuntimeError("integrator failure")
 
-    monkeypatch.setattr(demo_module, "simulate_forward", fail)
+    monkeypatch.setattr(kinematics_sections, "simulate_forward", fail)
     with pytest.raises(RuntimeError):
         build_demo(tmp_path / "new", dt=1.0, dpi=20)
     assert not (tmp_path / "new").exists()
@@ -779,6 +1023,16 @@ def test_report_refuses_external_links_and_bad_images():
         ReportFigure(b"GIF89a", "c")
     with pytest.raises(ValueError, match="cells"):
         ReportTable(["a", "b"], [["1"]])
+
+
+def test_report_tables_mark_cells():
+    table = ReportTable(["a", "b"], [["1", "x"], ["2", "y"]], marked=[(1, 0), (0, 1)])
+    html_text = table.render()
+    assert html_text.count("marked") == 2
+    assert '<td class="num marked">2</td>' in html_text and '<td class="marked">x</td>' in html_text
+    assert '<td class="num">1</td>' in html_text
+    with pytest.raises(ValueError, match=r"marked cells \[\(2, 0\)\] are outside"):
+        ReportTable(["a"], [["1"]], marked=[(2, 0)])
 
 
 def test_report_write_is_atomic(tmp_path):

@@ -17,6 +17,7 @@ from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
 from mecanum.allocation import allocate, closed_loop, compare_allocations
+from mecanum.articulated import TrailerSpec, simulate_trailer
 from mecanum.dynamics.printed import simulate_printed
 from mecanum.errors import ConfigError, DomainError, ShapeError
 from mecanum.expressions import parse_expression
@@ -25,12 +26,14 @@ from mecanum.plotting import (
     ENERGY_LABELS,
     POWER_LABELS,
     draw_robot,
+    draw_trailer,
     figure_png,
     new_figure,
     plot_allocation,
     plot_allocation_comparison,
     plot_currents,
     plot_energy,
+    plot_hitch_angle,
     plot_path,
     plot_paths_compared,
     plot_pose,
@@ -40,11 +43,13 @@ from mecanum.plotting import (
     plot_torques,
     plot_tracking_error,
     plot_traction,
+    plot_trailer_paths,
     plot_voltages,
     plot_wheel_angles,
     plot_wheel_rates,
     robot_outline,
     save_figure,
+    trailer_outline,
 )
 from mecanum.simulate import inverse_trajectory, simulate_dynamics, simulate_forward
 from mecanum.studies.roller_angle import roller_study
@@ -531,3 +536,149 @@ def test_plot_tracking_error_is_the_closed_loop_error(thesis, lissajous_allocati
     assert np.all(np.isnan(shown[err == 0]))  # the log scale cannot show exact zeros
     np.testing.assert_allclose(line.get_xdata(), loop.run.t, **SAME)
     assert _line(plot_tracking_error(loop, label="x"), "x") is not None
+
+
+# -- robot and trailer (thesis §2.6) -------------------------------------------------------------
+
+#: Positions built from the run's arrays by a rotation and a sum: a few ulps of 0.3 m.
+POSITION = dict(rtol=0, atol=1e-14)
+L_ROD, P_HALF, R_T = 0.3, 0.1, 0.0645
+
+
+def _trailer(wheel_type="conventional", joint="fixed", **kw) -> TrailerSpec:
+    return TrailerSpec(
+        rod_length=L_ROD,
+        half_track=P_HALF,
+        wheel_radius=R_T,
+        wheel_type=wheel_type,
+        roller_angles=(math.pi / 4, -math.pi / 4) if wheel_type == "mecanum" else None,
+        joint=joint,
+        **kw,
+    )
+
+
+@pytest.fixture(scope="module")
+def towed_run(thesis):
+    """Scenario 2 towed straight from θ0 = 0.5 rad (docs/theory/trailers.md (T13))."""
+    return simulate_trailer(
+        thesis,
+        _trailer(),
+        [lambda t: 0.5 * t] * 3,
+        known=(0, 1, 2),
+        t_end=10.0,
+        dt=0.5,
+        theta0=0.5,
+    )
+
+
+@pytest.fixture(scope="module")
+def free_run(thesis):
+    """Scenario 1 with wheel 5 driven (ERRATA TR3's inputs), stopped before the singularity."""
+    return simulate_trailer(
+        thesis,
+        _trailer(joint="free", hitch_angle_limit=math.radians(120)),
+        [lambda t: 0.5 * t] * 3 + [lambda t: 0.05 * t],
+        known=(0, 1, 2, 4),
+        t_end=9.0,
+        dt=0.25,
+        beta0=0.4,
+        theta0=0.1,
+    )
+
+
+def test_plot_trailer_paths_draws_both_paths_robot_rod_and_trailer(towed_run):
+    run = towed_run
+    ax = plot_trailer_paths(run, outline_every=2.5)
+    g = _line(ax, "path of G (robot)")
+    np.testing.assert_allclose(g.get_xydata(), run.pose[:, :2], **SAME)
+    tc = _line(ax, "path of T (trailer)")
+    np.testing.assert_allclose(tc.get_xydata(), run.trailer_centre, **SAME)
+    assert ax.get_xlabel() == "x [m]" and ax.get_ylabel() == "y [m]" and ax.get_aspect() == 1.0
+    idx = [0, 5, 10, 15, 20]  # t = 0, 2.5, 5, 7.5, 10 s on the 0.5 s grid
+    rods = [ln for ln in ax.get_lines() if ln.get_gid() == "rod"]
+    assert len(rods) == len(idx)
+    axles = [ln for ln in ax.get_lines() if ln.get_gid() == "trailer-axle"]
+    for rod, axle, i in zip(rods, axles, idx, strict=True):
+        ends = rod.get_xydata()
+        # The hitch is at G and the joint at T: the rod runs from G to T, l long.
+        np.testing.assert_allclose(ends, [run.pose[i, :2], run.trailer_centre[i]], **POSITION)
+        assert np.hypot(*(ends[1] - ends[0])) == pytest.approx(L_ROD, abs=1e-14)
+        # The axle: wheel 5 at T + p e2(θ), wheel 6 at T − p e2(θ).
+        e2 = np.array([-math.sin(run.theta[i]), math.cos(run.theta[i])])
+        expect = [run.trailer_centre[i] + P_HALF * e2, run.trailer_centre[i] - P_HALF * e2]
+        np.testing.assert_allclose(axle.get_xydata(), expect, **POSITION)
+    wheels = [p for p in ax.patches if p.get_gid() == "trailer-wheel"]
+    assert len(wheels) == 2 * len(idx)
+    assert len([ln for ln in ax.get_lines() if ln.get_gid() == "robot-outline"]) == len(idx)
+    assert not [ln for ln in ax.get_lines() if ln.get_gid() == "trailer-roller"]
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert legend == ["rod", "path of G (robot)", "path of T (trailer)", "start", "end"]
+
+
+def test_plot_trailer_paths_refuses_a_bad_interval(towed_run):
+    with pytest.raises(DomainError, match="outline_every"):
+        plot_trailer_paths(towed_run, outline_every=0.0)
+
+
+def test_trailer_outline_and_draw_trailer():
+    conventional = trailer_outline(_trailer())
+    np.testing.assert_array_equal(conventional["axle"], [[0.0, P_HALF], [0.0, -P_HALF]])
+    assert conventional["wheels"].shape == (2, 5, 2) and conventional["rollers"].shape == (0, 2, 2)
+    # Each wheel is 2 R_t long along the heading.
+    np.testing.assert_allclose(np.ptp(conventional["wheels"][0, :, 0]), 2 * R_T, rtol=1e-15)
+    # Mecanum rollers lie along the roller axis s = (sin δ, −cos δ) of (T3).
+    mecanum = trailer_outline(_trailer("mecanum"))
+    for k, delta in enumerate((math.pi / 4, -math.pi / 4)):
+        seg = mecanum["rollers"][k]
+        direction = (seg[1] - seg[0]) / np.linalg.norm(seg[1] - seg[0])
+        np.testing.assert_allclose(direction, [math.sin(delta), -math.cos(delta)], atol=1e-15)
+        np.testing.assert_allclose(seg.mean(axis=0), mecanum["axle"][k], atol=1e-15)
+    # Drawn at (1, 2) turned by 90°: the axle runs along x, wheel 5 at x = 1 − p.
+    ax = new_figure().add_subplot()
+    artists = draw_trailer(ax, _trailer("mecanum"), (1.0, 2.0, math.pi / 2))
+    assert len(artists) == 5  # axle, two wheels, two rollers
+    axle = next(a for a in artists if a.get_gid() == "trailer-axle")
+    np.testing.assert_allclose(
+        axle.get_xydata(), [[1 - P_HALF, 2.0], [1 + P_HALF, 2.0]], atol=1e-15
+    )
+    assert all(not a.get_label() or a.get_label().startswith("_") for a in artists)
+    # A joint ahead of the axle adds the arm from T to J.
+    offset = trailer_outline(_trailer(trailer_hitch=0.05))
+    np.testing.assert_array_equal(offset["joint"], [0.05, 0.0])
+    arms = draw_trailer(ax, _trailer(trailer_hitch=0.05), (0.0, 0.0, 0.0))
+    arm = next(a for a in arms if a.get_gid() == "trailer-arm")
+    np.testing.assert_allclose(arm.get_xydata(), [[0.0, 0.0], [0.05, 0.0]], atol=1e-15)
+
+
+def test_plot_hitch_angle_of_a_free_joint(free_run):
+    run = free_run
+    ax = plot_hitch_angle(run, reference=[(-math.pi / 2, "singular")])
+    robot = _line(ax, "β − ψ (robot hitch)")
+    joint = _line(ax, "β − θ (trailer joint)")
+    np.testing.assert_allclose(robot.get_ydata(), np.degrees(run.beta - run.pose[:, 2]), rtol=1e-15)
+    np.testing.assert_allclose(joint.get_ydata(), np.degrees(run.beta - run.theta), rtol=1e-15)
+    np.testing.assert_array_equal(joint.get_xdata(), run.t)
+    assert _line(ax, "singular").get_ydata()[0] == pytest.approx(-90.0)
+    # The trailer's 120° limit is drawn at ±120°, labelled once.
+    limit = _line(ax, "hitch-angle limit")
+    assert limit.get_ydata()[0] == pytest.approx(120.0)
+    assert ax.get_ylabel() == "hitch angle [°]" and ax.get_xlabel() == "t [s]"
+
+
+def test_plot_hitch_angle_of_a_fixed_joint_in_radians(towed_run):
+    ax = plot_hitch_angle(towed_run, degrees=False, label_prefix="run A: ", color="tab:red")
+    line = _line(ax, "run A: θ − ψ (robot hitch, β = θ)")
+    # β = θ for a fixed joint; ψ stays at round-off (≤ 1e-15 rad) for this straight run.
+    np.testing.assert_allclose(line.get_ydata(), towed_run.theta - towed_run.pose[:, 2], **SAME)
+    np.testing.assert_allclose(line.get_ydata(), towed_run.theta, rtol=0, atol=1e-15)
+    assert line.get_color() == "tab:red"
+    assert len(ax.get_lines()) == 1 and ax.get_ylabel() == "hitch angle [rad]"
+
+
+def test_plot_hitch_angle_is_continuous_across_180_degrees(free_run):
+    """An articulation passing ±180° is drawn unwrapped, from a start in (−180°, 180°]."""
+    run = dataclasses.replace(
+        free_run, beta=free_run.theta + np.linspace(3.0, 3.4, free_run.t.size) + 2 * math.pi
+    )
+    joint = _line(plot_hitch_angle(run, degrees=False), "β − θ (trailer joint)").get_ydata()
+    np.testing.assert_allclose(joint, np.linspace(3.0, 3.4, run.t.size), rtol=1e-14)

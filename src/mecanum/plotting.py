@@ -10,7 +10,10 @@ per-wheel panels draw them, with :func:`plot_voltages`, :func:`plot_currents`,
 :func:`plot_power` and the composite :func:`plot_allocation`;
 :func:`plot_allocation_comparison` and :func:`plot_tracking_error` show
 :func:`~mecanum.allocation.compare_allocations` and
-:func:`~mecanum.allocation.closed_loop`.
+:func:`~mecanum.allocation.closed_loop`. Robot–trailer runs
+(:class:`~mecanum.articulated.TrailerRun`, thesis §2.6) have
+:func:`plot_trailer_paths` (robot, rod and trailer drawn to scale with
+:func:`draw_robot` and :func:`draw_trailer`) and :func:`plot_hitch_angle`.
 
 Every ``plot_<what>(result, *, ax=None)`` draws on the given axes, or on a new
 :class:`matplotlib.figure.Figure` when ``ax`` is None, and returns the axes (a
@@ -47,6 +50,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import Polygon
 
+from mecanum.articulated import TrailerRun, TrailerSpec
 from mecanum.errors import ConfigError, DomainError, ShapeError
 from mecanum.geometry import RobotSpec
 from mecanum.io.atomic import atomic_write_bytes
@@ -57,12 +61,14 @@ __all__ = [
     "ENERGY_LABELS",
     "POWER_LABELS",
     "draw_robot",
+    "draw_trailer",
     "figure_png",
     "new_figure",
     "plot_allocation",
     "plot_allocation_comparison",
     "plot_currents",
     "plot_energy",
+    "plot_hitch_angle",
     "plot_path",
     "plot_paths_compared",
     "plot_pose",
@@ -72,11 +78,13 @@ __all__ = [
     "plot_torques",
     "plot_tracking_error",
     "plot_traction",
+    "plot_trailer_paths",
     "plot_voltages",
     "plot_wheel_angles",
     "plot_wheel_rates",
     "robot_outline",
     "save_figure",
+    "trailer_outline",
 ]
 
 #: A run with a path: ``t`` (N,), ``pose`` (N, 3) and ``robot``.
@@ -1061,6 +1069,310 @@ def plot_roller_study(result, *, axes: Sequence[Axes] | None = None) -> tuple[Ax
     a_replay.grid(True, lw=0.4, alpha=0.5)
     a_replay.legend(loc="best", fontsize="small")
     return a_rates, a_replay
+
+
+# -- robot and trailer (thesis §2.6) ---------------------------------------------------------
+
+_TRAILER_COLOR = "tab:purple"
+_TRAILER_WHEEL_COLOR = "0.45"
+_ROD_COLOR = "0.2"
+
+
+def trailer_outline(trailer: TrailerSpec) -> dict[str, np.ndarray]:
+    """Trailer-frame polylines of the trailer's axle, wheels, rollers and joint [m].
+
+    The trailer frame has its origin at the trailer centre T and its x axis along the
+    heading e1(θ) (``docs/theory/trailers.md`` (T1)); wheel 5 (left) sits at (0, p),
+    wheel 6 (right) at (0, −p).
+
+    Returns
+    -------
+    dict
+        ``"axle"``: (2, 2), wheel 5 centre then wheel 6 centre; ``"wheels"``: (2, 5, 2)
+        closed rectangles 2R_t long along e1 and 0.35 R_t wide (a drawing: the spec has
+        no wheel width); ``"rollers"``: (2, 2, 2) segments
+        1.2R_t long along each ground roller's axis (sin δ, −cos δ) for a Mecanum trailer,
+        shape (0, 2, 2) for conventional wheels; ``"joint"``: (2,), the rod's joint
+        J = (c, 0).
+
+    Examples
+    --------
+    >>> from mecanum.articulated import TrailerSpec
+    >>> tr = TrailerSpec(rod_length=0.3, half_track=0.1, wheel_radius=0.0645,
+    ...                  wheel_type="conventional", joint="fixed")
+    >>> shape = trailer_outline(tr)
+    >>> shape["axle"].tolist(), shape["rollers"].shape
+    ([[0.0, 0.1], [0.0, -0.1]], (0, 2, 2))
+    """
+    p, r = float(trailer.half_track), float(trailer.wheel_radius)
+    axle = np.array([[0.0, p], [0.0, -p]])
+    wheels, rollers = [], []
+    deltas = trailer.roller_angles if trailer.wheel_type == "mecanum" else None
+    for k, c in enumerate(axle):
+        a, b = np.array([r, 0.0]), np.array([0.0, 0.175 * r])
+        wheels.append([c + a + b, c - a + b, c - a - b, c + a - b, c + a + b])
+        if deltas is not None:
+            s = np.array([math.sin(deltas[k]), -math.cos(deltas[k])]) * 0.6 * r
+            rollers.append([c - s, c + s])
+    return {
+        "axle": axle,
+        "wheels": np.array(wheels),
+        "rollers": np.array(rollers).reshape(-1, 2, 2),
+        "joint": np.array([float(trailer.trailer_hitch), 0.0]),
+    }
+
+
+def draw_trailer(
+    ax: Axes,
+    trailer: TrailerSpec,
+    pose: Sequence[float],
+    *,
+    alpha: float = 1.0,
+    color: str | None = None,
+) -> list:
+    """Draw the trailer at ``pose`` = (x_T [m], y_T [m], θ [rad]) on ``ax``; returns the artists.
+
+    The axle between the wheel centres (gid ``"trailer-axle"``, in ``color``, default
+    purple), a line from T to the joint J when the joint is off the axle, the wheels
+    (filled rectangles, gid ``"trailer-wheel"``) and, for a Mecanum trailer, the ground
+    rollers at their angle (gid ``"trailer-roller"``), all drawn to scale
+    (:func:`trailer_outline`). None of the artists has a legend label.
+
+    Examples
+    --------
+    >>> from mecanum.articulated import TrailerSpec
+    >>> tr = TrailerSpec(rod_length=0.3, half_track=0.1, wheel_radius=0.0645,
+    ...                  wheel_type="mecanum", roller_angles=(0.785, -0.785), joint="fixed")
+    >>> len(draw_trailer(new_figure().add_subplot(), tr, (0.0, 0.0, 0.0)))  # axle, 2 + 2
+    5
+    """
+    shape = trailer_outline(trailer)
+    col = _TRAILER_COLOR if color is None else color
+    axle = _to_world(shape["axle"], pose)
+    artists = ax.plot(
+        axle[:, 0],
+        axle[:, 1],
+        color=col,
+        lw=2.0,
+        alpha=alpha,
+        label="_trailer axle",
+        gid="trailer-axle",
+    )
+    if shape["joint"][0] != 0.0:
+        arm = _to_world(np.array([[0.0, 0.0], shape["joint"]]), pose)
+        artists += ax.plot(
+            arm[:, 0],
+            arm[:, 1],
+            color=col,
+            lw=1.4,
+            alpha=alpha,
+            label="_trailer arm",
+            gid="trailer-arm",
+        )
+    for rect in shape["wheels"]:
+        patch = Polygon(
+            _to_world(rect, pose),
+            closed=True,
+            facecolor=_TRAILER_WHEEL_COLOR,
+            edgecolor="none",
+            alpha=alpha,
+            gid="trailer-wheel",
+        )
+        ax.add_patch(patch)
+        artists.append(patch)
+    for seg in shape["rollers"]:
+        seg_w = _to_world(seg, pose)
+        artists += ax.plot(
+            seg_w[:, 0],
+            seg_w[:, 1],
+            color=_ROLLER_COLOR,
+            lw=1.2,
+            alpha=alpha,
+            label="_trailer roller",
+            gid="trailer-roller",
+        )
+    return artists
+
+
+def _rod_ends(run: TrailerRun, i: int) -> np.ndarray:
+    """(H, J) of sample i [m]: the robot hitch and the rod's joint on the trailer, (T1)."""
+    x, y, psi = (float(v) for v in run.pose[i])
+    hx, hy = (float(v) for v in run.trailer.robot_hitch)
+    c, s = math.cos(psi), math.sin(psi)
+    h = np.array([x + c * hx - s * hy, y + s * hx + c * hy])
+    th = float(run.theta[i])
+    j = run.trailer_centre[i] + float(run.trailer.trailer_hitch) * np.array(
+        [math.cos(th), math.sin(th)]
+    )
+    return np.array([h, j])
+
+
+def plot_trailer_paths(
+    run: TrailerRun, *, ax: Axes | None = None, outline_every: float | None = None
+) -> Axes:
+    """Paths of the robot's G and the trailer's T, with robot, rod and trailer at intervals.
+
+    Parameters
+    ----------
+    run : TrailerRun
+        From :func:`mecanum.articulated.simulate_trailer`.
+    ax : Axes, optional
+        Where to draw; a new figure if None.
+    outline_every : float, optional
+        Time between drawings of the whole system [s]; default a quarter of the run
+        (five drawings with the start), at the sample nearest each time.
+
+    Returns
+    -------
+    Axes
+        Lines ``"path of G (robot)"`` (data ``run.pose[:, 0]``, ``run.pose[:, 1]``) and
+        ``"path of T (trailer)"`` (``run.trailer_centre``); one rod per drawing from the
+        robot hitch H to the joint J (gid ``"rod"``, the first labelled ``"rod"``), robot
+        (:func:`draw_robot`) and trailer (:func:`draw_trailer`) to scale; equal scales.
+
+    Raises
+    ------
+    DomainError
+        If ``outline_every`` is not > 0.
+
+    Examples
+    --------
+    >>> from mecanum.articulated import TrailerSpec, simulate_trailer
+    >>> from mecanum.geometry import preset
+    >>> tr = TrailerSpec(rod_length=0.3, half_track=0.1, wheel_radius=0.0645,
+    ...                  wheel_type="conventional", joint="fixed")
+    >>> run = simulate_trailer(preset("thesis"), tr, [lambda t: 0.5 * t] * 3, known=(0, 1, 2),
+    ...                        t_end=10.0, dt=5.0, theta0=0.5)
+    >>> ax = plot_trailer_paths(run)
+    >>> [ln.get_label() for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+    ['rod', 'path of G (robot)', 'path of T (trailer)', 'start', 'end']
+    """
+    ax = _axes(ax)
+    idx = _outline_indices(run.t, outline_every)
+    for k, i in enumerate(idx):
+        alpha = 0.3 + 0.7 * (k + 1) / len(idx)
+        draw_robot(ax, run.robot, run.pose[i], alpha=alpha)
+        draw_trailer(ax, run.trailer, (*run.trailer_centre[i], float(run.theta[i])), alpha=alpha)
+        ends = _rod_ends(run, i)
+        ax.plot(
+            ends[:, 0],
+            ends[:, 1],
+            color=_ROD_COLOR,
+            lw=1.6,
+            alpha=alpha,
+            marker="o",
+            ms=3,
+            label="rod" if k == 0 else "_rod",
+            gid="rod",
+        )
+    g, tc = run.pose[:, :2], run.trailer_centre
+    ax.plot(g[:, 0], g[:, 1], color="tab:blue", lw=1.8, label="path of G (robot)")
+    ax.plot(tc[:, 0], tc[:, 1], color=_TRAILER_COLOR, lw=1.8, ls="--", label="path of T (trailer)")
+    ax.plot([g[0, 0], tc[0, 0]], [g[0, 1], tc[0, 1]], "o", color="tab:green", label="start")
+    ax.plot([g[-1, 0], tc[-1, 0]], [g[-1, 1], tc[-1, 1]], "s", color="tab:red", label="end")
+    every = (run.t[idx[1]] - run.t[idx[0]]) if len(idx) > 1 else 0.0
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(f"robot, rod and trailer (drawn every {every:.3g} s)", fontsize="medium")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(loc="best", fontsize="small")
+    return ax
+
+
+def _continuous_angle(a: np.ndarray) -> np.ndarray:
+    """``a`` unwrapped, shifted so that it starts in (−π, π] [rad]."""
+    a = np.unwrap(np.asarray(a, dtype=float))
+    return a - 2 * math.pi * math.ceil((a[0] - math.pi) / (2 * math.pi))
+
+
+def plot_hitch_angle(
+    run: TrailerRun,
+    *,
+    ax: Axes | None = None,
+    degrees: bool = True,
+    reference: Sequence[tuple[float, str]] = (),
+    label_prefix: str = "",
+    color: str | None = None,
+) -> Axes:
+    """The articulation of a robot–trailer run against time.
+
+    The rod against the robot, β − ψ (0 when the rod trails straight behind; θ − ψ for a
+    fixed rod–trailer joint, β = θ), and for a free joint the rod against the trailer,
+    β − θ (0 when trailer and rod are aligned, ±90° with the rod along the axle), as
+    ``TrailerSpec.hitch_angle_limit`` measures them, continuous (unwrapped) from a start
+    in (−180°, 180°].
+
+    Parameters
+    ----------
+    run : TrailerRun
+    ax : Axes, optional
+    degrees : bool, default True
+        Angles in degrees, else radians.
+    reference : sequence of (float, str)
+        Horizontal reference lines: (angle [rad], legend label), e.g. a singular value.
+    label_prefix : str
+        Put before every line label (to tell several runs apart in one axes).
+    color : str, optional
+        Colour of this run's lines (robot hitch solid, trailer joint dashed).
+
+    Returns
+    -------
+    Axes
+        Lines ``prefix + "β − ψ (robot hitch)"`` (or ``"θ − ψ (robot hitch, β = θ)"``),
+        ``prefix + "β − θ (trailer joint)"`` (free joint), one per reference, and
+        ``"hitch-angle limit"`` (±limit) when the trailer has one.
+
+    Examples
+    --------
+    >>> from mecanum.articulated import TrailerSpec, simulate_trailer
+    >>> from mecanum.geometry import preset
+    >>> tr = TrailerSpec(rod_length=0.3, half_track=0.1, wheel_radius=0.0645,
+    ...                  wheel_type="conventional", joint="free")
+    >>> run = simulate_trailer(preset("thesis"), tr, [lambda t: 0.5 * t] * 3 + [lambda t: 0 * t],
+    ...                        known=(0, 1, 2, 4), t_end=2.0, dt=1.0, beta0=0.4, theta0=0.1)
+    >>> [ln.get_label() for ln in plot_hitch_angle(run).get_lines()]
+    ['β − ψ (robot hitch)', 'β − θ (trailer joint)']
+    """
+    ax = _axes(ax)
+    scale = 180.0 / math.pi if degrees else 1.0
+    psi = run.pose[:, 2]
+    fixed = run.trailer.joint == "fixed"
+    robot_label = "θ − ψ (robot hitch, β = θ)" if fixed else "β − ψ (robot hitch)"
+    ax.plot(
+        run.t,
+        scale * _continuous_angle(run.beta - psi),
+        color=color,
+        lw=1.8,
+        label=label_prefix + robot_label,
+    )
+    if not fixed:
+        ax.plot(
+            run.t,
+            scale * _continuous_angle(run.beta - run.theta),
+            color=color,
+            lw=1.8,
+            ls="--",
+            label=label_prefix + "β − θ (trailer joint)",
+        )
+    for angle, label in reference:
+        ax.axhline(scale * float(angle), color="0.4", lw=0.9, ls=":", label=label)
+    limit = run.trailer.hitch_angle_limit
+    if limit is not None:
+        for sign in (1, -1):
+            ax.axhline(
+                sign * scale * limit,
+                color="tab:red",
+                lw=0.9,
+                ls="-.",
+                label="hitch-angle limit" if sign > 0 else "_hitch-angle limit",
+            )
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("hitch angle [°]" if degrees else "hitch angle [rad]")
+    ax.set_title("hitch angles", fontsize="medium")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    ax.legend(loc="best", fontsize="small")
+    return ax
 
 
 # -- output --------------------------------------------------------------------------------

@@ -3,8 +3,9 @@
 * :mod:`mecanum.report.html` — the page builder (:class:`Report`), which later parts
   of the project extend section by section;
 * :mod:`mecanum.report.demo` — :func:`~mecanum.report.demo.build_demo`, the thesis
-  reproduced with the corrected model (``mecanum demo``). It imports matplotlib, so
-  it is not imported here.
+  reproduced with the corrected model (``mecanum demo``), assembled from the sections
+  in :mod:`mecanum.report.sections` (one module per part of thesis chapter 2). Both
+  import matplotlib, so they are not imported here.
 """
 
 from __future__ import annotations

@@ -48,6 +48,7 @@ caption { caption-side: top; text-align: left; font-weight: 600; padding-bottom:
 th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; }
 th { background: #f0f0f0; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; }
+td.marked { background: #fde4e1; font-weight: 600; }
 ul.files { font-size: 0.9rem; }
 footer { margin-top: 3rem; font-size: 0.8rem; color: #666; }
 """
@@ -118,11 +119,21 @@ class ReportTable:
         Cells; numbers are right-aligned.
     caption : str
         Table caption.
+    marked : iterable of (int, int)
+        (row, column) indices, 0-based over ``rows``, of cells to highlight (e.g. the
+        entries in which two versions of a matrix differ); say in the caption what the
+        highlight means.
+
+    Examples
+    --------
+    >>> ReportTable(("a", "b"), [("1", "2")], marked=[(0, 1)]).render().count('class="num marked"')
+    1
     """
 
     header: Sequence[str]
     rows: Sequence[Sequence[str]]
     caption: str = ""
+    marked: frozenset[tuple[int, int]] = frozenset()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "header", tuple(str(h) for h in self.header))
@@ -133,6 +144,16 @@ class ReportTable:
                 f"table {self.caption!r}: rows {bad} do not have {len(self.header)} cells"
             )
         object.__setattr__(self, "rows", rows)
+        marked = frozenset((int(i), int(j)) for i, j in self.marked)
+        outside = sorted(
+            (i, j) for i, j in marked if not (0 <= i < len(rows) and 0 <= j < len(self.header))
+        )
+        if outside:
+            raise ValueError(
+                f"table {self.caption!r}: marked cells {outside} are outside its "
+                f"{len(rows)} × {len(self.header)} cells"
+            )
+        object.__setattr__(self, "marked", marked)
 
     def render(self) -> str:
         """The ``<table>`` element."""
@@ -144,10 +165,13 @@ class ReportTable:
             + "".join(f"<th>{_esc(h)}</th>" for h in self.header)
             + "</tr></thead><tbody>"
         )
-        for row in self.rows:
+        for i, row in enumerate(self.rows):
             cells = []
-            for c in row:
-                cls = ' class="num"' if _NUMBER.match(c) else ""
+            for j, c in enumerate(row):
+                classes = ["num"] if _NUMBER.match(c) else []
+                if (i, j) in self.marked:
+                    classes.append("marked")
+                cls = f' class="{" ".join(classes)}"' if classes else ""
                 cells.append(f"<td{cls}>{_esc(c)}</td>")
             parts.append("<tr>" + "".join(cells) + "</tr>")
         parts.append("</tbody></table>")
