@@ -55,6 +55,7 @@ KEYS = [
     "trailer_singularity",
     "fig2_16",
     "fig2_19",
+    "towing",
 ]
 #: The sections of thesis §2.5 (keys above) and the start of their headings.
 S25_SECTIONS = {
@@ -85,6 +86,7 @@ SECTIONS = [
     "Voltage drive",
     *S25_SECTIONS.values(),
     *S26_SECTIONS.values(),
+    "A dynamic towing example: where does the trailer go?",
 ]
 #: The demo's dynamic runs are DOP853 at rtol 1e-12; what the report promises (and the
 #: tests hold it to) is 1e-9 relative. Measured: ≤ 2e-14 for the polynomial closed forms of
@@ -1041,3 +1043,62 @@ def test_report_write_is_atomic(tmp_path):
     p = r.write(tmp_path / "r.html")
     assert p.read_text(encoding="utf-8") == r.render()
     assert [f.name for f in tmp_path.iterdir()] == ["r.html"]
+
+
+# -- beyond the thesis: the dynamic towing example -----------------------------------------------
+
+TOWING_TITLE = "A dynamic towing example: where does the trailer go?"
+
+
+def test_towing_section_has_its_figure(out):
+    body = _section(out, TOWING_TITLE)
+    srcs = [m.split('"', 1)[0] for m in body.split('<img src="')[1:]]
+    assert len(srcs) == 1
+    data = base64.b64decode(srcs[0].split(",", 1)[1])
+    assert data == (out / "towing.png").read_bytes() and data.startswith(_PNG)
+    assert 'href="towing.csv"' in body
+
+
+def test_towing_csv_keeps_its_power_balance(out):
+    cols = read_timeseries_csv(out / "towing.csv")
+    side = read_sidecar(out / "towing.csv")
+    assert side["checks"]["power_balance_error"] < POWER_BALANCE_CORRECT
+    # The balance T(t) − T(0) = W − D holds in the written columns too.
+    kinetic = cols["kinetic_energy_J"] - cols["kinetic_energy_J"][0]
+    residual = kinetic - cols["input_work_J"] + cols["dissipated_energy_J"]
+    scale = max(np.max(np.abs(kinetic)), np.max(np.abs(cols["input_work_J"])))
+    assert np.max(np.abs(residual)) / scale < POWER_BALANCE_CORRECT
+
+
+def test_towing_states_the_swept_width_recomputed_here(out):
+    from types import SimpleNamespace
+
+    from mecanum.report.sections import towing
+    from mecanum.studies.towing import swept_path
+
+    cols = read_timeseries_csv(out / "towing.csv")
+    side = read_sidecar(out / "towing.csv")
+    keep = cols["t_s"] >= side["swept_path"]["t_from_s"] - 1e-9
+    run = SimpleNamespace(
+        t=cols["t_s"][keep],
+        pose=np.column_stack([cols[k][keep] for k in ("x_m", "y_m", "psi_rad")]),
+        beta=cols["beta_rad"][keep],
+        theta=cols["theta_rad"][keep],
+        trailer_centre=np.column_stack([cols["xT_m"][keep], cols["yT_m"][keep]]),
+    )
+    swept = swept_path(preset("thesis"), towing.towing_trailer(towing.DRAWBAR), run)
+    text = _text(out, TOWING_TITLE)
+    assert f"The largest width, {swept.max_width:.4g} m," in text
+    assert swept.max_width == pytest.approx(side["swept_path"]["max_width_m"], rel=1e-12)
+    # Settled: β − θ = 22.07° (docs/theory/trailers.md §6).
+    assert "settles at the hitch angle β − θ = 22.07°" in text
+    assert math.degrees(cols["beta_minus_theta_rad"][-1]) == pytest.approx(22.07, abs=0.01)
+
+
+def test_towing_states_the_jam_time_of_the_pin_at_the_axle_centre(out):
+    text = _text(out, TOWING_TITLE)
+    side = read_sidecar(out / "towing.csv")
+    jam = side["pin_at_axle_centre"]["jam_time_s"]
+    assert jam == pytest.approx(3.2622938, abs=1e-7)  # docs/theory/trailers.md §6: 3.262 s
+    assert "the trailer jams at t = 3.2622938 s" in text
+    assert "t = 3.2622938 s: the motion reaches a singular configuration" in text

@@ -682,3 +682,37 @@ def test_plot_hitch_angle_is_continuous_across_180_degrees(free_run):
     )
     joint = _line(plot_hitch_angle(run, degrees=False), "β − θ (trailer joint)").get_ydata()
     np.testing.assert_allclose(joint, np.linspace(3.0, 3.4, run.t.size), rtol=1e-14)
+
+
+def test_plot_swept_path_draws_footprints_boundaries_and_the_max_width():
+    from types import SimpleNamespace
+
+    from mecanum.plotting import plot_swept_path
+    from mecanum.studies.towing import swept_path
+
+    tr = TrailerSpec(
+        rod_length=0.3, half_track=0.1, wheel_radius=0.05, wheel_type="conventional", joint="fixed"
+    )
+    s = np.linspace(0.0, 1.0, 101)  # G on a quarter circle of radius 1, trailer on the same
+    z = np.zeros_like(s)
+    a = s * math.pi / 2
+    run = SimpleNamespace(
+        t=s,
+        pose=np.column_stack([np.cos(a), np.sin(a), a + math.pi / 2]),
+        theta=a + math.pi / 2,
+        beta=a + math.pi / 2 + z,
+        trailer_centre=np.column_stack([np.cos(a) + 0.3 * np.sin(a), np.sin(a) - 0.3 * np.cos(a)]),
+    )
+    swept = swept_path(preset("thesis"), tr, run)
+    ax = plot_swept_path(swept)
+    assert isinstance(ax, Axes)
+    labels = [ln.get_label() for ln in ax.get_lines()]
+    assert labels[:3] == ["G (robot centre)", "left boundary", "right boundary"]
+    assert labels[3] == f"max width {swept.max_width:.4g} m (t = {swept.max_width_time:.4g} s)"
+    marked = ax.get_lines()[3].get_xydata()
+    k = swept.max_index
+    np.testing.assert_allclose(np.hypot(*(marked[1] - marked[0])), swept.max_width, rtol=1e-12)
+    np.testing.assert_allclose(marked, [swept.right_boundary[k], swept.left_boundary[k]])
+    polys = [p for p in ax.patches if isinstance(p, Polygon)]
+    assert len(polys) % 2 == 0 and 2 * 10 <= len(polys) <= 2 * 20
+    assert ax.get_aspect() == 1.0

@@ -75,6 +75,7 @@ __all__ = [
     "plot_power",
     "plot_roller_study",
     "plot_run",
+    "plot_swept_path",
     "plot_torques",
     "plot_tracking_error",
     "plot_traction",
@@ -1389,6 +1390,95 @@ _DOTTED = {
     "ẋ": r"$\dot{x}$",
     "ẏ": r"$\dot{y}$",
 }
+
+
+#: Number of robot–trailer footprint pairs that :func:`plot_swept_path` draws (plus the last).
+_SWEPT_FOOTPRINTS = 16
+
+
+def plot_swept_path(swept, *, ax: Axes | None = None) -> Axes:
+    """The swept path of a robot–trailer run: footprints, band edges, the widest station.
+
+    Draws G's path (dotted), the robot and trailer footprints at about
+    ``_SWEPT_FOOTPRINTS`` evenly spaced samples (and the last; later ones darker), the
+    band's left and right boundaries (:class:`~mecanum.studies.towing.SweptPath`; in a
+    left turn the right one is outer), and the largest width as a segment across the band
+    at its station, labelled with its value and time. Equal axes, in metres.
+
+    Parameters
+    ----------
+    swept : SweptPath
+        From :func:`mecanum.studies.towing.swept_path`.
+    ax : Axes, optional
+
+    Returns
+    -------
+    Axes
+        Lines ``"G (robot centre)"``, ``"left boundary"``, ``"right boundary"`` and
+        ``"max width …"``; the footprints as :class:`~matplotlib.patches.Polygon` patches.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> from mecanum.geometry import preset
+    >>> from mecanum.studies.towing import swept_path
+    >>> tr = TrailerSpec(rod_length=0.3, half_track=0.1, wheel_radius=0.05,
+    ...                  wheel_type="conventional", joint="fixed")
+    >>> x = np.linspace(0.0, 1.0, 201)
+    >>> z = np.zeros_like(x)
+    >>> run = SimpleNamespace(t=x, pose=np.column_stack([x, z, z]), theta=z,
+    ...                       trailer_centre=np.column_stack([x - 0.3, z]))
+    >>> ax = plot_swept_path(swept_path(preset("thesis"), tr, run))
+    >>> [ln.get_label() for ln in ax.get_lines()][:3]
+    ['G (robot centre)', 'left boundary', 'right boundary']
+    """
+    ax = _axes(ax)
+    fp = swept.footprints
+    n = len(fp.t)
+    stride = max(1, n // _SWEPT_FOOTPRINTS)
+    picks = sorted({*range(0, n, stride), n - 1})
+    for rank, i in enumerate(picks):
+        shade = 0.25 + 0.75 * rank / max(1, len(picks) - 1)
+        for corners, color in ((fp.robot[i], "tab:blue"), (fp.trailer[i], "tab:green")):
+            ax.add_patch(
+                Polygon(
+                    corners,
+                    closed=True,
+                    facecolor=color,
+                    edgecolor=color,
+                    alpha=0.12 + 0.3 * shade,
+                    lw=0.6,
+                )
+            )
+    ax.plot(
+        swept.centre[:, 0],
+        swept.centre[:, 1],
+        color="0.3",
+        lw=0.9,
+        ls=":",
+        label="G (robot centre)",
+    )
+    ax.plot(*swept.left_boundary.T, color="tab:purple", lw=1.4, label="left boundary")
+    ax.plot(*swept.right_boundary.T, color="tab:orange", lw=1.4, label="right boundary")
+    k = swept.max_index
+    ends = np.array([swept.right_boundary[k], swept.left_boundary[k]])
+    ax.plot(
+        ends[:, 0],
+        ends[:, 1],
+        color="tab:red",
+        lw=2.4,
+        marker="o",
+        ms=4,
+        label=f"max width {swept.max_width:.4g} m (t = {swept.max_width_time:.4g} s)",
+    )
+    ax.plot([], [], color="tab:blue", lw=5, alpha=0.4, label="robot footprints")
+    ax.plot([], [], color="tab:green", lw=5, alpha=0.4, label="trailer footprints")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.autoscale_view()
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.grid(True, lw=0.4, alpha=0.5)
+    return ax
 
 
 def _render_dots(fig: Figure) -> None:

@@ -42,7 +42,7 @@ from mecanum.io.atomic import write_together
 from mecanum.io.results import write_timeseries_csv
 from mecanum.plotting import DEFAULT_DPI
 from mecanum.report.html import Report, ReportFigure, ReportTable
-from mecanum.report.sections import allocation, dynamics, kinematics, trailers
+from mecanum.report.sections import allocation, dynamics, kinematics, towing, trailers
 from mecanum.report.sections.allocation import (
     DIAGONAL_CASES,
     GEAR_RATIOS,
@@ -151,6 +151,7 @@ def _compute(dt: float, dpi: int) -> tuple[RobotSpec, list[Piece]]:
         *dynamics.pieces(dt, dpi),
         *allocation.pieces(dt, dpi),
         *trailers.pieces(robot, dt, dpi),
+        *towing.pieces(robot, dpi),
     ]
     return robot, pieces
 
