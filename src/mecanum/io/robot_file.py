@@ -45,7 +45,6 @@ in the file.
 
 from __future__ import annotations
 
-import difflib
 import math
 import os
 import re
@@ -57,6 +56,10 @@ from typing import Any
 from mecanum._validation import check_finite, check_positive
 from mecanum.errors import ConfigError
 from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, preset, preset_names
+from mecanum.io._toml import exact_degrees as _exact_degrees
+from mecanum.io._toml import show as _show
+from mecanum.io._toml import toml_value as _toml_value
+from mecanum.io._toml import unknown_keys as _unknown_keys
 from mecanum.motor import MotorSpec
 
 __all__ = [
@@ -322,27 +325,6 @@ def robot_from_dict(data: Mapping[str, Any], *, source: str = "robot") -> RobotS
     )
 
 
-def _show(value: Any) -> str:
-    """A value as a message shows it, with its TOML kind when that is the problem."""
-    if isinstance(value, bool):
-        return f"{str(value).lower()} (a boolean)"
-    if isinstance(value, str):
-        return f"{value!r} (a string)"
-    if isinstance(value, Mapping):
-        return "a table"
-    if isinstance(value, list):
-        return "an array"
-    return repr(value)
-
-
-def _unknown_keys(table: Mapping[str, Any], known, what: str, report) -> None:
-    for key in table:
-        if key not in known:
-            close = difflib.get_close_matches(key, known, n=1)
-            hint = f"did you mean {close[0]!r}? " if close else ""
-            report(f"{what} {key!r} ({hint}known: {', '.join(known)})")
-
-
 def _numbers(
     table: Mapping[str, Any],
     required: Mapping[str, tuple[str, str]],
@@ -564,57 +546,6 @@ def _motor_dict(m: MotorSpec) -> dict[str, float]:
     if m.max_speed is not None:
         out["max_speed_rad_s"] = float(m.max_speed)
     return out
-
-
-def _exact_degrees(rad: float) -> float:
-    """Degrees d with ``math.radians(d) == rad``, as short as possible.
-
-    Tries the degrees rounded to 0..16 decimals, then the floats next to
-    ``math.degrees(rad)``. Every angle read from a file (``radians(d)`` of some
-    float d) has such a d; for about one float in ten no float d maps back
-    exactly, and then ``math.degrees(rad)`` is returned (off by one ulp at most).
-    """
-    rad = float(rad)
-    exact = math.degrees(rad)
-    for ndigits in range(17):
-        d = round(exact, ndigits) + 0.0
-        if math.radians(d) == rad:
-            return d
-    up = down = exact
-    for _ in range(4):
-        up, down = math.nextafter(up, math.inf), math.nextafter(down, -math.inf)
-        for d in (up, down):
-            if math.radians(d) == rad:
-                return d
-    return exact
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):  # never produced by robot_to_dict; guard the order of checks
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return repr(value)  # shortest text that reads back as the same float
-    if isinstance(value, str):
-        return _toml_string(value)
-    raise TypeError(f"cannot write {type(value).__name__} to a robot file")
-
-
-_TOML_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n",
-                 "\f": "\\f", "\r": "\\r"}  # fmt: skip
-
-
-def _toml_string(text: str) -> str:
-    out = []
-    for ch in text:
-        if ch in _TOML_ESCAPES:
-            out.append(_TOML_ESCAPES[ch])
-        elif ord(ch) < 0x20 or ord(ch) == 0x7F:
-            out.append(f"\\u{ord(ch):04X}")
-        else:
-            out.append(ch)
-    return '"' + "".join(out) + '"'
 
 
 def _toml_table(lines: list[str], table: Mapping[str, Any]) -> None:

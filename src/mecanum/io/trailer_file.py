@@ -33,7 +33,6 @@ wheel has no rollers, so the key can only be a left-over or a wrong ``wheel_type
 
 from __future__ import annotations
 
-import difflib
 import math
 import os
 import re
@@ -44,6 +43,10 @@ from typing import Any
 
 from mecanum.articulated import TrailerSpec, scenario_of
 from mecanum.errors import ConfigError
+from mecanum.io._toml import exact_degrees as _exact_degrees
+from mecanum.io._toml import show as _show
+from mecanum.io._toml import toml_value as _toml_value
+from mecanum.io._toml import unknown_keys as _unknown_keys
 
 __all__ = [
     "SCHEMA_VERSION",
@@ -203,27 +206,6 @@ def parse_trailer_toml(text: str, *, source: str) -> TrailerSpec:
             where = "file"
         raise ConfigError(f"{source}: {where}: TOML syntax error: {message}") from None
     return trailer_from_dict(data, source=source)
-
-
-def _show(value: Any) -> str:
-    """A value as a message shows it, with its TOML kind when that is the problem."""
-    if isinstance(value, bool):
-        return f"{str(value).lower()} (a boolean)"
-    if isinstance(value, str):
-        return f"{value!r} (a string)"
-    if isinstance(value, Mapping):
-        return "a table"
-    if isinstance(value, list):
-        return "an array"
-    return repr(value)
-
-
-def _unknown_keys(table: Mapping[str, Any], known, what: str, report) -> None:
-    for key in table:
-        if key not in known:
-            close = difflib.get_close_matches(key, known, n=1)
-            hint = f"did you mean {close[0]!r}? " if close else ""
-            report(f"{what} {key!r} ({hint}known: {', '.join(known)})")
 
 
 def _number(value: Any, key: str) -> tuple[float | None, str | None]:
@@ -411,27 +393,6 @@ _SCENARIO_WORDS = {
 # -- writing --------------------------------------------------------------------------------
 
 
-def _exact_degrees(rad: float) -> float:
-    """Degrees d with ``math.radians(d) == rad``, as short as possible (else the nearest).
-
-    The same rule as the robot file's writer, so that a file written and read back gives
-    the same radians bit for bit.
-    """
-    rad = float(rad)
-    exact = math.degrees(rad)
-    for ndigits in range(17):
-        d = round(exact, ndigits) + 0.0
-        if math.radians(d) == rad:
-            return d
-    up = down = exact
-    for _ in range(4):
-        up, down = math.nextafter(up, math.inf), math.nextafter(down, -math.inf)
-        for d in (up, down):
-            if math.radians(d) == rad:
-                return d
-    return exact
-
-
 def trailer_to_dict(trailer: TrailerSpec) -> dict[str, Any]:
     """The trailer as the tables of a trailer file: JSON- and TOML-ready, unit-suffixed keys.
 
@@ -473,20 +434,6 @@ def trailer_to_dict(trailer: TrailerSpec) -> dict[str, Any]:
         if getattr(trailer, name) is not None:
             table[key] = float(getattr(trailer, name))
     return {"schema_version": SCHEMA_VERSION, "trailer": table}
-
-
-def _toml_value(value: Any) -> str:
-    if isinstance(value, bool):  # never produced by trailer_to_dict; guard the order of checks
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        return repr(value)  # shortest text that reads back as the same float
-    if isinstance(value, str):
-        return '"' + value.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    if isinstance(value, list):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    raise TypeError(f"cannot write {type(value).__name__} to a trailer file")
 
 
 def trailer_to_toml(trailer: TrailerSpec) -> str:
