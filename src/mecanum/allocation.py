@@ -50,6 +50,7 @@ from typing import Any
 
 import numpy as np
 
+from mecanum._columns import motion_columns
 from mecanum.dynamics.reduced import DynamicModel
 from mecanum.dynamics.traction import TractionReport, check_traction, static_normal_loads
 from mecanum.errors import (
@@ -1153,26 +1154,12 @@ class AllocationResult:
         >>> list(cols)[:8], len(cols)
         (['t_s', 'x_m', 'y_m', 'psi_rad', 'xdot_m_s', 'ydot_m_s', 'psidot_rad_s', 'phi1_rad'], 38)
         """
-        cols = {
-            "t_s": self.t,
-            "x_m": self.pose[:, 0],
-            "y_m": self.pose[:, 1],
-            "psi_rad": self.pose[:, 2],
-            "xdot_m_s": self.velocity_world[:, 0],
-            "ydot_m_s": self.velocity_world[:, 1],
-            "psidot_rad_s": self.velocity_world[:, 2],
-        }
-        groups = [
-            ("phi{}_rad", self.wheel_angles),
-            ("phidot{}_rad_s", self.wheel_rates),
-            ("M{}_Nm", self.torques),
-        ]
-        if self.voltages is not None:
-            groups += [("U{}_V", self.voltages), ("I{}_A", self.currents)]
-        groups.append(("lambda{}_N", self.traction))
-        for fmt, arr in groups:
-            for i in range(arr.shape[1]):
-                cols[fmt.format(i + 1)] = arr[:, i]
+        cols = motion_columns(
+            self.t, self.pose, self.velocity_world,
+            [("phi{}_rad", self.wheel_angles), ("phidot{}_rad_s", self.wheel_rates),
+             ("M{}_Nm", self.torques), ("U{}_V", self.voltages),
+             ("I{}_A", None if self.voltages is None else self.currents),
+             ("lambda{}_N", self.traction)])
         if self.electrical_power is not None:
             cols["P_el_W"] = self.electrical_power
         cols["P_mech_W"] = self.mechanical_power

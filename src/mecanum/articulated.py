@@ -44,6 +44,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from mecanum._columns import motion_columns
 from mecanum._validation import check_finite, check_nonnegative, check_positive
 from mecanum.errors import ConfigError, ShapeError, SimulationError, SingularConfigurationError
 from mecanum.geometry import MIN_SIN_ROLLER, RobotSpec
@@ -1417,20 +1418,9 @@ class TrailerRun:
 
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns of the public contract, in order (DESIGN §5, ``docs/formats.md``)."""
-        cols = {
-            "t_s": self.t,
-            "x_m": self.pose[:, 0],
-            "y_m": self.pose[:, 1],
-            "psi_rad": self.pose[:, 2],
-            "xdot_m_s": self.velocity_world[:, 0],
-            "ydot_m_s": self.velocity_world[:, 1],
-            "psidot_rad_s": self.velocity_world[:, 2],
-        }
-        n = self.wheel_angles.shape[1]
-        for i in range(n):
-            cols[f"phi{i + 1}_rad"] = self.wheel_angles[:, i]
-        for i in range(n):
-            cols[f"phidot{i + 1}_rad_s"] = self.wheel_rates[:, i]
+        cols = motion_columns(self.t, self.pose, self.velocity_world,
+                              [("phi{}_rad", self.wheel_angles),
+                               ("phidot{}_rad_s", self.wheel_rates)])
         cols["beta_rad"] = self.beta
         cols["theta_rad"] = self.theta
         cols["xT_m"] = self.trailer_centre[:, 0]

@@ -32,6 +32,7 @@ from functools import lru_cache
 
 import numpy as np
 
+from mecanum._columns import motion_columns
 from mecanum.articulated import (
     NEAR_SINGULAR_CONDITION,
     SINGULAR_CONDITION,
@@ -790,23 +791,12 @@ class TowingRun:
         (prescribed motion: ``source_Fx_N, source_Fy_N, source_Mz_Nm``),
         ``kinetic_energy_J, input_work_J, dissipated_energy_J``.
         """
-        cols = {
-            "t_s": self.t,
-            "x_m": self.pose[:, 0],
-            "y_m": self.pose[:, 1],
-            "psi_rad": self.pose[:, 2],
-            "xdot_m_s": self.velocity_world[:, 0],
-            "ydot_m_s": self.velocity_world[:, 1],
-            "psidot_rad_s": self.velocity_world[:, 2],
-        }
-        groups = [("phi{}_rad", self.wheel_angles), ("phidot{}_rad_s", self.wheel_rates)]
-        groups.append(("M{}_Nm", self.torques))
-        if self.voltages is not None:
-            groups += [("U{}_V", self.voltages), ("I{}_A", self.currents)]
-        groups.append(("lambda{}_N", self.traction))
-        for fmt, arr in groups:
-            for i in range(arr.shape[1]):
-                cols[fmt.format(i + 1)] = arr[:, i]
+        cols = motion_columns(
+            self.t, self.pose, self.velocity_world,
+            [("phi{}_rad", self.wheel_angles), ("phidot{}_rad_s", self.wheel_rates),
+             ("M{}_Nm", self.torques), ("U{}_V", self.voltages),
+             ("I{}_A", None if self.voltages is None else self.currents),
+             ("lambda{}_N", self.traction)])
         if self.side_force is not None:
             cols["lambda_side_N"] = self.side_force
         cols["beta_rad"] = self.beta

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mecanum._columns import motion_columns
 from mecanum._validation import as_float_array
 from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, ShapeError, SimulationError
@@ -89,21 +90,12 @@ class DynamicRun:
 
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns of the public contract, in order (``docs/formats.md``)."""
-        cols = {
-            "t_s": self.t,
-            "x_m": self.pose[:, 0], "y_m": self.pose[:, 1], "psi_rad": self.pose[:, 2],
-            "xdot_m_s": self.velocity_world[:, 0], "ydot_m_s": self.velocity_world[:, 1],
-            "psidot_rad_s": self.velocity_world[:, 2],
-        }
-        n = self.wheel_angles.shape[1]
-        groups = [("phi{}_rad", self.wheel_angles), ("phidot{}_rad_s", self.wheel_rates),
-                  ("M{}_Nm", self.torques)]
-        if self.voltages is not None:
-            groups += [("U{}_V", self.voltages), ("I{}_A", self.currents)]
-        groups.append(("lambda{}_N", self.traction))
-        for fmt, arr in groups:
-            for i in range(n):
-                cols[fmt.format(i + 1)] = arr[:, i]
+        cols = motion_columns(
+            self.t, self.pose, self.velocity_world,
+            [("phi{}_rad", self.wheel_angles), ("phidot{}_rad_s", self.wheel_rates),
+             ("M{}_Nm", self.torques), ("U{}_V", self.voltages),
+             ("I{}_A", None if self.voltages is None else self.currents),
+             ("lambda{}_N", self.traction)])
         cols["kinetic_energy_J"] = self.kinetic_energy
         cols["input_work_J"] = self.input_work
         if self.electrical_energy is not None:

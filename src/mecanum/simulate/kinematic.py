@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mecanum._columns import motion_columns
 from mecanum._validation import as_float_array
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, se2_exp
@@ -75,21 +76,9 @@ class KinematicRun:
 
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns of the public contract, in order (``docs/formats.md``)."""
-        cols = {
-            "t_s": self.t,
-            "x_m": self.pose[:, 0],
-            "y_m": self.pose[:, 1],
-            "psi_rad": self.pose[:, 2],
-            "xdot_m_s": self.velocity_world[:, 0],
-            "ydot_m_s": self.velocity_world[:, 1],
-            "psidot_rad_s": self.velocity_world[:, 2],
-        }
-        n = self.wheel_angles.shape[1]
-        for i in range(n):
-            cols[f"phi{i + 1}_rad"] = self.wheel_angles[:, i]
-        for i in range(n):
-            cols[f"phidot{i + 1}_rad_s"] = self.wheel_rates[:, i]
-        return cols
+        return motion_columns(self.t, self.pose, self.velocity_world,
+                              [("phi{}_rad", self.wheel_angles),
+                               ("phidot{}_rad_s", self.wheel_rates)])
 
 
 @dataclass(frozen=True, slots=True)
