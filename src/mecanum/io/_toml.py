@@ -9,10 +9,17 @@ from __future__ import annotations
 
 import difflib
 import math
+import re
+import tomllib
 from collections.abc import Mapping
 from typing import Any
 
-__all__ = ["exact_degrees", "show", "toml_value", "unknown_keys"]
+from mecanum.errors import ConfigError
+
+__all__ = ["exact_degrees", "read_toml", "show", "toml_value", "unknown_keys"]
+
+_TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
+_TOML_END = re.compile(r"\s*\(at end of document\)$")
 
 
 def show(value: Any) -> str:
@@ -87,3 +94,22 @@ def _toml_string(text: str) -> str:
         else:
             out.append(ch)
     return '"' + "".join(out) + '"'
+
+
+def read_toml(text: str, *, source: str) -> dict[str, Any]:
+    """The tables of a TOML text; a syntax error becomes one ConfigError line with its place."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        message = str(exc)
+        match = _TOML_POSITION.search(message)
+        if match:
+            where = f"line {match.group(1)}"
+            message = f"{message[: match.start()]} (column {match.group(2)})"
+        elif _TOML_END.search(message):
+            where = "end of file"
+            message = message[: _TOML_END.search(message).start()]
+        else:
+            where = "file"
+        raise ConfigError(f"{source}: {where}: TOML syntax error: {message}") from None
+    return data

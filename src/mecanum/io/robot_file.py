@@ -48,7 +48,6 @@ from __future__ import annotations
 import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -57,6 +56,7 @@ from mecanum._validation import check_finite, check_positive
 from mecanum.errors import ConfigError
 from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, preset, preset_names
 from mecanum.io._toml import exact_degrees as _exact_degrees
+from mecanum.io._toml import read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import toml_value as _toml_value
 from mecanum.io._toml import unknown_keys as _unknown_keys
@@ -176,8 +176,6 @@ def load_robot(spec: str | os.PathLike) -> RobotSpec:
     return parse_robot_toml(text, source=source)
 
 
-_TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
-_TOML_END = re.compile(r"\s*\(at end of document\)$")
 
 
 def parse_robot_toml(text: str, *, source: str) -> RobotSpec:
@@ -213,20 +211,7 @@ def parse_robot_toml(text: str, *, source: str) -> RobotSpec:
     mecanum.errors.ConfigError: tri.toml: wheels[1] (a): radius_m must be > 0, got -0.05
     tri.toml: wheels[1] (a): roller_angle_deg = 0 makes the wheel unable to drive ...
     """
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        message = str(exc)
-        match = _TOML_POSITION.search(message)
-        if match:
-            where = f"line {match.group(1)}"
-            message = f"{message[: match.start()]} (column {match.group(2)})"
-        elif _TOML_END.search(message):
-            where = "end of file"
-            message = message[: _TOML_END.search(message).start()]
-        else:
-            where = "file"
-        raise ConfigError(f"{source}: {where}: TOML syntax error: {message}") from None
+    data = read_toml(text, source=source)
     return robot_from_dict(data, source=source)
 
 

@@ -36,7 +36,6 @@ from __future__ import annotations
 import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -44,6 +43,7 @@ from typing import Any
 from mecanum.articulated import TrailerSpec, scenario_of
 from mecanum.errors import ConfigError
 from mecanum.io._toml import exact_degrees as _exact_degrees
+from mecanum.io._toml import read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import toml_value as _toml_value
 from mecanum.io._toml import unknown_keys as _unknown_keys
@@ -142,8 +142,6 @@ def load_trailer(path: str | os.PathLike) -> TrailerSpec:
     return parse_trailer_toml(text, source=source)
 
 
-_TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
-_TOML_END = re.compile(r"\s*\(at end of document\)$")
 
 
 def parse_trailer_toml(text: str, *, source: str) -> TrailerSpec:
@@ -191,20 +189,7 @@ def parse_trailer_toml(text: str, *, source: str) -> TrailerSpec:
     t.toml: trailer.rod_length_m must be > 0, got -0.3
     t.toml: trailer.roller_angle_deg is missing: wheel_type "mecanum" needs the roller angles [δ5, δ6]
     """  # noqa: E501
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        message = str(exc)
-        match = _TOML_POSITION.search(message)
-        if match:
-            where = f"line {match.group(1)}"
-            message = f"{message[: match.start()]} (column {match.group(2)})"
-        elif _TOML_END.search(message):
-            where = "end of file"
-            message = message[: _TOML_END.search(message).start()]
-        else:
-            where = "file"
-        raise ConfigError(f"{source}: {where}: TOML syntax error: {message}") from None
+    data = read_toml(text, source=source)
     return trailer_from_dict(data, source=source)
 
 
