@@ -16,7 +16,7 @@ $(STAMP): pyproject.toml
 	touch $(STAMP)
 
 demo: install
-	$(BIN)/mecanum demo --out $(OUT)
+	$(BIN)/mecanum demo --out $(OUT) --force
 
 test: install
 	$(BIN)/ruff check src tests bench

@@ -632,11 +632,36 @@ def test_help_and_version(capsys):
 
 
 def test_robot_files_and_presets_drive_the_cli(tmp_path, capsys):
-    for robot in (str(DATA / "asymmetric_robot.toml"), "nexus100", str(DATA / "kiwi_robot.toml")):
-        out = tmp_path / "o.csv"
+    for k, robot in enumerate(
+        (str(DATA / "asymmetric_robot.toml"), "nexus100", str(DATA / "kiwi_robot.toml"))
+    ):
+        out = tmp_path / f"o{k}.csv"
         cols, _ = run_ok(capsys, *forward_args(out, "--robot", robot))
         n = 3 if "kiwi" in robot else 4
         assert f"phidot{n}_rad_s" in cols and f"phidot{n + 1}_rad_s" not in cols
+
+
+def test_an_existing_output_is_kept_unless_force_is_given(tmp_path, capsys):
+    out = tmp_path / "o.csv"
+    run_ok(capsys, *forward_args(out))
+    before = (out.read_bytes(), (tmp_path / "o.csv.json").read_bytes())
+    assert_input_error(
+        capsys,
+        tmp_path,
+        *forward_args(out),
+        expect=f"--out {out}: exists already; give --force to replace it",
+    )
+    assert (out.read_bytes(), (tmp_path / "o.csv.json").read_bytes()) == before
+    # A sidecar left alone also protects its CSV's name.
+    out.unlink()
+    assert_input_error(
+        capsys,
+        tmp_path,
+        *forward_args(out),
+        expect=f"--out {out.with_name('o.csv.json')}: exists already; give --force to replace it",
+    )
+    run_ok(capsys, *forward_args(out), "--force")
+    assert out.is_file()
 
 
 def test_demo_refuses_a_missing_parent_directory(tmp_path, capsys):

@@ -146,6 +146,13 @@ def add_out(f: Flags, *, required: bool = True, help: str = "output CSV file") -
     f.one(
         "--out", required=required, metavar="F.csv", help=f"{help}; its JSON sidecar is F.csv.json"
     )
+    add_force(f)
+
+
+def add_force(f: Flags) -> None:
+    """``--force``: outputs that exist already are replaced instead of refused."""
+    if "--force" not in f.kinds:
+        f.switch("--force", help="replace output files that exist already (default: refuse)")
 
 
 # -- values that begin with a minus sign ----------------------------------------------------
@@ -302,15 +309,53 @@ def initial_velocity(args: argparse.Namespace, problems: list[str]) -> list[floa
     return [number(getattr(args, k), f"--{k}", problems) for k in ("xdot0", "ydot0", "psidot0")]
 
 
-def out_path(text: str, flag: str, problems: list[str]) -> Path | None:
-    """The output path of ``flag``, if a file can be written there."""
-    from mecanum.io.atomic import check_output_path
+def out_path(
+    text: str,
+    flag: str,
+    problems: list[str],
+    *,
+    force: bool = False,
+    sidecar: bool = True,
+) -> Path | None:
+    """The output path of ``flag``, if a file can be written there.
+
+    An existing file (or, with ``sidecar``, an existing ``F.csv.json``) is refused
+    unless ``force``: a run never replaces earlier results by accident.
+    """
+    from mecanum.io.atomic import check_not_existing, check_output_path
 
     try:
-        return check_output_path(text, what=flag)
+        path = check_output_path(text, what=flag)
+        if not force:
+            extra = (path.with_name(path.name + ".json"),) if sidecar else ()
+            check_not_existing(path, *extra, what=flag)
+        return path
     except InputError as exc:
         problems.append(str(exc))
         return None
+
+
+def out_dir(text: str, flag: str, problems: list[str], *, force: bool, names: Sequence[str]):
+    """The output directory of ``flag``: created if missing (its parent must exist).
+
+    Refused if any of ``names`` exists in it already, unless ``force``.
+    """
+    from mecanum.io.atomic import check_not_existing
+
+    d = Path(text)
+    if d.exists() and not d.is_dir():
+        problems.append(f"{flag} {d} is a file; give a directory")
+        return None
+    if not d.exists() and not d.parent.is_dir():
+        problems.append(f"{flag} {d}: directory {d.parent} does not exist")
+        return None
+    if not force and d.is_dir():
+        try:
+            check_not_existing(*(d / n for n in names), what=flag)
+        except InputError as exc:
+            problems.append(str(exc))
+            return None
+    return d
 
 
 def load_robot(text: str, problems: list[str]):

@@ -178,7 +178,7 @@ def run_allocate(args: argparse.Namespace) -> int:
     """``mecanum allocate``: torques, voltages and currents along a trajectory, checked."""
     problems: list[str] = []
     args.times = times(args, problems)
-    out = out_path(args.out, "--out", problems)
+    out = out_path(args.out, "--out", problems, force=args.force)
     robot = load_robot(args.robot, problems)
     texts = {"--x": args.x, "--y": args.y, "--psi": args.psi}
     for flag, text in texts.items():

@@ -3,9 +3,8 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
-from mecanum.cli._common import EXIT_OK, Commands, UsageError
+from mecanum.cli._common import EXIT_OK, Commands, UsageError, add_force, out_dir
 
 __all__ = ["add_parser", "run_demo"]
 
@@ -19,16 +18,17 @@ def add_parser(commands: Commands) -> None:
         "with its figures and CSV files.",
     )
     f.one("--out", default="out", metavar="DIR", help="output directory; default out")
+    add_force(f)
     f.parser.set_defaults(handler=run_demo)
 
 
 def run_demo(args: argparse.Namespace) -> int:
     """``mecanum demo``: write DIR/report.html with its figures and CSV files."""
-    out = Path(args.out)
-    if not out.parent.is_dir():
-        raise UsageError(f"--out {out}: directory {out.parent} does not exist")
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out {out} is a file; give a directory")
+    problems: list[str] = []
+    out = out_dir(args.out, "--out", problems, force=args.force, names=("report.html",))
+    if problems:
+        raise UsageError(problems=problems)
+    assert out is not None
     # Imported here, not at start-up: the report needs matplotlib. build_demo creates the
     # directory and writes every file atomically.
     from mecanum.report.demo import build_demo

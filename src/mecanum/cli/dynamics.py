@@ -14,6 +14,7 @@ from mecanum.cli._common import (
     EXIT_OK,
     Commands,
     UsageError,
+    add_force,
     add_initial_pose,
     add_initial_velocity,
     add_out,
@@ -84,6 +85,7 @@ def add_parser(commands: Commands) -> None:
         help="markdown (default: headings and $$...$$ maths) or latex (a document body)",
     )
     f.one("--out", metavar="FILE", help="write to FILE instead of printing")
+    add_force(f)
     f.parser.set_defaults(handler=run_equations)
 
 
@@ -171,7 +173,7 @@ def run_simulate(args: argparse.Namespace) -> int:
     options = solver(args, args.times[2] if args.times else None, problems)
     pose0 = initial_pose(args, problems)
     vel0 = initial_velocity(args, problems)
-    out = out_path(args.out, "--out", problems)
+    out = out_path(args.out, "--out", problems, force=args.force)
     robot = load_robot(args.robot, problems)
     drive = _drive(args, robot, problems)
     if robot is not None:
@@ -233,7 +235,9 @@ def run_simulate(args: argparse.Namespace) -> int:
 def run_equations(args: argparse.Namespace) -> int:
     """``mecanum equations``: print or write the symbolically derived equations of motion."""
     problems: list[str] = []
-    out = out_path(args.out, "--out", problems) if args.out else None
+    out = (
+        out_path(args.out, "--out", problems, force=args.force, sidecar=False) if args.out else None
+    )
     robot = load_robot(args.robot, problems)
     if robot is not None:
         mass_properties(robot, problems)

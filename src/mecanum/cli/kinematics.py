@@ -127,7 +127,7 @@ def run_forward(args: argparse.Namespace) -> int:
     args.times = times(args, problems)
     options = solver(args, args.times[2] if args.times else None, problems)
     pose0 = initial_pose(args, problems)
-    out = out_path(args.out, "--out", problems)
+    out = out_path(args.out, "--out", problems, force=args.force)
     robot = load_robot(args.robot, problems)
     rates = [expression(text, f"--rates[{i}]", problems) for i, text in enumerate(args.rates, 1)]
     known = _known(args, robot, problems)
@@ -173,7 +173,7 @@ def run_inverse(args: argparse.Namespace) -> int:
     problems: list[str] = []
     args.times = times(args, problems)
     options = solver(args, args.times[2] if args.times else None, problems)
-    out = out_path(args.out, "--out", problems)
+    out = out_path(args.out, "--out", problems, force=args.force)
     robot = load_robot(args.robot, problems)
     texts = {"--x": args.x, "--y": args.y, "--psi": args.psi}
     for flag, text in texts.items():

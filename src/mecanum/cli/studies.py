@@ -42,8 +42,12 @@ def run_roller_study(args: argparse.Namespace) -> int:
     deltas = None
     if args.deltas_deg is not None:
         deltas = [number(d, "--deltas-deg", problems, " [deg]") for d in args.deltas_deg]
-    out = out_path(args.out, "--out", problems) if args.out else None
-    figure = out_path(args.figure, "--figure", problems) if args.figure else None
+    out = out_path(args.out, "--out", problems, force=args.force) if args.out else None
+    figure = (
+        out_path(args.figure, "--figure", problems, force=args.force, sidecar=False)
+        if args.figure
+        else None
+    )
     if figure is not None and figure.suffix.lower() not in (".png", ".svg", ".pdf"):
         problems.append(f"--figure {figure}: give a .png, .svg or .pdf file")
     if problems:

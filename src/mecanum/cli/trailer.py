@@ -286,7 +286,7 @@ def run_trailer(args: argparse.Namespace) -> int:
     pose0 = initial_pose(args, problems)
     beta0 = number(args.beta0, "--beta0", problems, " [rad]")
     theta0 = number(args.theta0, "--theta0", problems, " [rad]")
-    out = out_path(args.out, "--out", problems) if args.out is not None else None
+    out = out_path(args.out, "--out", problems, force=args.force) if args.out is not None else None
     robot = load_robot(args.robot, problems)
     trailer = _trailer(args, problems)
     model = _model(robot, trailer)
@@ -481,7 +481,7 @@ def _run_dynamics(args: argparse.Namespace) -> int:
     friction = number(args.bearing_friction, "--bearing-friction", problems, " [N·m·s/rad]")
     if friction is not None and not friction >= 0:
         problems.append(f"--bearing-friction must be >= 0 N·m·s/rad, got {args.bearing_friction}")
-    out = out_path(args.out, "--out", problems) if args.out is not None else None
+    out = out_path(args.out, "--out", problems, force=args.force) if args.out is not None else None
     robot = load_robot(args.robot, problems)
     trailer = _trailer(args, problems)
     drive = _dynamic_drive(args, robot, problems)

@@ -30,6 +30,7 @@ __all__ = [
     "Content",
     "atomic_write_bytes",
     "atomic_write_text",
+    "check_not_existing",
     "check_output_path",
     "write_together",
 ]
@@ -76,6 +77,26 @@ def check_output_path(path: str | os.PathLike, *, what: str = "output file") -> 
     if p.is_dir():
         raise InputError(f"{what} {p} is a directory; give a file name")
     return p
+
+
+def check_not_existing(*paths: str | os.PathLike, what: str = "output file") -> None:
+    """Refuse to replace files that exist (the command line's default without ``--force``).
+
+    Raises
+    ------
+    InputError
+        Naming the first of ``paths`` that exists.
+
+    Examples
+    --------
+    >>> check_not_existing("/", what="--out")
+    Traceback (most recent call last):
+    ...
+    mecanum.errors.InputError: --out /: exists already; give --force to replace it
+    """
+    for path in paths:
+        if os.path.lexists(path):
+            raise InputError(f"{what} {path}: exists already; give --force to replace it")
 
 
 def _write_temp(path: Path, data: Content) -> Path:

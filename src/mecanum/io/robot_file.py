@@ -176,8 +176,6 @@ def load_robot(spec: str | os.PathLike) -> RobotSpec:
     return parse_robot_toml(text, source=source)
 
 
-
-
 def parse_robot_toml(text: str, *, source: str) -> RobotSpec:
     """A :class:`RobotSpec` from the text of a robot file.
 

@@ -142,8 +142,6 @@ def load_trailer(path: str | os.PathLike) -> TrailerSpec:
     return parse_trailer_toml(text, source=source)
 
 
-
-
 def parse_trailer_toml(text: str, *, source: str) -> TrailerSpec:
     """A :class:`TrailerSpec` from the text of a trailer file.
 
