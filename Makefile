@@ -5,7 +5,9 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.stamp-install
 OUT    ?= out
 
-.PHONY: install demo test bench lint clean
+CHROMIUM ?= /usr/bin/chromium
+
+.PHONY: install browser demo test bench lint clean
 
 install: $(STAMP)
 
@@ -15,10 +17,18 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[all,test]"
 	touch $(STAMP)
 
+# The report and explorer tests drive a real browser: Debian's Chromium, through Playwright.
+browser: $(CHROMIUM)
+
+$(CHROMIUM):
+	@if [ "$$(id -u)" = 0 ]; then SUDO=; else SUDO=sudo; fi; \
+	$$SUDO apt-get install -y --no-install-recommends chromium \
+	  || ($$SUDO apt-get update && $$SUDO apt-get install -y --no-install-recommends chromium)
+
 demo: install
 	$(BIN)/mecanum demo --out $(OUT) --force
 
-test: install
+test: install browser
 	$(BIN)/ruff check src tests bench
 	$(BIN)/lint-imports
 	$(BIN)/python -m pytest
