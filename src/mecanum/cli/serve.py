@@ -1,0 +1,62 @@
+"""The ``serve`` command: the interactive explorer as a local web app (``docs/explorer.md``)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from mecanum.cli._common import EXIT_OK, Commands, UsageError, number
+
+__all__ = ["add_parser", "run_serve"]
+
+
+def add_parser(commands: Commands) -> None:
+    """Add ``serve``."""
+    f = commands.add(
+        "serve",
+        "the interactive explorer: a local web app",
+        "Serve the explorer page: set roller angles, wheel layout and a trajectory and see "
+        "the wheel rates, torques and the robot's animation update. Binds 127.0.0.1 unless "
+        "--host says otherwise; Ctrl-C stops it.",
+    )
+    f.one("--host", default="127.0.0.1", metavar="H", help="address to bind; default 127.0.0.1")
+    f.one("--port", default="8765", metavar="P", help="port; 0 picks a free one; default 8765")
+    f.one(
+        "--max-samples",
+        default="20001",
+        metavar="N",
+        help="time samples one request may ask for; default 20001",
+    )
+    f.switch("--log", help="log every request on stderr")
+    f.parser.set_defaults(handler=run_serve)
+
+
+def run_serve(args: argparse.Namespace) -> int:
+    """``mecanum serve``: serve until interrupted."""
+    problems: list[str] = []
+    port = number(args.port, "--port", problems)
+    if port is not None and not (port == int(port) and 0 <= port <= 65535):
+        problems.append(f"--port must be an integer in [0, 65535], got {args.port}")
+    samples = number(args.max_samples, "--max-samples", problems)
+    if samples is not None and not (samples == int(samples) and samples >= 2):
+        problems.append(f"--max-samples must be an integer >= 2, got {args.max_samples}")
+    if problems:
+        raise UsageError(problems=problems)
+    from mecanum.server import Limits, make_server
+
+    server = make_server(
+        args.host, int(port), limits=Limits(max_samples=int(samples)), log=args.log
+    )
+    if args.host not in ("127.0.0.1", "localhost", "::1"):
+        print(
+            f"mecanum: warning: serving on {args.host}: other machines can reach the explorer",
+            file=sys.stderr,
+        )
+    print(f"serving the explorer on {server.url} (Ctrl-C to stop)", flush=True)
+    try:
+        server.serve_forever()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.server_close()
+    return EXIT_OK

@@ -1,0 +1,331 @@
+"""What the explorer computes: a request (JSON) in, the wheel rates, torques and path out.
+
+A request holds a robot in the robot file's vocabulary (``docs/formats.md``: the page
+starts from a preset's :func:`~mecanum.io.robot_file.robot_to_dict` and edits it), a
+trajectory of expressions in ``t`` and a time grid::
+
+    {"robot": {"name": "thesis", "wheels": [{"x_m": 0.1, ..., "roller_angle_deg": 45}, ...],
+               "body": {...}, "motor": {...}},
+     "trajectory": {"x": "0.1*t", "y": "0", "psi": "0"},
+     "t_end_s": 10, "dt_s": 0.05}
+
+It is checked by the same code as the command line's (the robot through
+:func:`~mecanum.io.robot_file.robot_from_dict`, the expressions through
+:func:`~mecanum.expressions.parse_expression`), so a request gets the same messages as a
+robot file or a flag would; the problems are raised together as one
+:class:`RequestError`. Nothing in a request is ever executed as code, and nothing in it
+names a file on the server.
+
+The cost of a request is bounded before any work is done: at most ``max_samples`` time
+samples and ``max_t_end_s`` simulated seconds (:class:`Limits`); the computation then
+runs in chunks of samples and stops with a :class:`RequestError` if it passes
+``max_seconds`` of wall time.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from mecanum.errors import InputError
+
+__all__ = ["DEFAULT_LIMITS", "Limits", "RequestError", "explore", "preset_robot"]
+
+#: Keys a request may have.
+_REQUEST_KEYS = ("robot", "trajectory", "t_end_s", "dt_s")
+_TRAJECTORY_KEYS = ("x", "y", "psi")
+#: Samples per chunk of the computation: the wall-time limit is checked between chunks.
+_CHUNK = 500
+
+
+@dataclass(frozen=True)
+class Limits:
+    """What one request may ask for.
+
+    Attributes
+    ----------
+    max_samples : int
+        Time samples of a request's grid (t_end_s / dt_s + 1).
+    max_t_end_s : float
+        Simulated time [s].
+    max_seconds : float
+        Wall time of one computation [s]; a request that takes longer is refused.
+    max_expression_chars : int
+        Length of each trajectory expression.
+    max_body_bytes : int
+        Size of a request body (checked by the HTTP layer before reading it).
+    """
+
+    max_samples: int = 20_001
+    max_t_end_s: float = 600.0
+    max_seconds: float = 5.0
+    max_expression_chars: int = 2_000
+    max_body_bytes: int = 64 * 1024
+
+
+#: The limits of ``mecanum serve`` unless told otherwise.
+DEFAULT_LIMITS = Limits()
+
+
+class RequestError(InputError):
+    """A request that cannot be computed; ``problems`` holds one line per problem."""
+
+    def __init__(self, problems: list[str]):
+        self.problems = tuple(problems)
+        super().__init__("\n".join(problems))
+
+
+def preset_robot(name: str) -> dict[str, Any]:
+    """A preset as the robot-file dictionary the page edits.
+
+    Raises
+    ------
+    RequestError
+        For an unknown preset, listing the known ones.
+
+    Examples
+    --------
+    >>> preset_robot("thesis")["wheels"][1]["roller_angle_deg"]
+    -45.0
+    """
+    from mecanum.geometry import preset
+    from mecanum.io.robot_file import robot_to_dict
+
+    try:
+        return robot_to_dict(preset(name))
+    except InputError as exc:
+        raise RequestError([str(exc)]) from None
+
+
+def _number(value: Any, key: str, problems: list[str]) -> float | None:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        problems.append(f"{key} must be a number, got {_show(value)}")
+        return None
+    if not math.isfinite(value):
+        problems.append(f"{key} must be finite, got {value}")
+        return None
+    return float(value)
+
+
+def _show(value: Any) -> str:
+    text = repr(value)
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
+def _parse(request: Any, limits: Limits):
+    """(robot, trajectory, times) of a request, or RequestError with every problem."""
+    from mecanum.io.robot_file import robot_from_dict
+    from mecanum.simulate._integrate import output_times
+    from mecanum.trajectory import ExpressionTrajectory
+
+    if not isinstance(request, dict):
+        raise RequestError([f"the request must be a JSON object, got {type(request).__name__}"])
+    problems: list[str] = []
+    unknown = sorted(set(request) - set(_REQUEST_KEYS))
+    if unknown:
+        problems.append(
+            f"unknown key(s) {', '.join(unknown)}; a request has {', '.join(_REQUEST_KEYS)}"
+        )
+    missing = [k for k in _REQUEST_KEYS if k not in request]
+    if missing:
+        problems.append(f"missing key(s) {', '.join(missing)}")
+    if problems:
+        raise RequestError(problems)
+
+    robot = None
+    if not isinstance(request["robot"], dict):
+        problems.append(
+            f"robot must be an object (a robot file's tables), got {_show(request['robot'])}"
+        )
+    else:
+        try:
+            robot = robot_from_dict(request["robot"], source="robot")
+        except InputError as exc:
+            problems.extend(getattr(exc, "problems", None) or [str(exc)])
+
+    trajectory = None
+    traj = request["trajectory"]
+    if not isinstance(traj, dict):
+        problems.append(f"trajectory must be an object with x, y, psi, got {_show(traj)}")
+    else:
+        bad = sorted(set(traj) - set(_TRAJECTORY_KEYS))
+        if bad:
+            problems.append(f"trajectory: unknown key(s) {', '.join(bad)}; it has x, y, psi")
+        texts, usable = [], True
+        for key in _TRAJECTORY_KEYS:
+            text = traj.get(key, "0")
+            if not isinstance(text, str):
+                problems.append(
+                    f"trajectory.{key} must be a text (an expression in t), got {_show(text)}"
+                )
+                usable = False
+            elif len(text) > limits.max_expression_chars:
+                problems.append(
+                    f"trajectory.{key} has {len(text)} characters; at most "
+                    f"{limits.max_expression_chars}"
+                )
+                usable = False
+            texts.append(text)
+        if usable:
+            try:
+                trajectory = ExpressionTrajectory.from_strings(
+                    *texts, names=tuple(f"trajectory.{k}" for k in _TRAJECTORY_KEYS)
+                )
+            except InputError as exc:
+                problems.extend(getattr(exc, "problems", None) or str(exc).splitlines())
+
+    t_end = _number(request["t_end_s"], "t_end_s", problems)
+    dt = _number(request["dt_s"], "dt_s", problems)
+    times = None
+    if t_end is not None and dt is not None:
+        if not 0 < t_end <= limits.max_t_end_s:
+            problems.append(f"t_end_s must be in (0, {limits.max_t_end_s:g}] s, got {t_end:g}")
+        elif not dt > 0:
+            problems.append(f"dt_s must be > 0, got {dt:g}")
+        elif t_end / dt + 1 > limits.max_samples:
+            problems.append(
+                f"t_end_s / dt_s gives {math.floor(t_end / dt) + 1} samples; at most "
+                f"{limits.max_samples} (raise dt_s)"
+            )
+        else:
+            try:
+                times = output_times(0.0, t_end, dt)
+            except InputError as exc:
+                problems.append(str(exc))
+    if problems:
+        raise RequestError(problems)
+    return robot, trajectory, times
+
+
+def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
+    """The explorer's answer to ``request``: path, wheel rates and, with dynamics, torques.
+
+    Wheel rates are the exact inverse kinematics of the trajectory (K5); the torques are
+    the minimum-Σ M² allocation of the rigid-body dynamics (A1)–(A4), with the voltages and
+    currents of the robot's motors when it has them. A robot without ``[body]`` gets the
+    kinematics only, with a note saying why.
+
+    Parameters
+    ----------
+    request : dict
+        The decoded JSON request (module docstring).
+    limits : Limits
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``t``, ``pose`` (x, y, psi lists), ``wheel_rates`` (one list per wheel),
+        ``torques``/``voltages``/``currents`` (lists per wheel, or None), ``robot`` (the
+        robot dict as understood), ``notes``, ``summary`` (peaks), ``elapsed_s``.
+
+    Raises
+    ------
+    RequestError
+        Any problem of the request, or a computation that failed or took too long.
+
+    Examples
+    --------
+    >>> req = {"robot": preset_robot("thesis"), "trajectory": {"x": "0.1*t", "y": "0"},
+    ...        "t_end_s": 1, "dt_s": 0.5}
+    >>> [round(w[-1], 9) for w in explore(req)["wheel_rates"]]
+    [10.0, 10.0, 10.0, 10.0]
+    """
+    from mecanum.errors import ComputationError
+    from mecanum.io.robot_file import robot_to_dict
+    from mecanum.kinematics import KinematicModel
+
+    started = time.monotonic()
+    robot, trajectory, t = _parse(request, limits)
+    model = KinematicModel.of(robot)
+    dynamics = robot.body is not None
+    notes: list[str] = []
+    allocation = None
+    if dynamics:
+        from mecanum.allocation import AllocationModel
+
+        try:
+            allocation = AllocationModel(robot)
+        except InputError as exc:
+            notes.append(f"no torques: {exc}")
+        except ComputationError as exc:
+            raise RequestError([f"robot: {exc}"]) from None
+    else:
+        notes.append("no torques: the robot has no [body] (mass and inertia)")
+    has_motors = allocation is not None and all(
+        robot.motor_of(i) is not None for i in range(len(robot.wheels))
+    )
+
+    pose_parts, rate_parts, torque_parts, volt_parts, curr_parts = [], [], [], [], []
+    try:
+        for start in range(0, t.size, _CHUNK):
+            if time.monotonic() - started > limits.max_seconds:
+                raise RequestError(
+                    [
+                        f"the computation took longer than {limits.max_seconds:g} s; "
+                        "shorten t_end_s or raise dt_s"
+                    ]
+                )
+            tc = t[start : start + _CHUNK]
+            pose = np.asarray(trajectory.pose(tc), dtype=float)
+            vel = np.asarray(trajectory.velocity(tc), dtype=float)
+            rates = model.inverse_world(vel, pose[:, 2])
+            bad = ~np.all(np.isfinite(rates), axis=1) | ~np.all(np.isfinite(pose), axis=1)
+            if bad.any():
+                k = int(np.argmax(bad))
+                raise RequestError([f"the trajectory is not finite at t = {tc[k]:.6g} s"])
+            pose_parts.append(pose)
+            rate_parts.append(rates)
+            if allocation is not None:
+                res = allocation.inverse_dynamics(trajectory, tc)
+                torque_parts.append(res.torques)
+                if has_motors:
+                    volts = allocation.voltages(res.torques, res.wheel_rates)
+                    volt_parts.append(volts)
+                    curr_parts.append(allocation.currents(volts, res.wheel_rates))
+    except ComputationError as exc:
+        raise RequestError([str(exc)]) from None
+    except InputError as exc:
+        if isinstance(exc, RequestError):
+            raise
+        raise RequestError(getattr(exc, "problems", None) or [str(exc)]) from None
+
+    pose = np.concatenate(pose_parts)
+    rates = np.concatenate(rate_parts)
+
+    def per_wheel(parts):
+        if not parts:
+            return None
+        a = np.concatenate(parts)
+        return [a[:, i].tolist() for i in range(a.shape[1])]
+
+    torques = per_wheel(torque_parts)
+    voltages = per_wheel(volt_parts)
+    summary = {"peak_wheel_rate_rad_s": float(np.abs(rates).max())}
+    if torques is not None:
+        summary["peak_torque_Nm"] = float(np.abs(np.concatenate(torque_parts)).max())
+    if voltages is not None:
+        summary["peak_voltage_V"] = float(np.abs(np.concatenate(volt_parts)).max())
+        nominal = [robot.motor_of(i).nominal_voltage for i in range(len(robot.wheels))]
+        over = [
+            i + 1
+            for i in range(len(nominal))
+            if np.abs(np.concatenate(volt_parts)[:, i]).max() > nominal[i]
+        ]
+        if over:
+            notes.append("above the nominal voltage: wheel(s) " + ", ".join(map(str, over)))
+    return {
+        "t": t.tolist(),
+        "pose": {"x": pose[:, 0].tolist(), "y": pose[:, 1].tolist(), "psi": pose[:, 2].tolist()},
+        "wheel_rates": [rates[:, i].tolist() for i in range(rates.shape[1])],
+        "torques": torques,
+        "voltages": voltages,
+        "currents": per_wheel(curr_parts),
+        "robot": robot_to_dict(robot),
+        "notes": notes,
+        "summary": summary,
+        "elapsed_s": time.monotonic() - started,
+    }
