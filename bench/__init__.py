@@ -1,68 +1,10 @@
-"""Benchmarks of mecanum: timings measured side by side in one run, reported as ratios.
+"""``python -m bench [--quick] [--json] [--out docs/performance.md]`` (``make bench``).
 
-Run ``python -m bench [--quick] [--json] [--out docs/performance.md]``. Timings never
-decide a test; they live here.
-
-A benchmark module (``bench/kinematics.py``, ``bench/dynamics.py``, later ``bench/batch.py``)
-decorates functions with :func:`benchmark` and is listed in :data:`MODULES`. Each function
-takes ``quick`` (fewer repeats) and returns a :class:`Result`: flat ``metrics`` for
-``--json`` and ``rows`` for the table in ``docs/performance.md``.
+The thin entry point of the benchmarks, which live in the package so that an installed
+mecanum runs them too (``mecanum bench``): :mod:`mecanum.benchmarks`. Its registry is
+re-exported here for benchmark scripts kept in this directory.
 """
 
-from __future__ import annotations
-
-import timeit
-from collections.abc import Callable
-from dataclasses import dataclass, field
+from mecanum.benchmarks import MODULES, REGISTRY, Result, Row, benchmark, best_time
 
 __all__ = ["MODULES", "REGISTRY", "Result", "Row", "benchmark", "best_time"]
-
-#: Modules whose benchmarks ``python -m bench`` runs, in this order.
-MODULES: tuple[str, ...] = ("bench.kinematics", "bench.dynamics")
-
-
-@dataclass(frozen=True)
-class Row:
-    """One line of a benchmark table."""
-
-    label: str
-    value: float
-    unit: str
-    note: str = ""
-
-
-@dataclass(frozen=True)
-class Result:
-    """What one benchmark measured.
-
-    ``metrics`` are flat, JSON-ready numbers with unit-suffixed keys
-    (``ik_batch_ns_per_sample``); ``rows`` and ``notes`` are for people.
-    """
-
-    name: str
-    title: str
-    rows: list[Row]
-    metrics: dict[str, float]
-    notes: list[str] = field(default_factory=list)
-
-
-BenchmarkFunc = Callable[[bool], Result]
-REGISTRY: list[BenchmarkFunc] = []
-
-
-def benchmark(func: BenchmarkFunc) -> BenchmarkFunc:
-    """Register ``func(quick) -> Result`` to be run by ``python -m bench``."""
-    REGISTRY.append(func)
-    return func
-
-
-def best_time(stmt: str, *, globals: dict, number: int, repeat: int, setup: str = "pass") -> float:
-    """Seconds per execution of ``stmt``: the minimum over ``repeat`` runs of ``number`` each.
-
-    The minimum, not the mean: every disturbance (other processes, interrupts, frequency
-    changes, cache pollution) only ever adds time, so the least-disturbed run is the best
-    estimate of what the code itself costs. A string statement keeps the call overhead of a
-    Python wrapper out of sub-microsecond measurements.
-    """
-    timer = timeit.Timer(stmt, setup=setup, globals=globals)
-    return min(timer.repeat(repeat=repeat, number=number)) / number

@@ -1,23 +1,17 @@
-"""The yardstick of ``bench/dynamics.py`` is a real one: its naive sympy + KKT route computes
-the same physics as mecanum. Correctness only — timings never decide a test.
+"""The yardstick of ``mecanum.benchmarks.dynamics`` is a real one: its naive sympy + KKT route
+computes the same physics as mecanum. Correctness only — timings never decide a test.
 """
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
+import mecanum.benchmarks.dynamics as bd
 from mecanum.dynamics.kkt import KKTModel
 from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot, preset
-
-try:
-    import bench.dynamics as bd
-except ModuleNotFoundError:  # pytest run as a script, not ``python -m pytest`` from the root
-    sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
-    import bench.dynamics as bd
 
 #: The same matrices evaluated by two routes (sympy's lambdified floats, numpy): round-off of
 #: O(1) trigonometry and products of the robot's numbers.

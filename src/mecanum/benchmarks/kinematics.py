@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from bench import Result, Row, benchmark, best_time
+from mecanum.benchmarks import Result, Row, benchmark, best_time
 from mecanum.geometry import preset
 from mecanum.kinematics import KinematicModel
 
@@ -137,14 +137,43 @@ def batch_inverse(quick: bool) -> Result:
     )
 
 
+def _wpimath():
+    """(ChassisSpeeds, MecanumDriveKinematics, Translation2d) of robotpy-wpimath, or None."""
+    try:
+        from wpimath.geometry import Translation2d
+        from wpimath.kinematics import ChassisSpeeds, MecanumDriveKinematics
+    except ImportError:
+        return None
+    return ChassisSpeeds, MecanumDriveKinematics, Translation2d
+
+
+def _ours_latency(model: KinematicModel, number: int, repeat: int) -> dict[str, float]:
+    """µs per call of rates_of and of inverse on a list (no peer to compare with)."""
+    g = dict(rates_of=model.rates_of, inverse=model.inverse)
+    statements = {"fast": "rates_of(0.1, 0.2, 0.3)", "numpy": "inverse([0.1, 0.2, 0.3])"}
+    return {key: best_time(stmt, globals=g, number=number, repeat=repeat) * 1e6
+            for key, stmt in statements.items()}  # fmt: skip
+
+
 @benchmark
 def call_latency(quick: bool) -> Result:
     """One twist → four wheel rates: our fast path and numpy path beside wpimath."""
-    from wpimath.geometry import Translation2d
-    from wpimath.kinematics import ChassisSpeeds, MecanumDriveKinematics
-
     number, repeat = (20_000, 5) if quick else (50_000, 40)
     model = KinematicModel(preset("thesis"))
+    peer = _wpimath()
+    title = "Single-call inverse kinematics latency"
+    if peer is None:
+        best = _ours_latency(model, number, repeat)
+        metrics = {"ik_call_us": best["fast"], "inverse_call_us": best["numpy"],
+                   "wpimath_ik_call_us": None, "wpimath_ik_prebuilt_call_us": None,
+                   "ik_call_over_wpimath": None, "inverse_call_over_wpimath": None}  # fmt: skip
+        rows = [
+            Row("KinematicModel.rates_of(vx, vy, ω) (plain floats)", best["fast"], "µs/call"),
+            Row("KinematicModel.inverse([vx, vy, ω]) (numpy)", best["numpy"], "µs/call"),
+        ]
+        notes = ["robotpy-wpimath is not installed (pip install mecanum[wpimath]): no yardstick."]
+        return Result("kinematics.call_latency", title, rows, metrics, notes)
+    ChassisSpeeds, MecanumDriveKinematics, Translation2d = peer
     wpi = MecanumDriveKinematics(
         Translation2d(0.1, 0.05),
         Translation2d(0.1, -0.05),
@@ -215,6 +244,4 @@ def call_latency(quick: bool) -> Result:
         f"({t_fast / t_wpi:.2f}×, target ≤ 1); inverse on a list pays numpy's per-call "
         f"overhead ({t_np / t_wpi:.2f}×).",
     ]
-    return Result(
-        "kinematics.call_latency", "Single-call inverse kinematics latency", rows, metrics, notes
-    )
+    return Result("kinematics.call_latency", title, rows, metrics, notes)

@@ -40,7 +40,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bench import Result, Row, benchmark, best_time
+from mecanum.benchmarks import Result, Row, benchmark, best_time
 from mecanum.geometry import RobotSpec, preset
 
 __all__ = [
@@ -329,11 +329,9 @@ def state_difference(y: np.ndarray, ref: np.ndarray, n: int) -> dict[str, float]
 
 
 def _subprocess_json(code: str, env: dict[str, str] | None = None) -> dict:
-    """Run ``code`` in a fresh interpreter (cwd the repository) and parse its last line."""
-    root = Path(__file__).resolve().parents[1]
+    """Run ``code`` in a fresh interpreter and parse the JSON of its last line."""
     out = subprocess.run(
         [sys.executable, "-c", code],
-        cwd=root,
         env={**os.environ, **(env or {})},
         capture_output=True,
         text=True,
@@ -348,7 +346,7 @@ import json, time
 t0 = time.perf_counter()
 from mecanum.geometry import preset
 import mecanum.simulate
-from bench.dynamics import ours
+from mecanum.benchmarks.dynamics import ours
 t1 = time.perf_counter()
 from mecanum.simulate import _kernels
 t2 = time.perf_counter()
@@ -448,7 +446,6 @@ def _measure(quick: bool) -> _Measured:
         m[f"ours_realtime_factor{tag}"] = T_END / (m[f"rk4_10s{tag}_ms"] / 1e3)
     m["kernel_realtime_factor"] = T_END / (m["rk4_kernel_10s_ms"] / 1e3)
     m["naive_realtime_factor"] = T_END / (naive / 1e3)
-    m["mujoco_realtime_factor"] = None
     m.update({f"rk4_cold_{k}": v for k, v in _cold_runs().items()})
 
     # final-state agreement at naive_t_end: naive, ours, and a tight adaptive reference
@@ -575,22 +572,65 @@ def rk4_vs_naive(quick: bool) -> Result:
     )
 
 
+#: Rollers per wheel of the MuJoCo roller-level model, and its simulated time [s] (full, quick).
+MUJOCO_ROLLERS = 8
+MUJOCO_SIM_SECONDS = {False: 2.0, True: 0.5}
+#: Target: a single simulated run of ours at least this many times faster than MuJoCo's
+#: roller-level model for the same simulated time (ratio of the real-time factors).
+TARGET_MUJOCO_RATIO = 100.0
+
+
+def mujoco_realtime_factor(robot: RobotSpec, sim_seconds: float) -> tuple[float | None, str]:
+    """MuJoCo's roller-level model of ``robot``: simulated seconds per wall second, and a note.
+
+    Measured by :func:`mecanum.verify.testbed.realtime_factor` where ``mujoco`` (``pip install
+    mecanum[mujoco]``) and the virtual testbed are installed; (None, why) otherwise. A failure
+    of the testbed is reported in the note, not raised: the other benchmarks still count.
+    """
+    try:
+        import mujoco  # noqa: F401  (the peer itself, before the testbed that wraps it)
+    except ImportError:
+        return None, "MuJoCo is not installed (pip install mecanum[mujoco])"
+    try:
+        from mecanum.verify.testbed import realtime_factor as measure
+    except ImportError as exc:
+        return None, f"the virtual testbed (mecanum.verify.testbed) is missing: {exc}"
+    try:
+        factor = float(measure(robot, rollers=MUJOCO_ROLLERS, sim_seconds=sim_seconds))
+    except Exception as exc:  # a benchmark of a peer: say what failed, keep the run
+        return None, f"the MuJoCo testbed failed: {type(exc).__name__}: {exc}"
+    return factor, (
+        f"MuJoCo roller-level model ({MUJOCO_ROLLERS} rollers per wheel), "
+        f"{sim_seconds:g} s simulated, via mecanum.verify.testbed.realtime_factor"
+    )
+
+
 @benchmark
 def realtime_factor(quick: bool) -> Result:
-    """Simulated seconds per wall second, from the runs of :func:`rk4_vs_naive`."""
+    """Simulated seconds per wall second, from the runs of :func:`rk4_vs_naive`, beside MuJoCo."""
     m = _measure(quick).metrics
     unit = "sim s / s"
+    mj, why = mujoco_realtime_factor(preset(ROBOT), MUJOCO_SIM_SECONDS[quick])
+    ours_rt = m["ours_realtime_factor"]
+    ratio = None if mj is None else ours_rt / mj
     rows = [
-        Row("ours: simulate_dynamics(rk4), 10 ms output", m["ours_realtime_factor"], unit, ""),
+        Row("ours: simulate_dynamics(rk4), 10 ms output", ours_rt, unit,
+            "" if ratio is None else f"{ratio:,.0f}× MuJoCo"),
         Row("ours: simulate_dynamics(rk4), 1 ms output", m["ours_realtime_factor_dt1ms"], unit, ""),
         Row("ours: the compiled kernel alone", m["kernel_realtime_factor"], unit, ""),
         Row("naive sympy + KKT RK4", m["naive_realtime_factor"], unit, ""),
-    ]
-    notes = [
-        f"RK4 at {STEP * 1e3:g} ms steps, the runs of the table above. MuJoCo: not measured "
-        "yet (mujoco_realtime_factor is null in --json).",
-    ]
+        Row("MuJoCo roller-level model", mj, unit, "" if mj is None else "1×"),
+    ]  # fmt: skip
+    notes = [f"RK4 at {STEP * 1e3:g} ms steps, the runs of the table above. {why}."]
+    if ratio is not None:
+        verdict = "meets" if ratio >= TARGET_MUJOCO_RATIO else "misses"
+        notes.append(
+            f"Ours {verdict} the target of ≥ {TARGET_MUJOCO_RATIO:g}× MuJoCo's real-time "
+            f"factor ({ratio:,.0f}×)."
+        )
     metrics = {k: m[k] for k in m if "realtime_factor" in k}
+    metrics["mujoco_realtime_factor"] = mj
+    metrics["ours_over_mujoco_realtime"] = ratio
     return Result("dynamics.realtime_factor", "Real-time factor", rows, metrics, notes)
 
 
@@ -630,6 +670,7 @@ def simulate_argv(out: Path, t_end: float = T_END) -> list[str]:
         f"{STEP:g}",
         "--out",
         str(out),
+        "--force",  # every repeat writes the same file
     ]
 
 

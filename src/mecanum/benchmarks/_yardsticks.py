@@ -1,0 +1,73 @@
+"""Compiled yardsticks of the batch benchmark (numba; imported only by it).
+
+- :func:`straightforward_batch`: the general model's compiled RK4 kernel
+  (``mecanum.simulate._kernels.rk4_dynamics``: the wheel loop and libm cos/sin of ψ at every
+  stage) run for B robots with ``prange`` — the kernel one writes first, which the
+  heading-free batch kernel is measured against.
+- :func:`fma_peak`: the machine's floating-point roof as the compiler reaches it: every
+  thread runs :data:`LANES` independent chains of fused multiply-adds held in registers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+from mecanum.simulate._kernels import rk4_dynamics
+
+__all__ = ["LANES", "fma_peak", "straightforward_batch"]
+
+#: Independent FMA chains per thread: 16 vectors of 4 doubles, enough to cover the FMA
+#: latency (4 cycles) on both FMA ports (2 per cycle needs 8 chains in flight).
+LANES = 64
+
+
+@njit(cache=True, parallel=True)
+def straightforward_batch(y0, u, jac, minv, mass, bx, by, voltage_drive, cu, cv, has_motor, ra,
+                          ken, kteff, n_steps, h, limit):  # fmt: skip
+    """RK4 of B robots, state (x, y, ψ, φ, ν, W, E_el) (B, 8 + n), inputs constant (B, n).
+
+    Every robot runs the general model's kernel ``rk4_dynamics`` (as ``simulate_dynamics``
+    with ``method="rk4"`` does, recording only the final state) on its own thread's share.
+    Returns the final states (B, 8 + n) and a status per robot (0 ok, else the kernel's
+    failure code).
+    """
+    B = y0.shape[0]
+    n = jac.shape[1]
+    out = y0.copy()
+    status = np.zeros(B, dtype=np.int64)
+    times = h * np.arange(n_steps + 1.0)
+    record = np.zeros(n_steps + 1, dtype=np.bool_)
+    record[-1] = True
+    for b in prange(B):
+        # the constant inputs at every stage time, without storing them per step
+        u_start = np.broadcast_to(u[b], (n_steps + 1, n))
+        u_mid = np.broadcast_to(u[b], (n_steps, n))
+        rows, code, _ = rk4_dynamics(y0[b], times, u_start, u_mid, record, jac[b], minv[b],
+                                     mass[b], bx[b], by[b], voltage_drive, cu[b], cv[b],
+                                     has_motor, ra[b], ken[b], kteff[b], limit)  # fmt: skip
+        status[b] = code
+        if code == 0:
+            out[b] = rows[-1]
+    return out, status
+
+
+@njit(cache=True, error_model="numpy", fastmath={"contract"})
+def _fma_chains(a, b, repeats):
+    x = np.ones(LANES)
+    for _ in range(repeats):
+        for j in range(LANES):
+            x[j] = x[j] * a + b
+    return x.sum()
+
+
+@njit(cache=True, parallel=True)
+def fma_peak(threads, a, b, repeats):
+    """Run ``threads`` × :data:`LANES` chains of ``repeats`` FMAs x ← a x + b; 2 flops each.
+
+    Returns the chains' sums (B,), so that the work cannot be optimised away.
+    """
+    out = np.empty(threads)
+    for t in prange(threads):
+        out[t] = _fma_chains(a, b, repeats)
+    return out

@@ -1,0 +1,372 @@
+"""Compiled fixed-step RK4 of many robots at once: the heading-free formulation (numba).
+
+The fast path of :func:`mecanum.simulate.batch.simulate_batch`. The reduced equations (D7)
+of ``docs/theory/dynamics.md`` do not depend on the pose, and with the inputs held over a
+step they do not depend on the wheels either once the wheel sums are taken:
+
+    ν̇ = M_r⁻¹ (g − D ν − c(ν)),        g = J_Bᵀ τ_u,  D = J_Bᵀ diag(C_v) J_B,
+    τ·φ̇ = (g − D ν)·ν,                   P_el = e₀ + e·ν,
+
+with τ_u the torques (or C_u U under a voltage U; D = 0 under torque drive) and (e₀, e) the
+electrical power's constant and linear parts (:func:`_segment_inputs`). The wheel angles are
+φ = φ₀ + J_B Θ with Θ = ∫ ν dt, since φ̇ = J_B ν with J_B constant: the kernel integrates
+(Θx, Θy) and ψ (Θω = ψ − ψ₀) instead of n angles, so its inner loop has no wheel loop.
+
+The heading enters only through (ẋ, ẏ) = R(ψ) (vx, vy). The kernel carries (c, s) =
+(cos ψ, sin ψ) and turns it at every RK4 stage by the stage's small angle a (h/2 ω₁, h/2 ω₂,
+h ω₃, then the step's Δψ) with :func:`_turn`, whose sin a and cos a are Taylor polynomials
+of degrees 13 and 14: for |a| ≤ :data:`TURN_LIMIT` = 0.5 rad their truncation errors are at
+most 0.5¹⁵/15! = 2.3e-17 and 0.5¹⁶/16! = 7.3e-19, below half an ulp of 1 (1.1e-16), so the
+turned (c, s) equal the libm values of the general model to round-off. Every
+:data:`CHECK_EVERY` steps (c, s) are reset to (cos ψ, sin ψ) from the integrated ψ, which
+keeps the round-off of the products from accumulating. RK4 at |ω| h = 0.5 rad would already
+be wrong by ~1e-4 per step; a robot whose |ω| h exceeds :data:`TURN_LIMIT` / 2 at a check is
+stopped (:data:`TOO_COARSE`), so the polynomials are never used outside their range. (Why not
+libm: a cos/sin pair costs about 22 ns here, and the straightforward kernel spends most of its
+step in the eight calls; the polynomials are ~30 vectorisable flops.)
+
+Robots are integrated in blocks of :data:`CHUNK`: their states and parameters are copied
+into block-local arrays (one row per quantity, one column per robot) whose row stride is a
+compile-time constant, so the compiler proves the rows apart and vectorises the step across
+the robots of a block (SIMD lanes); ``prange`` spreads the blocks over the cores.
+
+Imported only when a batch run is asked for, so that importing mecanum does not load numba.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+__all__ = [
+    "CHECK_EVERY",
+    "CHUNK",
+    "FLOPS_PER_ROBOT_STEP",
+    "TURN_LIMIT",
+    "rk4_batch",
+    "rk4_step",
+]
+
+#: Robots integrated together in one block: 64 × (12 + 21 + 7) doubles = 20 KB stay in L1.
+CHUNK = 64
+#: Steps between the checks of divergence and turn rate (and the reset of (c, s) from ψ).
+CHECK_EVERY = 128
+#: Largest |a| [rad] for which :func:`_turn` is accurate to round-off (module docstring).
+TURN_LIMIT = 0.5
+
+# status codes, per robot
+OK, DIVERGED, NONFINITE, TOO_COARSE = 0, 1, 2, 3
+
+# rows of the state block
+X, Y, PSI, VX, VY, W, TX, TY, WORK, ELEC, C, S = range(12)
+N_STATE = 12
+#: The rows recorded in trajectories: X..ELEC (not c, s).
+N_RECORD = 10
+# rows of the parameter block: m, βx, βy, M_r⁻¹ (row-major), D (row-major)
+MASS, BX, BY = 0, 1, 2
+MINV = 3
+DRAG = 12
+N_PARAM = 21
+# rows of the input block, per segment: g (3), e₀, e (3)
+N_SEGMENT = 7
+
+#: Let the compiler fuse a·b + c into one FMA instruction (one rounding instead of two);
+#: no other fast-math licence: no reassociation, and NaN/inf keep their meaning.
+_CONTRACT = {"contract"}
+
+# Taylor coefficients of sin a = a (1 + a² (S3 + a² (S5 + ...))) and cos a = 1 + a² (C2 + ...)
+_S3, _S5, _S7, _S9, _S11, _S13 = (-1 / 6, 1 / 120, -1 / 5040, 1 / 362880, -1 / 39916800,
+                                  1 / 6227020800)  # fmt: skip
+_C2, _C4, _C6, _C8, _C10, _C12, _C14 = (-1 / 2, 1 / 24, -1 / 720, 1 / 40320, -1 / 3628800,
+                                        1 / 479001600, -1 / 87178291200)  # fmt: skip
+
+#: Floating-point operations of one :func:`rk4_step` (additions, subtractions, multiplications
+#: and the one division; a fused multiply-add counts two): 4 accelerations :func:`_accel` of 59
+#: (g − Dν 18, τ·φ̇ 5, c(ν) 15, M_r⁻¹ r 15, P_el 6), 4 turns :func:`_turn` of 34 (a² 1,
+#: sin a 13, cos a 14, the rotation 6), 46 for the stage states and headings and 61 for the
+#: update. ``tests/test_simulate_batch.py`` counts them by running the Python source of
+#: :func:`rk4_step` on numbers that count their operations.
+FLOPS_PER_ROBOT_STEP = 479
+
+
+@njit(cache=True, inline="always")
+def _turn(c, s, a):
+    """(c, s) turned by the small angle a: (c cos a − s sin a, s cos a + c sin a), |a| ≤ 0.5."""
+    a2 = a * a
+    sa = a * (1.0 + a2 * (_S3 + a2 * (_S5 + a2 * (_S7 + a2 * (_S9 + a2 * (_S11 + a2 * _S13))))))
+    ca = 1.0 + a2 * (_C2 + a2 * (_C4 + a2 * (_C6 + a2 * (_C8 + a2 * (_C10 + a2 * (
+        _C12 + a2 * _C14))))))  # fmt: skip
+    return c * ca - s * sa, s * ca + c * sa
+
+
+@njit(cache=True, inline="always")
+def _accel(vx, vy, w, p):
+    """(ν̇, τ·φ̇, P_el) of (D7) at the twist ν = (vx, vy, ω); ``p`` as :func:`rk4_step`."""
+    f0 = p[21] - (p[12] * vx + p[13] * vy + p[14] * w)  # g − D ν
+    f1 = p[22] - (p[15] * vx + p[16] * vy + p[17] * w)
+    f2 = p[23] - (p[18] * vx + p[19] * vy + p[20] * w)
+    power = f0 * vx + f1 * vy + f2 * w
+    mw = p[0] * w
+    ww = w * w
+    r0 = f0 + mw * vy + ww * p[2]  # g − D ν − c(ν)
+    r1 = f1 - mw * vx - ww * p[1]
+    r2 = f2 - w * (p[2] * vx - p[1] * vy)
+    elec = p[24] + p[25] * vx + p[26] * vy + p[27] * w
+    return (p[3] * r0 + p[4] * r1 + p[5] * r2, p[6] * r0 + p[7] * r1 + p[8] * r2,
+            p[9] * r0 + p[10] * r1 + p[11] * r2, power, elec)  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def rk4_step(state, h, p):
+    """One classical RK4 step of (x, y, ψ, ν, Θ, W, E_el) with (c, s) = (cos ψ, sin ψ).
+
+    The stages of the general model's RK4 of the state (x, y, ψ, φ, ν, W, E_el), with the
+    stage headings ψ + h/2 ω₁, ψ + h/2 ω₂, ψ + h ω₃ reached by :func:`_turn` from (c, s).
+
+    Parameters
+    ----------
+    state : 12-tuple of float
+        (x, y, ψ, vx, vy, ω, Θx, Θy, W, E_el, c, s), the rows X..S.
+    h : float
+        Step [s].
+    p : 28-tuple of float
+        m, βx, βy, M_r⁻¹ (9, row-major), D (9, row-major), g (3), e₀, e (3).
+
+    Returns
+    -------
+    12-tuple of float
+        The state after the step.
+    """
+    x, y, psi, vx, vy, w, tx, ty, work, elec, c, s = state
+    hh = 0.5 * h
+    a1x, a1y, a1w, p1, q1 = _accel(vx, vy, w, p)
+    x1 = c * vx - s * vy
+    y1 = s * vx + c * vy
+    vx2 = vx + hh * a1x
+    vy2 = vy + hh * a1y
+    w2 = w + hh * a1w
+    c2, s2 = _turn(c, s, hh * w)
+    a2x, a2y, a2w, p2, q2 = _accel(vx2, vy2, w2, p)
+    x2 = c2 * vx2 - s2 * vy2
+    y2 = s2 * vx2 + c2 * vy2
+    vx3 = vx + hh * a2x
+    vy3 = vy + hh * a2y
+    w3 = w + hh * a2w
+    c3, s3 = _turn(c, s, hh * w2)
+    a3x, a3y, a3w, p3, q3 = _accel(vx3, vy3, w3, p)
+    x3 = c3 * vx3 - s3 * vy3
+    y3 = s3 * vx3 + c3 * vy3
+    vx4 = vx + h * a3x
+    vy4 = vy + h * a3y
+    w4 = w + h * a3w
+    c4, s4 = _turn(c, s, h * w3)
+    a4x, a4y, a4w, p4, q4 = _accel(vx4, vy4, w4, p)
+    x4 = c4 * vx4 - s4 * vy4
+    y4 = s4 * vx4 + c4 * vy4
+    h6 = h / 6.0
+    dpsi = h6 * (w + 2.0 * (w2 + w3) + w4)
+    cn, sn = _turn(c, s, dpsi)
+    return (x + h6 * (x1 + 2.0 * (x2 + x3) + x4),
+            y + h6 * (y1 + 2.0 * (y2 + y3) + y4),
+            psi + dpsi,
+            vx + h6 * (a1x + 2.0 * (a2x + a3x) + a4x),
+            vy + h6 * (a1y + 2.0 * (a2y + a3y) + a4y),
+            w + h6 * (a1w + 2.0 * (a2w + a3w) + a4w),
+            tx + h6 * (vx + 2.0 * (vx2 + vx3) + vx4),
+            ty + h6 * (vy + 2.0 * (vy2 + vy3) + vy4),
+            work + h6 * (p1 + 2.0 * (p2 + p3) + p4),
+            elec + h6 * (q1 + 2.0 * (q2 + q3) + q4),
+            cn, sn)  # fmt: skip
+
+
+@njit(cache=True, error_model="numpy", fastmath=_CONTRACT)
+def _advance(st, pa, sg, h):
+    """One step of every robot of a block: the loop the compiler vectorises."""
+    for j in range(CHUNK):
+        state = (
+            st[0 * CHUNK + j],
+            st[1 * CHUNK + j],
+            st[2 * CHUNK + j],
+            st[3 * CHUNK + j],
+            st[4 * CHUNK + j],
+            st[5 * CHUNK + j],
+            st[6 * CHUNK + j],
+            st[7 * CHUNK + j],
+            st[8 * CHUNK + j],
+            st[9 * CHUNK + j],
+            st[10 * CHUNK + j],
+            st[11 * CHUNK + j],
+        )
+        p = (
+            pa[0 * CHUNK + j],
+            pa[1 * CHUNK + j],
+            pa[2 * CHUNK + j],
+            pa[3 * CHUNK + j],
+            pa[4 * CHUNK + j],
+            pa[5 * CHUNK + j],
+            pa[6 * CHUNK + j],
+            pa[7 * CHUNK + j],
+            pa[8 * CHUNK + j],
+            pa[9 * CHUNK + j],
+            pa[10 * CHUNK + j],
+            pa[11 * CHUNK + j],
+            pa[12 * CHUNK + j],
+            pa[13 * CHUNK + j],
+            pa[14 * CHUNK + j],
+            pa[15 * CHUNK + j],
+            pa[16 * CHUNK + j],
+            pa[17 * CHUNK + j],
+            pa[18 * CHUNK + j],
+            pa[19 * CHUNK + j],
+            pa[20 * CHUNK + j],
+            sg[0 * CHUNK + j],
+            sg[1 * CHUNK + j],
+            sg[2 * CHUNK + j],
+            sg[3 * CHUNK + j],
+            sg[4 * CHUNK + j],
+            sg[5 * CHUNK + j],
+            sg[6 * CHUNK + j],
+        )
+        new = rk4_step(state, h, p)
+        for q in range(N_STATE):
+            st[q * CHUNK + j] = new[q]
+
+
+@njit(cache=True)
+def _segment_inputs(sg, u, u_index, k, jac, motor, lo, count, voltage_drive, has_motor):
+    """g = J_Bᵀ τ_u and the electrical power's (e₀, e) of input segment ``k`` of a block.
+
+    Torque drive: τ_u = u, I = τ/k_t,eff, P_el = Σ R_a I² + k_e φ̇ I, so e₀ = Σ R_a τ²/k_t²
+    and e = J_Bᵀ (k_e τ/k_t). Voltage drive: τ_u = C_u U, I = (U − k_e φ̇)/R_a, P_el = Σ U I,
+    so e₀ = Σ U²/R_a and e = −J_Bᵀ (k_e U/R_a). ``motor`` rows: C_u, C_v, R_a, k_e, k_t,eff.
+    """
+    n = jac.shape[1]
+    for j in range(CHUNK):
+        r = lo + min(j, count - 1)  # the padding columns repeat the block's last robot
+        g0 = g1 = g2 = e0 = e1 = e2 = e3 = 0.0
+        for i in range(n):
+            ui = u[u_index[r], k, i]
+            tau = motor[0, r, i] * ui if voltage_drive else ui
+            g0 += jac[r, i, 0] * tau
+            g1 += jac[r, i, 1] * tau
+            g2 += jac[r, i, 2] * tau
+            if has_motor:
+                if voltage_drive:
+                    e0 += ui * ui / motor[2, r, i]
+                    lin = -motor[3, r, i] * ui / motor[2, r, i]
+                else:
+                    e0 += motor[2, r, i] * (tau / motor[4, r, i]) ** 2
+                    lin = motor[3, r, i] * tau / motor[4, r, i]
+                e1 += jac[r, i, 0] * lin
+                e2 += jac[r, i, 1] * lin
+                e3 += jac[r, i, 2] * lin
+        for q, value in enumerate((g0, g1, g2, e0, e1, e2, e3)):
+            sg[q * CHUNK + j] = value
+
+
+@njit(cache=True)
+def _check(st, jac, lo, count, h, rate_limit, status, fail_step, step):
+    """Stop robots that diverged, became non-finite or turn too fast; reset (c, s) from ψ."""
+    n = jac.shape[1]
+    for j in range(count):
+        r = lo + j
+        if status[r] != OK:
+            continue
+        finite = True
+        for q in range(N_STATE):
+            if not np.isfinite(st[q * CHUNK + j]):
+                finite = False
+        vx, vy, w = st[VX * CHUNK + j], st[VY * CHUNK + j], st[W * CHUNK + j]
+        fastest = 0.0
+        for i in range(n):
+            fastest = max(fastest, abs(jac[r, i, 0] * vx + jac[r, i, 1] * vy + jac[r, i, 2] * w))
+        if not finite:
+            status[r] = NONFINITE
+        elif fastest > rate_limit:
+            status[r] = DIVERGED
+        elif abs(w) * h > 0.5 * TURN_LIMIT:
+            status[r] = TOO_COARSE
+        if status[r] != OK:
+            fail_step[r] = step
+    for j in range(CHUNK):
+        psi = st[PSI * CHUNK + j]
+        st[C * CHUNK + j] = np.cos(psi)
+        st[S * CHUNK + j] = np.sin(psi)
+
+
+@njit(cache=True)
+def _record(st, records, row, lo, count):
+    """Copy x, y, ψ, vx, vy, ω, Θx, Θy, W, E_el of a block into ``records[:, row]``."""
+    for j in range(count):
+        for q in range(N_RECORD):
+            records[lo + j, row, q] = st[q * CHUNK + j]
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segment, voltage_drive,
+              has_motor, record_every, records, rate_limit, status, fail_step):  # fmt: skip
+    """Integrate B robots over ``n_steps`` RK4 steps of ``h`` [s], in place.
+
+    Parameters
+    ----------
+    state : (N_STATE, B) float64
+        Rows X..S of this module (c, s are set from ψ here); overwritten by the final state.
+    params : (N_PARAM, B) float64
+        m, βx, βy, M_r⁻¹ (row-major), D (row-major), per robot.
+    u : (B_u, K, n) float64
+        Torques [N·m] or voltages [V], held over segment k = step // steps_per_segment.
+    u_index : (B,) int64
+        The row of ``u`` of each robot (a table shared by all robots is one row).
+    jac : (B, n, 3) float64
+        J_B per robot.
+    motor : (5, B, n) float64
+        C_u, C_v, R_a, k_e, k_t,eff per wheel (unused without motors).
+    record_every : int
+        Record the rows X..ELEC into ``records`` (B, R, N_RECORD) every this many steps
+        and after the last one (0: never).
+    rate_limit : float
+        A wheel rate above this [rad/s] at a check means the robot diverged.
+    status, fail_step : (B,) int64
+        Set per robot: OK or the failure code, and the step it was detected at.
+    """
+    B = state.shape[1]
+    n_blocks = (B + CHUNK - 1) // CHUNK
+    for b in prange(n_blocks):
+        lo = b * CHUNK
+        count = min(CHUNK, B - lo)
+        st = np.empty(N_STATE * CHUNK)
+        pa = np.empty(N_PARAM * CHUNK)
+        sg = np.empty(N_SEGMENT * CHUNK)
+        for j in range(CHUNK):
+            r = lo + min(j, count - 1)  # the padding columns repeat the block's last robot
+            for q in range(N_STATE):
+                st[q * CHUNK + j] = state[q, r]
+            for q in range(N_PARAM):
+                pa[q * CHUNK + j] = params[q, r]
+        row = 0
+        for step in range(n_steps):
+            if step % CHECK_EVERY == 0:
+                _check(st, jac, lo, count, h, rate_limit, status, fail_step, step)
+            if step % steps_per_segment == 0:
+                _segment_inputs(
+                    sg,
+                    u,
+                    u_index,
+                    step // steps_per_segment,
+                    jac,
+                    motor,
+                    lo,
+                    count,
+                    voltage_drive,
+                    has_motor,
+                )
+            if record_every > 0 and step % record_every == 0:
+                _record(st, records, row, lo, count)
+                row += 1
+            _advance(st, pa, sg, h)
+        _check(st, jac, lo, count, h, rate_limit, status, fail_step, n_steps)
+        if record_every > 0:
+            _record(st, records, row, lo, count)
+        for j in range(count):
+            for q in range(N_STATE):
+                state[q, lo + j] = st[q * CHUNK + j]
