@@ -73,6 +73,7 @@ S26_SECTIONS = {
 }
 SECTIONS = [
     "The robot and the conventions",
+    "Where the printed thesis differs — a summary",
     "Fig 2.4",
     "Fig 2.5",
     "Fig 2.6",
@@ -185,11 +186,116 @@ def test_report_is_self_contained(page, out):
     assert refs
     for v in refs:
         assert not v.lower().startswith(("http://", "https://", "//", "file:"))
-    assert "http://" not in text and "https://" not in text
-    assert "script" not in page.tags and "link" not in page.tags and "iframe" not in page.tags
+    # plotly.js mentions URLs (SVG namespaces, its docs) in its code; outside the scripts none.
+    outside = re.sub(r"<script\b[^>]*>.*?</script>", "", text, flags=re.S)
+    assert "http://" not in outside and "https://" not in outside
+    assert "link" not in page.tags and "iframe" not in page.tags
+    # Every script is inline: plotly.js, ours, and the JSON data of figures and animations.
+    scripts = [dict(a) for a in _tag_attrs(text, "script")]
+    assert scripts and all("src" not in a for a in scripts)
+    assert {a.get("type") for a in scripts} == {None, "application/json"}
     hrefs = [v for tag, k, v in page.attrs if tag == "a" and k == "href"]
     for v in hrefs:
         assert v.startswith("#") or (out / v).is_file(), v
+
+
+def _tag_attrs(text: str, tag: str) -> list[list[tuple[str, str | None]]]:
+    found: list[list[tuple[str, str | None]]] = []
+
+    class P(HTMLParser):
+        def handle_starttag(self, t, attrs):
+            if t == tag:
+                found.append(attrs)
+
+    P().feed(text)
+    return found
+
+
+def _json_data(out) -> dict[str, dict]:
+    """The page's embedded JSON (figure and animation data), by element id."""
+    text = (out / "report.html").read_text(encoding="utf-8")
+    pattern = r'<script type="application/json" id="([^"]+)">(.*?)</script>'
+    return {m[1]: json.loads(m[2]) for m in re.finditer(pattern, text, flags=re.S)}
+
+
+def test_difference_summary_names_sections_that_exist(page):
+    ids = {v for _, k, v in page.attrs if k == "id"}
+    assert [a for *_, a in demo_module.DIFFERENCES if a not in ids] == []
+    for figures, _, errata, _ in demo_module.DIFFERENCES:
+        assert figures in page.cells and errata in page.cells
+    # Each row's last cell is the heading of a section of the page.
+    titles = set(page.h2)
+    assert sum(c in titles for c in page.cells) >= len(demo_module.DIFFERENCES)
+
+
+def test_report_has_an_element_for_each_thesis_figure_and_table(page):
+    ids = [v for _, k, v in page.attrs if k == "id"]
+    for ident in demo_module.THESIS_IDS:
+        assert ids.count(ident) == 1, ident
+    assert len(demo_module.THESIS_IDS) == 18  # Figs 2.4–2.14, 2.16–2.21 and Table 2.1
+
+
+#: Plotted values are the CSV's to PLOT_DIGITS significant digits (formatting only).
+def _plotted(value: float) -> float:
+    from mecanum.report.interactive import PLOT_DIGITS
+
+    return float(f"{value:.{PLOT_DIGITS}g}")
+
+
+def _figure_data(out, element: str) -> dict:
+    text = (out / "report.html").read_text(encoding="utf-8")
+    m = re.search(rf'<figure class="interactive" id="{element}">.*?data-spec="([^"]+)"', text)
+    assert m, element
+    return _json_data(out)[m[1]]
+
+
+@pytest.mark.parametrize(
+    ("element", "key", "columns"),
+    [
+        ("fig-2-18", "fig2_16", ["phidot5_rad_s", "phidot6_rad_s"]),
+        ("fig-2-14", "fig2_12", [f"minU_U{i}_V" for i in range(1, 5)]),
+        ("fig-2-21", "fig2_19", ["phidot4_rad_s"]),
+    ],
+)
+def test_thesis_figures_plot_their_section_csv(out, element, key, columns):
+    spec = _figure_data(out, element)
+    csv = read_timeseries_csv(out / f"{key}.csv")
+    assert [t["ycol"] for t in spec["traces"]] == columns
+    assert {t["xcol"] for t in spec["traces"]} == {"t_s"}
+    assert spec["rows"] == csv["t_s"].size
+    t_shown = np.array(spec["data"]["t_s"])
+    # The shown rows are CSV rows (nearest time: the rows are 0.01 s apart, the rounding of
+    # t to PLOT_DIGITS is < 1e-5 s), increasing, first and last included.
+    index = np.abs(csv["t_s"][None, :] - t_shown[:, None]).argmin(axis=1)
+    assert index.size == spec["shown_rows"] and index[0] == 0
+    assert index[-1] == csv["t_s"].size - 1 and np.all(np.diff(index) > 0)
+    for c in ["t_s", *columns]:
+        assert spec["data"][c] == [_plotted(v) for v in csv[c][index]], c
+
+
+def test_fig_2_17_is_the_path_of_the_trailer_centre(out):
+    spec = _figure_data(out, "fig-2-17")
+    assert [(t["xcol"], t["ycol"]) for t in spec["traces"]] == [("xT_m", "yT_m")]
+    assert spec["layout"]["yaxis"]["scaleanchor"] == "x"  # equal scales: a path
+    csv = read_timeseries_csv(out / "fig2_16.csv")
+    points = set(zip(map(_plotted, csv["xT_m"]), map(_plotted, csv["yT_m"]), strict=True))
+    shown = list(zip(spec["data"]["xT_m"], spec["data"]["yT_m"], strict=True))
+    assert set(shown) <= points
+    assert shown[0] == (_plotted(csv["xT_m"][0]), _plotted(csv["yT_m"][0]))
+    assert shown[-1] == (_plotted(csv["xT_m"][-1]), _plotted(csv["yT_m"][-1]))
+
+
+def test_report_animates_the_robot_and_the_trailer(out):
+    scenes = {k: v for k, v in _json_data(out).items() if "--anim" in k}
+    assert len(scenes) >= 10
+    towed = [k for k, v in scenes.items() if v["trailer"] is not None]
+    assert {k.split("--")[0] for k in towed} >= {"fig-2-16", "fig-2-19", "towing"}
+    scene = scenes["fig-2-8--anim0-data"]
+    csv = read_timeseries_csv(out / "fig2_8.csv")
+    rows = np.array(scene["rows"])
+    assert rows.size == demo_module.DEMO_ANIMATION_FRAMES and rows[-1] == csv["t_s"].size - 1
+    for name in ("t_s", "x_m", "y_m", "psi_rad", "phidot2_rad_s"):
+        np.testing.assert_array_equal(scene["columns"][name], csv[name][rows])  # exact
 
 
 def test_report_tables_show_table_2_1_beside_the_model(page):

@@ -92,7 +92,6 @@ def screenshot_is_blank(png: bytes) -> bool:
     """Whether a PNG screenshot has (almost) one colour only."""
     import io
 
-    import numpy as np
     from matplotlib import image
 
     pixels = image.imread(io.BytesIO(png), format="png")[..., :3]

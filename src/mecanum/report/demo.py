@@ -15,10 +15,14 @@ TR1–TR11), the singular configuration of scenario 1 (TR3), Figs 2.16–2.18 (s
 with the printed +l row's run, TR4) and Figs 2.19–2.21 (scenario 4) — checks each
 against its closed form or the power balance, and writes into one directory
 
-* ``report.html``: one self-contained offline page (figures inlined, no external
-  resources) with, per figure, what the thesis printed, what the model gives and
-  the closed-form checks computed in this run, the robot's parameters and Table 2.1
-  beside the model;
+* ``report.html``: one self-contained offline page (figures, scripts and data inlined,
+  no external resources) with, per figure, what the thesis printed, what the model
+  gives and the closed-form checks computed in this run, the robot's parameters and
+  Table 2.1 beside the model; each section has the id of the thesis figure or table it
+  reproduces (``fig-2-4`` … ``fig-2-21``, ``table-2-1``, :data:`THESIS_IDS`),
+  interactive plotly versions of its figures (the thesis figures on their own, then
+  every column of its CSV) with the PNG folded beneath, and, where the run has a pose,
+  an animation of the robot (and trailer) driving it (:mod:`mecanum.report.interactive`);
 * ``<figure>.png``: the same figures as files;
 * ``<figure>.csv`` + ``<figure>.csv.json``: the data behind each figure, in the
   time-series format of ``docs/formats.md``.
@@ -31,7 +35,6 @@ and the report last, so a failure never leaves a half-written report.
 
 from __future__ import annotations
 
-import math
 import os
 import time
 from pathlib import Path
@@ -42,6 +45,13 @@ from mecanum.io.atomic import write_together
 from mecanum.io.results import write_timeseries_csv
 from mecanum.plotting import DEFAULT_DPI
 from mecanum.report.html import Report, ReportFigure, ReportTable
+from mecanum.report.interactive import (
+    AnimationBlock,
+    InteractiveFigure,
+    PlotSpec,
+    figures_from_columns,
+)
+from mecanum.report.results import parameter_table, robot_table
 from mecanum.report.sections import allocation, dynamics, kinematics, towing, trailers
 from mecanum.report.sections.allocation import (
     DIAGONAL_CASES,
@@ -68,15 +78,19 @@ __all__ = [
     "CIRCLE_RADIUS",
     "D11_TORQUES",
     "D11_T_END",
+    "DEMO_ANIMATION_FRAMES",
     "DEMO_DT",
     "DEMO_T_END",
     "DIAGONAL_CASES",
     "DIAGONAL_SPEED",
+    "DIFFERENCES",
     "DRIVE_VOLTAGE",
     "GEAR_RATIOS",
     "LISSAJOUS_PERIOD",
     "LISSAJOUS_YAW",
     "SI_TORQUE",
+    "THESIS_IDS",
+    "THESIS_SECTIONS",
     "TURNING_RATE",
     "build_demo",
     "dcx16s_robot",
@@ -85,26 +99,222 @@ __all__ = [
     "thesis_unit_robot",
 ]
 
+# -- the thesis' figure numbers: anchors and the interactive figures ------------------------
+
+#: Frames of each animation in the demo (the page embeds them; 300 play smoothly).
+DEMO_ANIMATION_FRAMES = 300
+
+
+def _wheels(fmt: str, wheels) -> tuple[str, ...]:
+    return tuple(fmt.format(i) for i in wheels)
+
+
+def _path(title: str, x: str, y: str, label: str) -> PlotSpec:
+    return PlotSpec(title, x, (y,), "path", (label,))
+
+
+_DELTAS = (10, 30, 45, 60)
+#: Per demo section (its key): the element id of the thesis figure or table it reproduces
+#: (``fig-2-4``), and the thesis figures drawn on their own, as
+#: (id or None when the section's id names it, title, panels).
+THESIS_SECTIONS: dict[str, tuple[str, tuple[tuple[str | None, str, tuple[PlotSpec, ...]], ...]]]
+THESIS_SECTIONS = {
+    "fig2_4": ("fig-2-4", ()),
+    "fig2_5": ("fig-2-5", ()),
+    "fig2_6": (
+        "fig-2-6",
+        (
+            (
+                None,
+                "Fig 2.6: φ2 and φ3",
+                (PlotSpec("φ2, φ3 [rad]", "t_s", ("phi2_rad", "phi3_rad")),),
+            ),
+        ),
+    ),
+    "fig2_7": ("fig-2-7", ()),
+    "fig2_8": ("fig-2-8", ()),
+    "fig2_9": (
+        "table-2-1",
+        (
+            (
+                "fig-2-9",
+                "Fig 2.9: φ4(t) for δ = 10°, 30°, 45°, 60° (Table 2.1 inputs)",
+                (
+                    PlotSpec(
+                        "wheel 4 angle φ4 [rad]",
+                        "t_s",
+                        tuple(f"phi4_delta{d}_rad" for d in _DELTAS),
+                        labels=tuple(f"δ = {d}°" for d in _DELTAS),
+                    ),
+                    PlotSpec(
+                        "wheel 4 rate φ̇4 [rad/s]",
+                        "t_s",
+                        tuple(f"phidot4_delta{d}_rad_s" for d in _DELTAS),
+                        labels=tuple(f"δ = {d}°" for d in _DELTAS),
+                    ),
+                ),
+            ),
+        ),
+    ),
+    "fig2_10": ("fig-2-10", ()),
+    "fig2_11": ("fig-2-11", ()),
+    "fig2_13": (
+        "fig-2-13",
+        (
+            (
+                None,
+                "Fig 2.13: voltages U_i for x = y = t (min ΣU²)",
+                (PlotSpec("U_i [V]", "t_s", _wheels("minU_U{}_V", range(1, 5))),),
+            ),
+        ),
+    ),
+    "fig2_12": (
+        "fig-2-12",
+        (
+            (
+                None,
+                "Fig 2.12: torques M_i for x = cos 2t, y = sin t (min ΣM²)",
+                (
+                    PlotSpec(
+                        "M_i [N·m], closed form (A18) of wheel 1",
+                        "t_s",
+                        (*_wheels("M{}_Nm", range(1, 5)), "closed_form_M1_Nm"),
+                    ),
+                ),
+            ),
+            (
+                "fig-2-14",
+                "Fig 2.14: voltages U_i for x = cos 2t, y = sin t (min ΣU²)",
+                (PlotSpec("U_i [V]", "t_s", _wheels("minU_U{}_V", range(1, 5))),),
+            ),
+        ),
+    ),
+    "fig2_16": (
+        "fig-2-16",
+        (
+            (None, "Fig 2.16: path of the robot's G", (_path("G", "x_m", "y_m", "G"),)),
+            (
+                "fig-2-17",
+                "Fig 2.17: path of the trailer's centre T",
+                (_path("T", "xT_m", "yT_m", "T"),),
+            ),
+            (
+                "fig-2-18",
+                "Fig 2.18: wheel rates φ̇5 (left) and φ̇6 (right)",
+                (PlotSpec("φ̇5, φ̇6 [rad/s]", "t_s", ("phidot5_rad_s", "phidot6_rad_s")),),
+            ),
+        ),
+    ),
+    "fig2_19": (
+        "fig-2-19",
+        (
+            (None, "Fig 2.19: path of the robot's G", (_path("G", "x_m", "y_m", "G"),)),
+            (
+                "fig-2-20",
+                "Fig 2.20: path of the trailer's centre T",
+                (_path("T", "xT_m", "yT_m", "T"),),
+            ),
+            (
+                "fig-2-21",
+                "Fig 2.21: wheel rate φ̇4 of the robot",
+                (PlotSpec("φ̇4 [rad/s]", "t_s", ("phidot4_rad_s",)),),
+            ),
+        ),
+    ),
+}
+#: The thesis figure and table ids of chapter 2 the demo has an element for.
+THESIS_IDS = (
+    *(f"fig-2-{k}" for k in range(4, 9)),
+    "table-2-1",
+    *(f"fig-2-{k}" for k in (9, *range(10, 15), *range(16, 22))),
+)
+
+
+def _plots(p: Piece) -> list[InteractiveFigure]:
+    """The interactive figures of a section: its thesis figures, then all its columns."""
+    _, thesis = THESIS_SECTIONS.get(p.key, (None, ()))
+    cols = p.csv_columns
+    out = [
+        InteractiveFigure(title, panels, cols, element_id=ident) for ident, title, panels in thesis
+    ]
+    has_path = any(panel.kind == "path" for _, _, panels in thesis for panel in panels)
+    skip = ("path of G", "path of the trailer centre T") if has_path else ()
+    return out + figures_from_columns(cols, skip=skip)
+
+
+def _animations(p: Piece) -> list[AnimationBlock]:
+    """The robot driving the section's run, when its columns have a pose and its sidecar a robot."""
+    from mecanum.animation import robot_and_trailer, scene_from_columns
+
+    cols, side = p.csv_columns, p.sidecar
+    for prefix, robot_key in (("", "robot"), ("si_", "si_robot")):
+        if all(f"{prefix}{c}" in cols for c in ("x_m", "y_m", "psi_rad")) and robot_key in side:
+            robot, trailer = robot_and_trailer(
+                {"robot": side[robot_key], "trailer": side.get("trailer")}, p.key
+            )
+            scene = scene_from_columns(
+                cols, robot, trailer, max_frames=DEMO_ANIMATION_FRAMES, prefix=prefix
+            )
+            what = "the robot towing its trailer" if trailer else "the robot"
+            units = " (the SI twin of the run)" if prefix else ""
+            return [AnimationBlock(scene, f"Animation: {what} driving this run{units}")]
+    return []
+
+
 # -- the page --------------------------------------------------------------------------------
 
 
-def _robot_table(robot: RobotSpec) -> ReportTable:
-    rows = [
+#: Where the printed thesis differs from the corrected model, figure by figure:
+#: (thesis figures, what differs, ERRATA ids, the id of the section that shows it).
+DIFFERENCES = (
+    ("Figs 2.4–2.8", "Nothing in the kinematics: the constraints and matrices are correct. The "
+     "heading is holonomic (ψ follows from the wheel angles); the trajectories of Figs 2.6–2.8 "
+     "are not stated (each section states our choice).", "K1–K5", "fig-2-4"),
+    ("Table 2.1, Fig 2.9", "x ≡ y cannot be reached for δ ≠ 45° with φ̇2 = a2 t, φ̇3 = a3 t; the "
+     "printed pairs miss the line; the printed x(10 s) is the body-frame distance R a2 t²/4; "
+     "the 45° row is 0.2 % off; the normalisation a2 + a3 = 1 fails at 10° and 30°.",
+     "R1–R5", "table-2-1"),
+    ("Figs 2.10, 2.11", "Units inconsistent (mm with unit masses); the printed equations (8)–(10) "
+     "(a33, a34, a35) break the power balance on an off-centre robot.", "D9–D12",
+     "printed-vs-corrected"),
+    ("'Figure 11', Fig 2.13", "Uniform motion x = y = t needs no torque at all (M ≡ 0): the "
+     "voltages are pure back-EMF.", "S12", "fig-2-13"),
+    ("Figs 2.12, 2.14", "Eq. (16) and C have the wrong lever and sign; C_u and C_v are printed "
+     "with wrong units; the Fig 2.14 caption says cos t for the cos 2t run; min ΣU² is the "
+     "motor model of min ΣM² in any geometry.", "S3, S5, S7, S9, S11", "fig-2-12"),
+    ("Figs 2.16–2.18", "The printed lateral row of scenario 2 (+l) pushes the trailer away; "
+     "the corrected row has −l.", "TR4", "fig-2-16"),
+    ("Figs 2.19–2.21", "Initial angles, δ5, δ6, l, p and φ̇6(t) are not given (our choices are "
+     "stated).", "TR9, TR11", "fig-2-19"),
+    ("§2.6 matrices", "Scenario 1 wheel-5 sign, scenario 3 θ̇ entries; the conclusions' "
+     "'three' known rates contradict the degrees of freedom 4, 3, 5, 4.",
+     "TR1, TR6–TR8, TR10", "trailer-matrices"),
+)  # fmt: skip
+
+
+def _anchor(p: Piece) -> str:
+    """The section id of a piece: its thesis figure's (``fig-2-4``), else its key with hyphens."""
+    return THESIS_SECTIONS.get(p.key, (p.key.replace("_", "-"),))[0]
+
+
+def _differences(report: Report, pieces: list[Piece]) -> None:
+    titles = {_anchor(p): p.title for p in pieces}
+    rows = [[fig, what, ids, titles.get(anchor, anchor)] for fig, what, ids, anchor in DIFFERENCES]
+    report.add_section(
+        "Where the printed thesis differs — a summary",
         [
-            str(i + 1),
-            w.name,
-            f"{w.x:+.3f}",
-            f"{w.y:+.3f}",
-            f"{w.radius:.3f}",
-            f"{math.degrees(w.roller_angle):+.0f}",
-            f"{math.degrees(w.heading):.0f}",
-        ]
-        for i, w in enumerate(robot.wheels)
-    ]
-    return ReportTable(
-        ["wheel", "name", "x [m]", "y [m]", "R [m]", "δ [°]", "heading [°]"],
-        rows,
-        caption=f"Robot {robot.name!r}: wheel centres in the body frame at G",
+            "Each section below shows in detail, with the numbers of this run, where the "
+            "thesis' printed equations or results differ from the corrected model (ERRATA.md). "
+            "In short:"
+        ],
+        tables=[
+            ReportTable(
+                ["thesis", "what differs", "ERRATA", "section"],
+                rows,
+                caption="The printed thesis against the corrected model",
+            )
+        ],
+        anchor="differences",
     )
 
 
@@ -130,6 +340,13 @@ def _intro(report: Report, robot: RobotSpec) -> None:
             "rear-right; a positive wheel rate rolls the wheel forward; δ is the angle between "
             "the wheel axle and the roller axis. Units are SI (lengths in m, angles in rad) "
             "unless a column says mm or degrees.",
+            "Reading this page: each section has the id of the thesis figure or table it "
+            "reproduces (report.html#fig-2-12); its interactive plots zoom when you drag, show "
+            "values when you hover and reset on a double-click; the PNG under 'Static figure' is "
+            "what prints. The animations show the robot (and trailer) driving the run, to "
+            "scale, with each wheel's rolling speed as an arrow and the wheels that slip or "
+            "whose motor is at its limit highlighted: play, pause, drag the slider, change the "
+            "speed, or follow the robot (docs/report.md). The page needs no network.",
             f"Numerics: forward runs integrate x, y, ψ and the wheel angles with adaptive "
             f"DOP853 (rtol 1e-12, the thesis' unspecified '50 iterations' replaced, ERRATA K4); "
             f"inverse runs take the wheel rates exactly from (K5) and integrate the angles. "
@@ -140,7 +357,7 @@ def _intro(report: Report, robot: RobotSpec) -> None:
             f"singular configuration. Every figure spans {_g(DEMO_T_END)} s (the off-centre "
             f"comparison {_g(D11_T_END)} s), sampled every {_g(DEMO_DT)} s.",
         ],
-        tables=[_robot_table(robot)],
+        tables=[robot_table(robot), parameter_table(robot)],
     )
 
 
@@ -205,6 +422,7 @@ def build_demo(out_dir: str | os.PathLike, *, dt: float = DEMO_DT, dpi: int = DE
         "'Figure 11', Figs 2.12–2.14), and the robot towing a trailer (§2.6, Figs 2.16–2.21)",
     )
     _intro(report, robot)
+    _differences(report, pieces)
     for p in pieces:
         report.add_section(
             p.title,
@@ -217,6 +435,9 @@ def build_demo(out_dir: str | os.PathLike, *, dt: float = DEMO_DT, dpi: int = DE
                     f"{p.key}.csv",
                 )
             ],
+            anchor=_anchor(p),
+            plots=_plots(p),
+            animations=_animations(p),
         )
     out.mkdir(parents=True, exist_ok=True)
     for p in pieces:

@@ -1,11 +1,16 @@
 """A self-contained, offline HTML report assembled from sections.
 
 A :class:`Report` is a list of sections, each with a title, paragraphs, figures
-(PNG bytes, inlined as ``data:`` URIs), tables and links to local files; later
-parts of the project (dynamics, allocation, trailers, verification) append their
-own sections. :meth:`Report.render` returns one HTML page with its style sheet
-inline and no external resource at all (no CDN, no web fonts, no scripts), so it
-opens anywhere, offline, and can be mailed as one file. All text is HTML-escaped.
+(PNG bytes, inlined as ``data:`` URIs), tables, links to local files and, optionally,
+interactive plotly figures and robot animations (:mod:`mecanum.report.interactive`);
+later parts of the project (dynamics, allocation, trailers, verification) append their
+own sections. :meth:`Report.render` returns one HTML page with its style sheet and
+scripts inline and no external resource at all (no CDN, no web fonts): plotly.js is
+read from the installed ``plotly`` package, our scripts from
+``mecanum/report/static/``; so it opens anywhere, offline, and can be mailed as one
+file. A page without interactive parts has no script at all. With interactive figures
+but without ``plotly`` installed the page says it is static and shows the PNGs. All
+text is HTML-escaped, all embedded data escaped for its ``<script>`` element.
 
 Examples
 --------
@@ -28,30 +33,15 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from mecanum.io.atomic import atomic_write_text
+from mecanum.report.interactive import (
+    AnimationBlock,
+    InteractiveFigure,
+    inline_script,
+    plotly_source,
+    static_text,
+)
 
 __all__ = ["Report", "ReportFigure", "ReportSection", "ReportTable"]
-
-_STYLE = """
-body { font-family: system-ui, -apple-system, "Segoe UI", Roboto, sans-serif; margin: 0;
-       color: #1b1b1b; background: #fafafa; line-height: 1.5; }
-main { max-width: 1100px; margin: 0 auto; padding: 1.5rem 2rem 3rem; background: #fff; }
-h1 { font-size: 1.8rem; margin-bottom: 0.2rem; }
-h2 { font-size: 1.35rem; margin-top: 2.5rem; border-bottom: 1px solid #ddd;
-     padding-bottom: 0.2rem; }
-p.subtitle { color: #555; margin-top: 0; }
-nav ol { columns: 2; font-size: 0.95rem; }
-figure { margin: 1rem 0; }
-figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
-figcaption { font-size: 0.9rem; color: #444; }
-table { border-collapse: collapse; margin: 0.8rem 0 1.2rem; font-size: 0.88rem; }
-caption { caption-side: top; text-align: left; font-weight: 600; padding-bottom: 0.3rem; }
-th, td { border: 1px solid #ccc; padding: 0.2rem 0.5rem; }
-th { background: #f0f0f0; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; }
-td.marked { background: #fde4e1; font-weight: 600; }
-ul.files { font-size: 0.9rem; }
-footer { margin-top: 3rem; font-size: 0.8rem; color: #666; }
-"""
 
 _NUMBER = re.compile(r"^[\s+\-−]*[0-9.,]+(e[+\-−]?[0-9]+)?\s*%?$", re.IGNORECASE)
 
@@ -195,13 +185,31 @@ class ReportSection:
     figures: tuple[ReportFigure, ...] = ()
     tables: tuple[ReportTable, ...] = ()
     files: tuple[tuple[str, str], ...] = field(default=())
+    plots: tuple[InteractiveFigure, ...] = ()
+    animations: tuple[AnimationBlock, ...] = ()
 
-    def render(self) -> str:
-        """The ``<section>`` element."""
+    def render(self, *, interactive: bool = False) -> str:
+        """The ``<section>`` element.
+
+        With ``interactive`` the plotly figures come before the PNGs, which fold into a
+        "static figure" box (opened for printing); without, the plotly figures are left
+        out and the PNGs shown.
+        """
         parts = [f'<section id="{_esc(self.anchor)}"><h2>{_esc(self.title)}</h2>']
         parts += [f"<p>{_esc(p)}</p>" for p in self.paragraphs]
         parts += [t.render() for t in self.tables]
-        parts += [f.render() for f in self.figures]
+        parts += [a.render(f"{self.anchor}--anim{k}") for k, a in enumerate(self.animations)]
+        if interactive and self.plots:
+            parts += [p.render(f"{self.anchor}--plot{k}") for k, p in enumerate(self.plots)]
+            if self.figures:
+                parts.append(
+                    '<details class="static"><summary>Static figure (PNG, also used for '
+                    "printing)</summary>"
+                )
+                parts += [f.render() for f in self.figures]
+                parts.append("</details>")
+        else:
+            parts += [f.render() for f in self.figures]
         if self.files:
             parts.append('<p>Data:</p><ul class="files">')
             parts += [
@@ -254,8 +262,10 @@ class Report:
         *,
         files: Iterable[tuple[str, str]] = (),
         anchor: str | None = None,
+        plots: Iterable[InteractiveFigure] = (),
+        animations: Iterable[AnimationBlock] = (),
     ) -> ReportSection:
-        """Append a section: paragraphs, then tables, then figures, then file links.
+        """Append a section: paragraphs, tables, animations, plots, figures, file links.
 
         Parameters
         ----------
@@ -268,6 +278,10 @@ class Report:
             Links to data files next to the report.
         anchor : str, optional
             The section's id; default derived from the title (unique).
+        plots : iterable of InteractiveFigure
+            Interactive versions of the figures (plotly), drawn before the PNGs.
+        animations : iterable of AnimationBlock
+            Canvas animations of the robot driving its path.
 
         Returns
         -------
@@ -282,30 +296,55 @@ class Report:
             figures=tuple(figures),
             tables=tuple(tables),
             files=files,
+            plots=tuple(plots),
+            animations=tuple(animations),
         )
         self._sections.append(section)
         return section
 
+    @property
+    def interactive(self) -> bool:
+        """Whether the page draws its plotly figures: it has some, and plotly is installed."""
+        return any(s.plots for s in self._sections) and plotly_source() is not None
+
     def render(self) -> str:
         """The whole page, as one self-contained HTML document."""
+        has_plots = any(s.plots for s in self._sections)
+        has_animations = any(s.animations for s in self._sections)
+        interactive = self.interactive
         head = (
             '<!DOCTYPE html>\n<html lang="en">\n<head>\n<meta charset="utf-8">\n'
             '<meta name="viewport" content="width=device-width, initial-scale=1">\n'
-            f"<title>{_esc(self.title)}</title>\n<style>{_STYLE}</style>\n</head>\n<body>\n<main>\n"
+            f"<title>{_esc(self.title)}</title>\n<style>{static_text('report.css')}</style>\n"
+            "</head>\n<body>\n<main>\n"
         )
         parts = [head, f"<h1>{_esc(self.title)}</h1>"]
         if self.subtitle:
             parts.append(f'<p class="subtitle">{_esc(self.subtitle)}</p>')
+        if has_plots and not interactive:
+            parts.append(
+                '<p class="notice" id="static-notice">Static report: the Python package '
+                "plotly is not installed (pip install mecanum[report]), so the figures are "
+                "PNG images, without zoom or values on hover."
+                + (" The animations work without it." if has_animations else "")
+                + "</p>"
+            )
         if self._sections:
             parts.append("<nav><ol>")
             parts += [
                 f'<li><a href="#{_esc(s.anchor)}">{_esc(s.title)}</a></li>' for s in self._sections
             ]
             parts.append("</ol></nav>")
-        parts += [s.render() for s in self._sections]
+        parts += [s.render(interactive=interactive) for s in self._sections]
         if self.footer:
             parts.append(f"<footer>{_esc(self.footer)}</footer>")
-        parts.append("</main>\n</body>\n</html>\n")
+        parts.append("</main>")
+        if interactive:
+            parts.append(inline_script(plotly_source()))
+            parts.append(inline_script(static_text("report.js")))
+        if has_animations:
+            parts.append(inline_script(static_text("animation.js")))
+        parts.append("</body>\n</html>\n")
         return "\n".join(parts)
 
     def write(self, path: str | os.PathLike) -> Path:

@@ -1,0 +1,588 @@
+"""The interactive parts of a report: plotly figures of result columns, and the robot animation.
+
+Everything a page needs is inlined, so that it works from a ``file://`` URL with no
+network: plotly.js is read from the installed ``plotly`` package's own bundle
+(``plotly/package_data/plotly.min.js``, ``pip install mecanum[report]``), our two small
+scripts and the style sheet from :mod:`mecanum.report.static` (``report.js`` renders the
+figures, ``animation.js`` draws the robot on a canvas). Without ``plotly`` the report is
+static: the PNG figures, and a line saying so (:func:`plotly_source` returns None).
+
+Data travel in ``<script type="application/json">`` elements, escaped by
+:func:`script_json` so that no text (a robot named ``</script>``) can end the element:
+``<``, ``>`` and ``&`` are written as JSON ``\\u`` escapes.
+
+* :class:`PlotSpec` — one panel: columns against a column (``"series"``), or a path
+  y(x) with equal axes (``"path"``);
+* :class:`InteractiveFigure` — one plotly figure of one or more panels, from a table of
+  columns; its data are decimated to :data:`PLOT_MAX_POINTS` rows and written with
+  :data:`PLOT_DIGITS` significant digits (the CSV beside holds every row exactly);
+* :func:`panels_from_columns`, :func:`figures_from_columns` — the panels of whatever
+  columns a result has (pose, velocities, wheel rates, torques, voltages, currents,
+  traction forces, trailer angles, the rest grouped by unit);
+* :class:`AnimationBlock` — the canvas animation of a :class:`mecanum.animation.Scene`,
+  whose columns are embedded exactly (Python's shortest round-trip ``repr``), so the
+  page shows the CSV's own values at its frames.
+
+Examples
+--------
+>>> script_json({"name": "</script><b>"})
+'{"name": "\\\\u003c/script\\\\u003e\\\\u003cb\\\\u003e"}'
+>>> [p.title for p in panels_from_columns({"t_s": [0, 1], "x_m": [0, 1], "y_m": [0, 2]})]
+['path of G', 'position of G [m]']
+"""
+
+from __future__ import annotations
+
+import functools
+import html
+import json
+import math
+import re
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "PLOT_DIGITS",
+    "PLOT_MAX_POINTS",
+    "AnimationBlock",
+    "InteractiveFigure",
+    "PlotSpec",
+    "figures_from_columns",
+    "panels_from_columns",
+    "plotly_source",
+    "scene_json",
+    "script_json",
+    "static_text",
+]
+
+#: Rows of a result shown per plotted line, at most: the lines stay smooth and the page
+#: light (the demo's 20 figures would otherwise embed ~12 MB of numbers).
+PLOT_MAX_POINTS = 600
+#: Significant digits of plotted values: more than hover read-outs and the eye need.
+PLOT_DIGITS = 7
+#: Panels per figure at most; a result with more groups gets another figure.
+MAX_PANELS = 12
+#: Height of one row of panels [px], and of a figure of one path (equal axes need room).
+PANEL_HEIGHT = 260
+PATH_HEIGHT = 440
+
+
+def _esc(text: object) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def script_json(obj: Any) -> str:
+    """``obj`` as JSON that is safe inside ``<script type="application/json">``.
+
+    Non-finite floats become ``null`` (JSON has none). ``<``, ``>``, ``&`` become
+    ``\\u003c``, ``\\u003e``, ``\\u0026``: they can occur only inside JSON strings, where
+    the escape means the same character, so the text reads back identically with
+    ``JSON.parse`` / ``json.loads``.
+    """
+    text = json.dumps(_finite(obj), ensure_ascii=False, allow_nan=False)
+    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
+
+
+def _finite(obj: Any) -> Any:
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, Mapping):
+        return {str(k): _finite(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_finite(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _finite(obj.tolist())
+    if isinstance(obj, np.generic):
+        return _finite(obj.item())
+    return obj
+
+
+@functools.cache
+def plotly_source() -> str | None:
+    """plotly.js as shipped inside the installed ``plotly`` package, or None without it."""
+    try:
+        bundle = resources.files("plotly") / "package_data" / "plotly.min.js"
+        text = bundle.read_text(encoding="utf-8")
+    except (ModuleNotFoundError, FileNotFoundError, OSError):
+        return None
+    return text
+
+
+def static_text(name: str) -> str:
+    """A file of :mod:`mecanum.report.static` (our scripts and style sheet), as text."""
+    return (resources.files("mecanum.report") / "static" / name).read_text(encoding="utf-8")
+
+
+def inline_script(source: str) -> str:
+    """``source`` as an inline ``<script>``; as a ``data:`` URI if it contains ``</script``."""
+    if re.search(r"</script", source, re.IGNORECASE):
+        import base64
+
+        data = base64.b64encode(source.encode("utf-8")).decode("ascii")
+        return f'<script src="data:text/javascript;base64,{data}"></script>'
+    return f"<script>{source}</script>"
+
+
+# -- panels of result columns -----------------------------------------------------------------
+
+#: Units a column name may end with, longest first (``docs/formats.md``).
+_UNITS = ("u_mm2_s2", "u_mm_s2", "rad_s2", "rad_s", "m_s2", "mm_s", "m_s", "Nm", "rad", "deg",
+          "mm", "m", "V", "A", "N", "J", "W", "s")  # fmt: skip
+_UNIT_TEXT = {"rad_s": "rad/s", "rad_s2": "rad/s²", "m_s": "m/s", "m_s2": "m/s²",
+              "mm_s": "mm/s", "Nm": "N·m", "deg": "°", "u_mm2_s2": "u·mm²/s²",
+              "u_mm_s2": "u·mm/s²"}  # fmt: skip
+
+#: (family, base-name pattern, panel title, quantity) of the contract's columns, page order.
+_FAMILIES = (
+    ("position", r"x|y", "position of G", "position"),
+    ("heading", r"psi", "heading ψ", "angle"),
+    ("velocity", r"xdot|ydot", "velocity of G (world frame)", "velocity"),
+    ("yaw_rate", r"psidot", "yaw rate ψ̇", "rate"),
+    ("wheel_angles", r"phi\d+", "wheel angles φ_i", "angle"),
+    ("wheel_rates", r"phidot\d+", "wheel rates φ̇_i", "rate"),
+    ("torques", r"M\d+", "wheel torques M_i", "torque"),
+    ("voltages", r"U\d+", "motor voltages U_i", "voltage"),
+    ("currents", r"I\d+", "motor currents I_i", "current"),
+    ("traction", r"lambda\d+", "traction forces λ_i (along the roller axis)", "force"),
+    ("trailer_angles", r"beta|theta", "rod direction β and trailer heading θ", "angle"),
+    ("trailer_centre", r"xT|yT", "trailer centre T", "position"),
+)
+_PER_WHEEL = ("wheel_angles", "wheel_rates", "torques", "voltages", "currents", "traction")
+_FAMILY_RE = re.compile(
+    r"^(?P<prefix>(?:[A-Za-z][A-Za-z0-9]*_)*?)(?P<base>"
+    + "|".join(f"(?:{p})" for _, p, _, _ in _FAMILIES)
+    + r")_(?P<unit>"
+    + "|".join(_UNITS)
+    + r")$"
+)
+
+
+def unit_of(name: str) -> str:
+    """The unit suffix of a column name (``phidot1_rad_s`` → ``rad_s``), or ``""``.
+
+    Examples
+    --------
+    >>> unit_of("phidot1_rad_s"), unit_of("copper_loss_W"), unit_of("feasible")
+    ('rad_s', 'W', '')
+    """
+    for unit in _UNITS:
+        if name.endswith("_" + unit) and len(name) > len(unit) + 1:
+            return unit
+    return ""
+
+
+def _unit_text(unit: str) -> str:
+    return _UNIT_TEXT.get(unit, unit)
+
+
+def _family(name: str) -> tuple[str, str, str] | None:
+    """(prefix, family, unit) of a contract column, or None."""
+    m = _FAMILY_RE.match(name)
+    if not m:
+        return None
+    base = m["base"]
+    for family, pattern, _, _ in _FAMILIES:
+        if re.fullmatch(pattern, base):
+            return m["prefix"], family, m["unit"]
+    return None  # pragma: no cover - the pattern is built from the families
+
+
+@dataclass(frozen=True, slots=True)
+class PlotSpec:
+    """One panel of an :class:`InteractiveFigure`.
+
+    Attributes
+    ----------
+    title : str
+    x : str
+        The column on the horizontal axis.
+    ys : tuple of str
+        The columns drawn (one line each).
+    kind : {"series", "path"}
+        ``"path"``: y against x with equal axis scales (a path in the plane).
+    labels : tuple of str
+        Legend text per line; default the column names.
+    """
+
+    title: str
+    x: str
+    ys: tuple[str, ...]
+    kind: str = "series"
+    labels: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "ys", tuple(self.ys))
+        object.__setattr__(self, "labels", tuple(self.labels) or self.ys)
+        if self.kind not in ("series", "path"):
+            raise ValueError(f"PlotSpec.kind must be 'series' or 'path', got {self.kind!r}")
+        if len(self.labels) != len(self.ys):
+            raise ValueError(f"panel {self.title!r}: {len(self.labels)} labels, {len(self.ys)} ys")
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """Every column the panel uses."""
+        return (self.x, *self.ys)
+
+
+def panels_from_columns(columns: Mapping[str, Any]) -> list[PlotSpec]:
+    """The panels of a result's columns: paths, the contract's groups, the rest by unit.
+
+    Paths: ``{p}x_{u}`` against ``{p}y_{u}`` (G), and ``xT``/``yT`` (T), per prefix p.
+    Time series, against ``t_s`` (else the first column): one panel per prefix and family
+    of :data:`_FAMILIES` (pose, velocities, wheel angles and rates, torques, voltages,
+    currents, traction forces, trailer angles), then the other columns grouped by prefix
+    and unit (``copper_loss_W``, ``x_closed_form_m``).
+    """
+    names = [str(n) for n in columns]
+    if not names:
+        return []
+    x = "t_s" if "t_s" in columns else names[0]
+    panels: list[PlotSpec] = []
+    grouped: dict[tuple[str, str, str], list[str]] = {}
+    rest: list[str] = []
+    for name in names:
+        if name == x:
+            continue
+        fam = _family(name)
+        if fam is None:
+            rest.append(name)
+        else:
+            grouped.setdefault(fam, []).append(name)
+    # A prefix names a run (si_, printed_, turning_) if it has per-wheel columns or a path;
+    # else the columns only look like it (beta_minus_psi_rad) and go with the rest.
+    runs = {p for p, f, _ in grouped if not p or f in _PER_WHEEL}
+    runs |= {p for p, f, u in grouped if f == "position" and len(grouped[(p, f, u)]) == 2}
+    for key in [k for k in grouped if k[0] not in runs]:
+        rest.extend(grouped.pop(key))
+    rest.sort(key=names.index)
+    prefixes = list(dict.fromkeys(p for p, _, _ in grouped))
+    # The other columns go with the longest run prefix they carry (si_, printed_), by unit.
+    by_length = sorted((p for p in prefixes if p), key=len, reverse=True)
+    other: dict[tuple[str, str], list[str]] = {}
+    for name in rest:
+        prefix = next((p for p in by_length if name.startswith(p)), "")
+        other.setdefault((prefix, unit_of(name)), []).append(name)
+    for prefix in prefixes:
+        for a, b, title in (("x", "y", "path of G"), ("xT", "yT", "path of the trailer centre T")):
+            for unit in ("m", "mm"):
+                xa, ya = f"{prefix}{a}_{unit}", f"{prefix}{b}_{unit}"
+                if xa in columns and ya in columns:
+                    label = f"{prefix.rstrip('_')}: {title}" if prefix else title
+                    panels.append(PlotSpec(label, xa, (ya,), "path", (title,)))
+                    break
+    family_order = {f: k for k, (f, _, _, _) in enumerate(_FAMILIES)}
+    for prefix in prefixes:
+        keys = sorted(
+            (k for k in grouped if k[0] == prefix), key=lambda k: (family_order[k[1]], k[2])
+        )
+        for key in keys:
+            title = next(t for f, _, t, _ in _FAMILIES if f == key[1])
+            label = f"{prefix.rstrip('_')}: {title}" if prefix else title
+            panels.append(PlotSpec(f"{label} [{_unit_text(key[2])}]", x, tuple(grouped[key])))
+    for (prefix, unit), ys in other.items():
+        what = f"{prefix.rstrip('_')}: other columns" if prefix else "other columns"
+        panels.append(PlotSpec(f"{what} [{_unit_text(unit) or 'no unit'}]", x, tuple(ys)))
+    return panels
+
+
+def _decimation(n_rows: int, max_points: int) -> np.ndarray:
+    if n_rows <= max_points:
+        return np.arange(n_rows)
+    return np.unique(np.round(np.linspace(0, n_rows - 1, max_points)).astype(np.int64))
+
+
+def _numbers(values: np.ndarray, digits: int) -> str:
+    """A JSON array of ``values`` with ``digits`` significant digits; non-finite → null."""
+    fmt = f"{{:.{digits}g}}".format
+    return (
+        "["
+        + ",".join(fmt(v) if math.isfinite(v) else "null" for v in values.astype(float).tolist())
+        + "]"
+    )
+
+
+@dataclass(frozen=True, slots=True)
+class InteractiveFigure:
+    """A plotly figure of one or more panels (:class:`PlotSpec`) over a table of columns.
+
+    Attributes
+    ----------
+    title : str
+        Shown above the figure.
+    panels : tuple of PlotSpec
+    columns : mapping of str to ndarray, shape (N,)
+        The table the panels draw from (at least their columns).
+    element_id : str, optional
+        The ``id`` of the figure's element (e.g. ``fig-2-17``, a thesis figure).
+    caption : str
+        Text under the figure.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.linspace(0, 1, 3)
+    >>> f = InteractiveFigure("x(t)", (PlotSpec("x", "t_s", ("x_m",)),), {"t_s": t, "x_m": t})
+    >>> html_text = f.render("p1")
+    >>> html_text.count('class="plot"'), '"t_s":[0,0.5,1]' in html_text
+    (1, True)
+    """
+
+    title: str
+    panels: tuple[PlotSpec, ...]
+    columns: Mapping[str, Any]
+    element_id: str | None = None
+    caption: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "panels", tuple(self.panels))
+        if not self.panels:
+            raise ValueError(f"figure {self.title!r} has no panels")
+        missing = sorted({c for p in self.panels for c in p.columns if c not in self.columns})
+        if missing:
+            raise ValueError(f"figure {self.title!r}: no columns {', '.join(missing)}")
+
+    def spec(self) -> tuple[dict[str, Any], dict[str, str]]:
+        """(figure spec, column name → JSON number array) for ``report.js``."""
+        used = list(dict.fromkeys(c for p in self.panels for c in p.columns))
+        n_rows = int(np.asarray(self.columns[used[0]]).shape[0])
+        keep = _decimation(n_rows, PLOT_MAX_POINTS)
+        data = {c: _numbers(np.asarray(self.columns[c])[keep], PLOT_DIGITS) for c in used}
+        n = len(self.panels)
+        ncols = 1 if n == 1 else 2
+        nrows = math.ceil(n / ncols)
+        traces, layout = (
+            [],
+            {
+                "height": (
+                    PATH_HEIGHT
+                    if n == 1 and self.panels[0].kind == "path"
+                    else PANEL_HEIGHT * nrows
+                )
+                + 40,
+                "margin": {"l": 60, "r": 20, "t": 30, "b": 40},
+                "hovermode": "closest",
+                "annotations": [],
+                "showlegend": True,
+            },
+        )
+        for k, panel in enumerate(self.panels):
+            r, c = divmod(k, ncols)
+            sfx = "" if k == 0 else str(k + 1)
+            x0, x1 = (
+                c / ncols + (0.06 if ncols == 2 and c == 1 else 0.0),
+                (c + 1) / ncols - (0.04 if ncols == 2 and c == 0 else 0.0),
+            )
+            y1 = 1 - r / nrows - 0.12 / nrows
+            y0 = 1 - (r + 1) / nrows + 0.1 / nrows
+            xunit = _unit_text(unit_of(panel.x))
+            xaxis = {"domain": [x0, x1], "anchor": f"y{sfx}", "title": {"text": f"{panel.x}"}}
+            yaxis = {"domain": [y0, y1], "anchor": f"x{sfx}"}
+            if panel.kind == "path":
+                yaxis["scaleanchor"] = f"x{sfx}"
+                yaxis["title"] = {"text": f"{panel.ys[0]}"}
+                xaxis["title"] = {"text": f"{panel.x}" + (f" [{xunit}]" if xunit else "")}
+            layout[f"xaxis{sfx}"], layout[f"yaxis{sfx}"] = xaxis, yaxis
+            legend = "legend" if k == 0 else f"legend{k + 1}"
+            layout[legend] = {
+                "x": x1,
+                "y": y1,
+                "xanchor": "right",
+                "yanchor": "top",
+                "bgcolor": "rgba(255,255,255,0.7)",
+                "font": {"size": 10},
+            }
+            layout["annotations"].append(
+                {
+                    "text": panel.title,
+                    "x": (x0 + x1) / 2,
+                    "y": y1,
+                    "xref": "paper",
+                    "yref": "paper",
+                    "xanchor": "center",
+                    "yanchor": "bottom",
+                    "showarrow": False,
+                    "font": {"size": 12},
+                }
+            )
+            for y, label in zip(panel.ys, panel.labels, strict=True):
+                traces.append(
+                    {
+                        "type": "scatter",
+                        "mode": "lines",
+                        "xcol": panel.x,
+                        "ycol": y,
+                        "name": label,
+                        "xaxis": f"x{sfx}",
+                        "yaxis": f"y{sfx}",
+                        "legend": legend,
+                    }
+                )
+        spec = {
+            "title": self.title,
+            "rows": n_rows,
+            "shown_rows": int(keep.size),
+            "traces": traces,
+            "layout": layout,
+        }
+        return spec, data
+
+    def render(self, uid: str) -> str:
+        """The figure's element (a ``div.plot`` for ``report.js``) and its data, ``uid`` unique."""
+        spec, data = self.spec()
+        head = script_json(spec)
+        body = ",".join(f"{script_json(c)}:{v}" for c, v in data.items())
+        payload = head[:-1] + f',"data":{{{body}}}}}'
+        ident = f' id="{_esc(self.element_id)}"' if self.element_id else ""
+        note = ""
+        if spec["shown_rows"] < spec["rows"]:
+            note = f" Lines show {spec['shown_rows']} of the {spec['rows']} rows."
+        caption = f"{self.caption}{note}".strip()
+        return (
+            f'<figure class="interactive"{ident}><h3>{_esc(self.title)}</h3>'
+            f'<div class="plot" id="{_esc(uid)}" data-spec="{_esc(uid)}-data"></div>'
+            f'<script type="application/json" id="{_esc(uid)}-data">{payload}</script>'
+            + (f"<figcaption>{_esc(caption)}</figcaption>" if caption else "")
+            + "</figure>"
+        )
+
+
+def figures_from_columns(
+    columns: Mapping[str, Any], *, title: str = "", skip: Sequence[str] = ()
+) -> list[InteractiveFigure]:
+    """The interactive figures of a result: the paths, then all other panels in groups.
+
+    Parameters
+    ----------
+    columns : mapping of str to array_like, shape (N,)
+    title : str
+        Prefix of the figures' titles.
+    skip : sequence of str
+        Titles of panels (from :func:`panels_from_columns`) not to draw.
+    """
+    panels = [p for p in panels_from_columns(columns) if p.title not in set(skip)]
+    cols = {k: np.asarray(v) for k, v in columns.items()}
+    out: list[InteractiveFigure] = []
+    lead = f"{title}: " if title else ""
+    for p in panels:
+        if p.kind == "path":
+            out.append(InteractiveFigure(f"{lead}{p.title}", (p,), cols))
+    series = [p for p in panels if p.kind == "series"]
+    for k in range(0, len(series), MAX_PANELS):
+        part = series[k : k + MAX_PANELS]
+        more = f" ({k // MAX_PANELS + 1})" if len(series) > MAX_PANELS else ""
+        out.append(InteractiveFigure(f"{lead}all columns{more}", tuple(part), cols))
+    return out
+
+
+# -- the animation -----------------------------------------------------------------------------
+
+
+def _exact(values: np.ndarray) -> list:
+    """A list of Python floats/ints (exact through ``repr``), non-finite → None."""
+    return _finite(np.asarray(values).tolist())
+
+
+def scene_json(scene) -> dict[str, Any]:
+    """The JSON-ready data of a :class:`mecanum.animation.Scene` for ``animation.js``.
+
+    ``columns`` holds the result's values at the frames exactly; ``rows`` says which
+    CSV rows (0-based) they are.
+    """
+    robot = scene.robot
+
+    def flags(a):
+        return None if a is None else np.asarray(a, dtype=np.int8).tolist()
+
+    data: dict[str, Any] = {
+        "name": robot.name,
+        "rows": [int(r) for r in scene.rows],
+        "columns": {k: _exact(v) for k, v in scene.columns.items()},
+        "wheels": [
+            {
+                "name": w.name,
+                "x": w.x,
+                "y": w.y,
+                "radius": w.radius,
+                "heading": w.heading,
+                "roller_angle": w.roller_angle,
+            }
+            for w in robot.wheels
+        ],
+        "outline": {k: _exact(v) for k, v in scene.outline.items()},
+        "flags": {
+            "slip": flags(scene.slipping),
+            "voltage": flags(scene.at_voltage_limit),
+            "current": flags(scene.over_current),
+        },
+        "limits": _finite(scene.limits),
+        "notes": list(scene.notes),
+        "trailer": None,
+    }
+    if scene.trailer is not None:
+        spec = scene.trailer.spec
+        data["trailer"] = {
+            "outline": {k: _exact(v) for k, v in scene.trailer.outline.items()},
+            "robot_hitch": [float(v) for v in spec.robot_hitch],
+            "trailer_hitch": float(spec.trailer_hitch),
+            "wheel_type": spec.wheel_type,
+            "joint": spec.joint,
+        }
+    return data
+
+
+@dataclass(frozen=True, slots=True)
+class AnimationBlock:
+    """The canvas animation of a scene, with play, pause, a scrub slider and speeds.
+
+    Attributes
+    ----------
+    scene : mecanum.animation.Scene
+    title : str
+    element_id : str, optional
+    """
+
+    scene: Any
+    title: str = "Animation"
+    element_id: str | None = None
+    notes: tuple[str, ...] = field(default=())
+
+    def render(self, uid: str) -> str:
+        """The animation's element: canvas, controls and its data, ``uid`` unique."""
+        data = scene_json(self.scene)
+        frames = self.scene.frames
+        ident = f' id="{_esc(self.element_id)}"' if self.element_id else ""
+        speeds = "".join(
+            f'<option value="{s}"{" selected" if s == 1 else ""}>{s}×</option>'
+            for s in (0.1, 0.25, 0.5, 1, 2, 5, 10)
+        )
+        notes = [*self.notes, *self.scene.notes]
+        return (
+            f'<figure class="anim-figure"{ident}><h3>{_esc(self.title)}</h3>'
+            f'<div class="anim" id="{_esc(uid)}" data-scene="{_esc(uid)}-data" data-frame="0" '
+            f'data-frames="{frames}">'
+            '<canvas class="anim-canvas" width="900" height="520">The animation needs '
+            "JavaScript and a canvas.</canvas>"
+            '<div class="anim-controls">'
+            '<button type="button" class="anim-play">▶ play</button>'
+            f'<input type="range" class="anim-scrub" min="0" max="{max(frames - 1, 0)}" '
+            'value="0" step="1" aria-label="frame">'
+            f'<label>speed <select class="anim-speed">{speeds}</select></label>'
+            '<label><input type="checkbox" class="anim-follow"> follow the robot</label>'
+            '<span class="anim-time">t = 0 s</span></div>'
+            '<div class="anim-status"></div></div>'
+            f'<script type="application/json" id="{_esc(uid)}-data">{script_json(data)}</script>'
+            "<figcaption>Grey: the path of G (blue: travelled so far); the robot's outline "
+            "through its wheel centres, wheels in dark grey with their ground roller's axis "
+            "(orange); green arrows: each wheel's rolling speed φ̇_i R_i along its rolling "
+            "direction (to scale between wheels and frames). A wheel turns red (and is ringed) "
+            "where it slips (|λ_i| > μ N_i) and orange where its motor is at a limit "
+            "(|U_i| ≥ U_n or |I_i| above its current limit). 'Follow the robot' zooms to a "
+            "window of eight robot sizes around G. With a trailer: the rod from the robot hitch to "
+            "the trailer joint, the trailer axle and wheels (purple), the path of T (pink)."
+            + (" " + " ".join(f"Not shown: {n}." for n in notes) if notes else "")
+            + "</figcaption></figure>"
+        )

@@ -1,0 +1,205 @@
+"""The interactive reports in a real browser: Debian's Chromium driven by Playwright.
+
+The demo report (``mecanum demo``, built once here) and a ``mecanum report`` page of a
+``simulate`` result are opened from ``file://`` URLs with no network. Checked: no
+console error, page error or failed request; every resource the page loaded is a
+``file:`` or ``data:`` URL (offline); an element for each thesis figure and table of
+chapter 2; every plotly figure drawn, with as many lines as its data has traces; hover
+and zoom answer; the animation advances when played and the slider sets its frame; the
+screenshots are not blank.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+
+import numpy as np
+import pytest
+from matplotlib import image
+
+from browser.harness import open_page, screenshot_is_blank
+from mecanum.cli import main
+from mecanum.report.demo import THESIS_IDS, build_demo
+from mecanum.report.results import build_results_report
+
+pytestmark = pytest.mark.slow
+
+#: Loading a 16 MB page and drawing ~60 plotly figures takes ~10 s on one core; a generous
+#: bound so that a busy test machine does not fail the test (it is no timing assertion:
+#: the wait ends as soon as the page says it is done).
+RENDER_TIMEOUT_MS = 240_000
+#: Mean absolute difference of two canvas screenshots' pixels (0–1) above which they differ:
+#: the robot moves across the canvas between the first and the last frame.
+DIFFERENT = 1e-3
+
+
+def _wait_for_plots(page) -> None:
+    page.wait_for_function(
+        "() => document.documentElement.dataset.plotsRendered !== undefined",
+        timeout=RENDER_TIMEOUT_MS,
+    )
+
+
+@pytest.fixture(scope="module")
+def demo_page(tmp_path_factory):
+    out = tmp_path_factory.mktemp("demo-browser")
+    report = build_demo(out)
+    with open_page(report.as_uri(), timeout_ms=RENDER_TIMEOUT_MS) as (page, log):
+        _wait_for_plots(page)
+        yield page, log
+
+
+@pytest.fixture(scope="module")
+def results_report(tmp_path_factory):
+    d = tmp_path_factory.mktemp("results-browser")
+    csv = d / "sim.csv"
+    argv = ["simulate", "--voltages", "6", "5", "6", "-5", "--t-end", "2", "--dt", "0.01"]
+    assert main([*argv, "--out", str(csv)]) == 0
+    return build_results_report([csv], d / "report.html")
+
+
+def _resources(page) -> list[str]:
+    return page.evaluate(
+        "() => [location.href, ...performance.getEntriesByType('resource').map(e => e.name)]"
+    )
+
+
+def _plots_drawn(page) -> None:
+    counts = page.evaluate(
+        """() => ({
+            total: Number(document.documentElement.dataset.plotsTotal),
+            rendered: Number(document.documentElement.dataset.plotsRendered),
+            divs: document.querySelectorAll('div.plot').length,
+            plotly: document.querySelectorAll('div.plot.js-plotly-plot').length,
+        })"""
+    )
+    assert counts["divs"] > 0
+    assert counts["plotly"] == counts["divs"] == counts["total"] == counts["rendered"]
+    # Every figure draws one line per trace of its data.
+    mismatched = page.evaluate(
+        """() => Array.from(document.querySelectorAll('div.plot')).filter(div => {
+            const spec = JSON.parse(document.getElementById(div.dataset.spec).textContent);
+            return div.querySelectorAll('.scatterlayer .trace').length !== spec.traces.length;
+        }).map(div => div.id)"""
+    )
+    assert mismatched == []
+
+
+def _animation_plays_and_scrubs(page, selector: str) -> None:
+    anim = page.locator(selector)
+    anim.scroll_into_view_if_needed()
+    frames = int(anim.get_attribute("data-frames"))
+    assert frames > 10 and anim.get_attribute("data-frame") == "0"
+    first = anim.locator("canvas").screenshot()
+    assert not screenshot_is_blank(first)
+    assert "frame 1 / " in anim.locator(".anim-time").text_content()
+    anim.locator(".anim-speed").select_option("0.1")  # slow: still playing when paused
+    anim.locator(".anim-play").click()
+    # Waits for the condition, not for a time: the animation must leave frame 0.
+    page.wait_for_function(
+        f"() => Number(document.querySelector('{selector}').dataset.frame) > 0",
+        timeout=RENDER_TIMEOUT_MS,
+    )
+    anim.locator(".anim-play").click()  # pause
+    assert anim.get_attribute("data-playing") == "false"
+    last = frames - 1
+    anim.locator(".anim-scrub").evaluate(
+        f"el => {{ el.value = '{last}'; el.dispatchEvent(new Event('input')); }}"
+    )
+    assert anim.get_attribute("data-frame") == str(last)
+    assert f"frame {frames} / {frames}" in anim.locator(".anim-time").text_content()
+    end = anim.locator("canvas").screenshot()
+
+    a = image.imread(io.BytesIO(first), format="png")[..., :3]
+    b = image.imread(io.BytesIO(end), format="png")[..., :3]
+    assert a.shape == b.shape and float(np.mean(np.abs(a - b))) > DIFFERENT
+    # "follow the robot" zooms onto it: another picture of the same frame.
+    anim.locator(".anim-follow").check()
+    zoomed = image.imread(io.BytesIO(anim.locator("canvas").screenshot()), format="png")[..., :3]
+    assert float(np.mean(np.abs(zoomed - b))) > DIFFERENT
+    anim.locator(".anim-follow").uncheck()
+    assert anim.get_attribute("data-frame") == str(last)
+
+
+# -- the demo report -------------------------------------------------------------------------
+
+
+def test_demo_loads_offline_without_problems(demo_page):
+    page, log = demo_page
+    assert log.problems == []
+    resources = _resources(page)
+    assert all(r.startswith(("file:", "data:")) for r in resources), resources
+
+
+def test_demo_has_an_element_for_each_thesis_figure_and_table(demo_page):
+    page, _ = demo_page
+    missing = [i for i in THESIS_IDS if page.locator(f"#{i}").count() != 1]
+    assert missing == []
+    # Each holds a drawn figure: a plotly plot (or, for the sections, one inside).
+    empty = [i for i in THESIS_IDS if page.locator(f"#{i} .js-plotly-plot").count() == 0]
+    assert empty == []
+
+
+def test_demo_plots_are_all_drawn(demo_page):
+    page, log = demo_page
+    _plots_drawn(page)
+    assert log.problems == []
+
+
+def test_demo_plot_answers_hover_and_zoom(demo_page):
+    page, log = demo_page
+    plot = page.locator("#fig-2-17 div.plot")
+    plot.scroll_into_view_if_needed()
+    before = plot.evaluate("div => div.layout.xaxis.range.slice()")
+    box = plot.locator(".nsewdrag").first.bounding_box()
+    x0, y0 = box["x"] + 0.3 * box["width"], box["y"] + 0.3 * box["height"]
+    page.mouse.move(x0, y0)
+    page.mouse.down()
+    page.mouse.move(x0 + 0.3 * box["width"], y0 + 0.3 * box["height"], steps=8)
+    page.mouse.up()
+    after = plot.evaluate("div => div.layout.xaxis.range.slice()")
+    assert after[1] - after[0] < 0.5 * (before[1] - before[0])  # zoomed in
+    plot.evaluate("div => Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}])")
+    assert plot.locator(".hoverlayer .hovertext").count() == 1
+    assert "xT_m" in plot.locator(".hoverlayer .hovertext").text_content()
+    assert log.problems == []
+
+
+def test_demo_animation_of_the_robot_plays_and_scrubs(demo_page):
+    page, log = demo_page
+    _animation_plays_and_scrubs(page, "#fig-2-8 div.anim")
+    assert log.problems == []
+
+
+def test_demo_animation_of_the_trailer_plays_and_scrubs(demo_page):
+    page, log = demo_page
+    _animation_plays_and_scrubs(page, "#fig-2-16 div.anim")
+    scene = json.loads(page.locator("#fig-2-16 script[type='application/json']").first.inner_text())
+    assert scene["trailer"] is not None and "xT_m" in scene["columns"]
+    assert log.problems == []
+
+
+def test_demo_screenshot_is_not_blank(demo_page):
+    page, _ = demo_page
+    page.locator("#fig-2-4").scroll_into_view_if_needed()
+    assert not screenshot_is_blank(page.screenshot())
+
+
+# -- mecanum report of a simulate result --------------------------------------------------------
+
+
+def test_results_report_in_the_browser(demo_page, results_report):
+    # The same browser (Playwright's sync API runs one at a time), last in this module.
+    page, log = demo_page
+    seen = len(log.problems)
+    page.goto(results_report.as_uri(), wait_until="load")
+    _wait_for_plots(page)
+    assert all(r.startswith(("file:", "data:")) for r in _resources(page))
+    _plots_drawn(page)
+    _animation_plays_and_scrubs(page, "div.anim")
+    # 6 V on wheel 1 is the DCX 16 S's rated voltage: the last frame names the limit.
+    status = page.locator("div.anim .anim-status").text_content()
+    assert "wheel 1 (front_left): voltage at its limit" in status
+    assert not screenshot_is_blank(page.screenshot())
+    assert log.problems[seen:] == []
