@@ -35,7 +35,22 @@ import argparse
 import sys
 from collections.abc import Callable, Sequence
 
-from mecanum.cli import allocate, demo, dynamics, kinematics, serve, studies, trailer
+from mecanum.cli import (
+    allocate,
+    bench,
+    demo,
+    dynamics,
+    kinematics,
+    mounting,
+    report,
+    run,
+    serve,
+    studies,
+    sweep,
+    testbed,
+    trailer,
+    verify,
+)
 from mecanum.cli._common import (
     EXIT_COMPUTATION,
     EXIT_INPUT,
@@ -52,7 +67,22 @@ from mecanum.errors import ComputationError, InputError
 __all__ = ["EXIT_COMPUTATION", "EXIT_INPUT", "EXIT_OK", "main"]
 
 #: The command modules, in the order of ``mecanum --help``.
-_COMMAND_MODULES = (kinematics, dynamics, allocate, trailer, studies, demo, serve)
+_COMMAND_MODULES = (
+    kinematics,
+    dynamics,
+    allocate,
+    trailer,
+    studies,
+    sweep,
+    run,
+    mounting,
+    verify,
+    testbed,
+    demo,
+    report,
+    serve,
+    bench,
+)
 
 
 def _build_parser() -> tuple[Parser, dict[str, dict[str, str]]]:
