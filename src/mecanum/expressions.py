@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import ast
 import math
+import sys
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -1130,6 +1131,14 @@ def parse_expression(text: str, *, name: str = "expression") -> Expression:
             warnings.simplefilter("ignore")
             tree = ast.parse(source, mode="eval")
     except SyntaxError as exc:
+        if "integer string conversion" in str(exc.msg):
+            # Python refuses integer literals of more than sys.get_int_max_str_digits()
+            # digits (4300) while parsing; any such number is far beyond float64 anyway.
+            raise ExpressionError(
+                f"{name}: value too large: an integer literal of more than "
+                f"{sys.get_int_max_str_digits()} digits in {_shorten(text)!r} overflows "
+                "float64; allowed: finite real constants"
+            ) from None
         raise ExpressionError(
             f"{name}: syntax error{_syntax_error_position(exc, source, lead)} "
             f"({exc.msg}) in {_shorten(text)!r}; allowed: {_ALLOWED_ALL}"

@@ -49,6 +49,17 @@ class Parser(argparse.ArgumentParser):
         hint = f"mecanum {command} --help" if command else "mecanum --help"
         raise UsageError(f"{where}{message} (see '{hint}')")
 
+    def parse_args(self, args=None, namespace=None):  # type: ignore[override]
+        # argparse reports unknown arguments from the top-level parser, without the
+        # command they were given to: name it, and point to that command's --help.
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(parsed, "command", None)
+            where = f"{command}: " if command else ""
+            hint = f"mecanum {command} --help" if command else "mecanum --help"
+            raise UsageError(f"{where}unrecognized arguments: {' '.join(extras)} (see '{hint}')")
+        return parsed
+
 
 # -- building the parser --------------------------------------------------------------------
 
@@ -286,6 +297,7 @@ def solver(args: argparse.Namespace, dt: float | None, problems: list[str]) -> d
                 problems.append(f"--step ({args.step} s) must be <= --dt ({args.dt} s)")
         if args.rtol is not None:
             problems.append("--rtol applies to --method adaptive only; rk4 takes --step")
+        _check_rk4_steps(args, step, problems)
         options["step"] = step
     else:
         if args.step is not None:
@@ -297,6 +309,23 @@ def solver(args: argparse.Namespace, dt: float | None, problems: list[str]) -> d
             problems.append(f"--rtol must be in [{MIN_RTOL:.3g}, 1), got {args.rtol}")
         options["rtol"] = DEFAULT_RTOL if rtol is None else rtol
     return options
+
+
+def _check_rk4_steps(args: argparse.Namespace, step: float | None, problems: list[str]) -> None:
+    """Refuse an RK4 run of more than MAX_RK4_STEPS steps: its cost is bounded like its rows."""
+    from mecanum.simulate._integrate import MAX_RK4_STEPS
+
+    try:  # the time flags themselves are checked (and reported) by times()
+        span = float(args.t_end) - float(getattr(args, "t_start", 0) or 0)
+    except (TypeError, ValueError):
+        return
+    if step is None or not step > 0 or not math.isfinite(span) or not span > 0:
+        return
+    if span / step > MAX_RK4_STEPS:
+        problems.append(
+            f"--step {args.step}: (t_end - t_start)/step = {span / step:.4g} would take more "
+            f"than {MAX_RK4_STEPS:,} RK4 steps; choose a larger --step"
+        )
 
 
 def initial_pose(args: argparse.Namespace, problems: list[str]) -> list[float | None]:
@@ -324,6 +353,9 @@ def out_path(
     """
     from mecanum.io.atomic import check_not_existing, check_output_path
 
+    if not text.strip():
+        problems.append(f"{flag} is empty; give a file name")
+        return None
     try:
         path = check_output_path(text, what=flag)
         if not force:
@@ -342,6 +374,9 @@ def out_dir(text: str, flag: str, problems: list[str], *, force: bool, names: Se
     """
     from mecanum.io.atomic import check_not_existing
 
+    if not text.strip():
+        problems.append(f"{flag} is empty; give a directory")
+        return None
     d = Path(text)
     if d.exists() and not d.is_dir():
         problems.append(f"{flag} {d} is a file; give a directory")
@@ -449,6 +484,15 @@ def write_csv(out: Path, columns: dict[str, Any], sidecar: dict[str, Any]) -> Pa
     return out
 
 
+def keep_result(args: argparse.Namespace, result: Any) -> None:
+    """Keep a command's computed result as ``args.result``, for callers that go on with it.
+
+    ``mecanum run`` (:mod:`mecanum.cli.run`) calls a command's handler and then draws its
+    figures and report from the result, instead of computing it a second time.
+    """
+    args.result = result
+
+
 def write_run(
     run,
     out: Path,
@@ -458,7 +502,11 @@ def write_run(
     columns: dict[str, Any] | None = None,
     extra: dict[str, Any] | None = None,
 ) -> Path:
-    """Write a simulation's ``columns`` (default ``run.columns()``) and its sidecar."""
+    """Write a simulation's ``columns`` (default ``run.columns()``) and its sidecar.
+
+    The run is kept as ``args.result`` (:func:`keep_result`).
+    """
+    keep_result(args, run)
     t_start, t_end, dt = args.times
     sidecar = {
         **base_sidecar(args, run.robot),

@@ -26,6 +26,7 @@ from mecanum.cli._common import (
     expression,
     fmt,
     friction,
+    keep_result,
     load_robot,
     mass_properties,
     out_path,
@@ -233,6 +234,7 @@ def run_allocate(args: argparse.Namespace) -> int:
         "closed_loop": _closed_loop_entry(loop),
     }
     write_csv(out, columns, sidecar)
+    keep_result(args, result)
     for line in _summary(result, scaling, saving, loop):
         print(line)
     print(f"wrote {out} ({result.t.size} rows, {len(columns)} columns)")

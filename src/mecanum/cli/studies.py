@@ -11,6 +11,7 @@ from mecanum.cli._common import (
     add_out,
     add_robot,
     base_sidecar,
+    keep_result,
     load_robot,
     number,
     out_path,
@@ -42,6 +43,12 @@ def run_roller_study(args: argparse.Namespace) -> int:
     deltas = None
     if args.deltas_deg is not None:
         deltas = [number(d, "--deltas-deg", problems, " [deg]") for d in args.deltas_deg]
+        for text, delta in zip(args.deltas_deg, deltas, strict=True):
+            if delta is not None and not 0 < delta < 90:  # the study's own range, named here
+                problems.append(
+                    f"--deltas-deg {text}: roller angles must lie strictly between 0 and 90 deg "
+                    "(0 cannot drive, 90 cannot move sideways with rollers (δ, −δ, −δ, δ))"
+                )
     out = out_path(args.out, "--out", problems, force=args.force) if args.out else None
     figure = (
         out_path(args.figure, "--figure", problems, force=args.force, sidecar=False)
@@ -56,15 +63,22 @@ def run_roller_study(args: argparse.Namespace) -> int:
     from mecanum.studies.roller_angle import format_table, roller_study
 
     result = roller_study(robot, **({} if deltas is None else {"deltas_deg": deltas}))
+    keep_result(args, result)
     image = None
     if figure is not None:  # rendered before any file is written
         import io
+
+        import matplotlib
 
         from mecanum.plotting import plot_roller_study
 
         fig = plot_roller_study(result)[0].figure
         buffer = io.BytesIO()
-        fig.savefig(buffer, format=figure.suffix.lower().lstrip("."), metadata={})
+        kind = figure.suffix.lower().lstrip(".")
+        # No creation date and fixed SVG ids: the same study gives the same bytes.
+        metadata = {"svg": {"Date": None}, "pdf": {"CreationDate": None}}.get(kind, {})
+        with matplotlib.rc_context({"svg.hashsalt": "mecanum"}):
+            fig.savefig(buffer, format=kind, metadata=metadata)
         image = buffer.getvalue()
     written = []
     if out is not None:

@@ -520,6 +520,7 @@ def _run_dynamics(args: argparse.Namespace) -> int:
             texts["--x"], texts["--y"], texts["--psi"], names=tuple(texts)
         )
         if any(flag in given for flag in ("--x0", "--y0", "--psi0")):
+            _check_initial_pose(keywords["robot_trajectory"], t_start, pose0, given)
             keywords["initial_pose"] = tuple(pose0)  # a check: it must match the motion
     else:
         keywords["torques" if kind == "torque" else "voltages"] = exprs
@@ -571,3 +572,20 @@ def _run_dynamics(args: argparse.Namespace) -> int:
         f"{run.checks['power_balance_error']:.2g}"
     )
     return EXIT_OK
+
+
+def _check_initial_pose(trajectory, t_start: float, pose0, given) -> None:
+    """A prescribed motion fixes the initial pose: the --x0/--y0/--psi0 given must agree."""
+    import numpy as np
+
+    start = np.asarray(trajectory.pose(t_start), dtype=float)
+    problems = [
+        f"{flag} {value:g} differs from {source} at t = {t_start:g} s ({float(expected):g}): a "
+        f"prescribed motion gives its own initial pose; leave {flag} out or make them agree"
+        for flag, source, value, expected in zip(
+            ("--x0", "--y0", "--psi0"), ("--x", "--y", "--psi"), pose0, start, strict=True
+        )
+        if flag in given and not np.isclose(value, expected, rtol=1e-12, atol=1e-12)
+    ]
+    if problems:
+        raise UsageError(problems=problems)

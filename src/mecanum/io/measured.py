@@ -625,7 +625,8 @@ def read_rosbag(
         reader = Reader(p)
         reader.open()
     except Exception as exc:  # rosbags raises its own errors for unreadable bags
-        raise DataFormatError(f"{where}: cannot read the bag: {exc}") from None
+        reason = " ".join(str(exc).split())  # one line: rosbags quotes YAML over several
+        raise DataFormatError(f"{where}: cannot read the bag: {reason}") from None
     try:
         topics = {t: info.msgtype for t, info in reader.topics.items()}
         chosen = _choose_topics(

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import csv
 import datetime as _dt
+import hashlib
 import json
 import os
 from collections.abc import Mapping
@@ -126,9 +127,10 @@ def write_timeseries_csv(
     sidecar : mapping, optional
         JSON-ready entries merged into the sidecar (``command``, ``robot`` — see
         :func:`robot_to_dict` —, ``solver``, ...); numpy scalars and arrays and
-        paths are converted. ``columns`` and ``rows`` are always set from the
-        data, and ``mecanum_version``, ``created_utc``, ``command`` (None
-        unless given) and ``schema_version`` are always present.
+        paths are converted. ``columns``, ``rows`` and ``csv_sha256`` (the SHA-256 of
+        the CSV's bytes) are always set from the data, and ``mecanum_version``,
+        ``created_utc`` (``SOURCE_DATE_EPOCH`` when set), ``command`` (None unless
+        given) and ``schema_version`` are always present.
 
     Returns
     -------
@@ -166,25 +168,34 @@ def write_timeseries_csv(
     meta: dict[str, Any] = {
         "schema_version": SIDECAR_SCHEMA_VERSION,
         "mecanum_version": __version__,
-        "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "created_utc": _created_utc(),
         "command": None,
         "csv": p.name,
     }
     meta.update(sidecar or {})
     meta["columns"] = names
     meta["rows"] = rows
-    # Serialise first: a sidecar JSON cannot hold fails before any file is touched.
-    sidecar_bytes = (
-        json.dumps(meta, indent=2, allow_nan=False, ensure_ascii=False, default=_json_default)
-        + "\n"
-    ).encode("utf-8")
+    meta["csv_sha256"] = "0" * 64  # replaced by the digest of the bytes written
 
+    def sidecar_bytes() -> bytes:
+        return (
+            json.dumps(meta, indent=2, allow_nan=False, ensure_ascii=False, default=_json_default)
+            + "\n"
+        ).encode("utf-8")
+
+    # Serialise first: a sidecar JSON cannot hold fails before any file is touched.
+    sidecar_bytes()
     all_float = all(a.dtype == np.float64 for a in arrays)
+    digest = hashlib.sha256()
 
     def write_csv(fh: BinaryIO) -> None:
         # float.__repr__ (the shortest round-trip text) is ~0.5 µs a value and dominates;
         # numpy's own formatting (astype(str), Dragon4) is slower, %.17g is not shortest.
-        fh.write((",".join(names) + "\n").encode("ascii", "backslashreplace"))
+        def put(data: bytes) -> None:
+            digest.update(data)
+            fh.write(data)
+
+        put((",".join(names) + "\n").encode("ascii", "backslashreplace"))
         for start in range(0, rows, _CHUNK_ROWS):
             parts = [a[start : start + _CHUNK_ROWS] for a in arrays]
             if all_float:
@@ -192,11 +203,30 @@ def write_timeseries_csv(
             else:  # Python ints and floats side by side
                 block = zip(*[a.tolist() for a in parts], strict=True)
             text = "\n".join([",".join(map(repr, row)) for row in block])
-            fh.write((text + "\n").encode("ascii"))
+            put((text + "\n").encode("ascii"))
+
+    def write_sidecar(fh: BinaryIO) -> None:
+        # write_together writes the files in the order given: the CSV is complete here.
+        meta["csv_sha256"] = digest.hexdigest()
+        fh.write(sidecar_bytes())
 
     side = sidecar_path(p)
-    write_together({p: write_csv, side: sidecar_bytes})
+    write_together({p: write_csv, side: write_sidecar})
     return side
+
+
+def _created_utc() -> str:
+    """The sidecar's creation time: now, or ``SOURCE_DATE_EPOCH`` when it is set.
+
+    ``SOURCE_DATE_EPOCH`` (seconds since 1970, the reproducible-builds convention) makes
+    two runs of the same command write bit-identical sidecars.
+    """
+    epoch = os.environ.get("SOURCE_DATE_EPOCH", "").strip()
+    if epoch.isdigit():
+        when = _dt.datetime.fromtimestamp(int(epoch), _dt.UTC)
+    else:
+        when = _dt.datetime.now(_dt.UTC)
+    return when.strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
 def read_timeseries_csv(path: str | os.PathLike) -> dict[str, np.ndarray]:

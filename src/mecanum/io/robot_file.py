@@ -159,6 +159,10 @@ def load_robot(spec: str | os.PathLike) -> RobotSpec:
         return preset(spec)
     path = Path(spec)
     source = str(spec)
+    if not source.strip():  # Path("") is the working directory: say what was given
+        raise ConfigError(
+            f"{source!r}: neither a robot file nor a preset (presets: {', '.join(preset_names())})"
+        )
     if path.is_dir():
         raise ConfigError(f"{source}: is a directory, not a robot file")
     if not path.is_file():

@@ -17,7 +17,7 @@ mixed in: :func:`open_store` refuses them, or with ``force`` deletes them.
 from __future__ import annotations
 
 import csv
-import datetime as _dt
+import hashlib
 import io
 import json
 import math
@@ -236,21 +236,24 @@ def write_results(
         The files written.
     """
     from mecanum import __version__
+    from mecanum.io.results import _created_utc  # SOURCE_DATE_EPOCH: reproducible sidecars
 
     d = Path(directory)
+    table = results_bytes(result)
     meta = {
         "schema_version": _SCHEMA,
         "mecanum_version": __version__,
-        "created_utc": _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
+        "created_utc": _created_utc(),
         "command": None,
         "csv": "results.csv",
         **sidecar,
         "columns": list(result.columns()),
         "rows": len(result.values),
+        "csv_sha256": hashlib.sha256(table).hexdigest(),  # as every sidecar (docs/formats.md)
     }
     text = json.dumps(meta, indent=2, allow_nan=False, ensure_ascii=False) + "\n"
     files: dict[Path, bytes] = {
-        d / "results.csv": results_bytes(result),
+        d / "results.csv": table,
         d / "results.csv.json": text.encode("utf-8"),
     }
     if parquet:

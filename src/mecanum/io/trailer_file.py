@@ -125,6 +125,8 @@ def load_trailer(path: str | os.PathLike) -> TrailerSpec:
     """
     p = Path(path)
     source = str(path)
+    if not source.strip():  # Path("") is the working directory: say what was given
+        raise ConfigError(f"{source!r}: no such trailer file (an empty file name)")
     if p.is_dir():
         raise ConfigError(f"{source}: is a directory, not a trailer file")
     if not p.is_file():
