@@ -52,6 +52,8 @@ from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
     DIVERGENCE_RATE,
+    STEP_SLACK,
+    guard_inputs,
     initial_angles,
     output_times,
 )
@@ -1693,6 +1695,7 @@ def _integrate_with_events(rhs, events, y0, t, *, method, step, rtol, atol):
     the dense output for DOP853, interpolated linearly within the step for RK4). ``rhs``
     may raise :class:`_Stop` itself.
     """
+    rhs = guard_inputs(rhs, float(t[0]), float(t[-1]))  # non-finite inputs after t0, stalls
     if method == "adaptive":
         from scipy.integrate import solve_ivp  # ~0.2 s to import: only when needed
 
@@ -1745,7 +1748,7 @@ def _integrate_with_events(rhs, events, y0, t, *, method, step, rtol, atol):
     nfev = 0
     for k in range(t.size - 1):
         span = t[k + 1] - t[k]
-        m = max(1, math.ceil(span / step * (1 - 1e-12)))
+        m = max(1, math.ceil(span / step * (1 - STEP_SLACK)))
         h = span / m
         for j in range(m):
             tj = t[k] + j * h

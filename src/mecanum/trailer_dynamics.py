@@ -45,6 +45,8 @@ from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
     DIVERGENCE_RATE,
+    STEP_SLACK,
+    guard_inputs,
     output_times,
 )
 from mecanum.trajectory import Trajectory
@@ -1193,10 +1195,11 @@ def _adaptive(drive, K, events, y0, t0, pending, rtol, atol):
         event.terminal = True
         funcs.append(event)
     last = [t0]
+    guarded = guard_inputs(drive.rhs, t0, float(pending[-1]))  # non-finite inputs, stalls
 
     def rhs(tt, yy):
         last[0] = float(tt)
-        return drive.rhs(tt, yy, K)
+        return guarded(tt, yy, K)
 
     sol = solve_ivp(
         rhs, (t0, t_final), y0, method="DOP853", t_eval=pending, rtol=rtol, atol=atol, events=funcs
@@ -1212,11 +1215,32 @@ def _adaptive(drive, K, events, y0, t0, pending, rtol, atol):
     return np.asarray(sol.t, dtype=float), y_rows, stop, int(sol.nfev)
 
 
+#: Largest relative constraint residual |A q̇| / max Σ|A_ij q̇_j| a run may end with. The
+#: speeds come from the null-space basis, so the residual is round-off (~1e-15); a million
+#: times that means the constraints no longer hold and the run is not the model's.
+CONSTRAINT_DRIFT_LIMIT = 1e-9
+
+
+def _check_constraint_drift(residual, terms, t, q) -> None:
+    """Raise if the wheel constraints A(q) q̇ = 0 drift beyond :data:`CONSTRAINT_DRIFT_LIMIT`."""
+    relative = residual / np.maximum(terms, 1e-300)
+    relative[terms <= 1e-300] = 0.0  # at rest: nothing to cancel
+    if np.any(relative > CONSTRAINT_DRIFT_LIMIT):
+        row = int(np.argmax(relative > CONSTRAINT_DRIFT_LIMIT))
+        raise SimulationError(
+            f"the wheel constraints drift: |A q̇| = {residual[row]:.3g} m/s at t = {t[row]:.9g} s, "
+            f"{relative[row]:.3g} of the terms that must cancel (limit "
+            f"{CONSTRAINT_DRIFT_LIMIT:g}; state q = "
+            f"{np.array2string(q[row], precision=6, max_line_width=10**6)})"
+        )
+
+
 def _rk4(drive, K, events, y0, t0, pending, step):
     """Fixed-step RK4 from t0 through the pending outputs; events are checked after each
     step. A limit crossing is interpolated linearly within the step; a chart change happens
     at the end of the step where the chart degraded."""
     y, tk = y0.astype(float), t0
+    rhs = guard_inputs(drive.rhs, t0)  # a non-finite input after t0: exit 1, with the time
     g_prev = [g(tk, y) for _, g in events]
     out_t, out_y, nfev = [], [], 0
 
@@ -1225,14 +1249,14 @@ def _rk4(drive, K, events, y0, t0, pending, step):
 
     for t_next in pending:
         span = t_next - tk
-        m = max(1, math.ceil(span / step * (1 - 1e-12)))
+        m = max(1, math.ceil(span / step * (1 - STEP_SLACK)))
         h = span / m
         for j in range(m):
             tj = tk + j * h
-            k1 = drive.rhs(tj, y, K)
-            k2 = drive.rhs(tj + h / 2, y + h / 2 * k1, K)
-            k3 = drive.rhs(tj + h / 2, y + h / 2 * k2, K)
-            k4 = drive.rhs(tj + h, y + h * k3, K)
+            k1 = rhs(tj, y, K)
+            k2 = rhs(tj + h / 2, y + h / 2 * k1, K)
+            k3 = rhs(tj + h / 2, y + h / 2 * k2, K)
+            k4 = rhs(tj + h, y + h * k3, K)
             nfev += 4
             y_new = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             t_new = t_next if j == m - 1 else tj + h
@@ -1268,6 +1292,7 @@ def _collect(model: TowingModel, drive: _Drive, t, segments, info) -> TowingRun:
     hitch = np.empty((N, 2))
     ke = np.empty(N)
     residual = np.zeros(N)
+    terms = np.zeros(N)  # max_i Σ_j |A_ij q̇_j|: the size of what cancels in A q̇ = 0
     z_diff = np.zeros((N, n))  # q̈ in the scaled units of (T-D6), m/s²
     z_acc = np.zeros((N, n))
     energy = np.empty((N, 2))
@@ -1284,7 +1309,9 @@ def _collect(model: TowingModel, drive: _Drive, t, segments, info) -> TowingRun:
             tau[k] = Q[model._robot_wheel_cols]
             hitch[k] = model._hitch(ev, qdd, lk)
             ke[k] = 0.5 * qdd_q @ ev.M @ qdd_q
-            residual[k] = np.max(np.abs(km.constraint_matrix(qq) @ qdd_q))
+            A = km.constraint_matrix(qq)
+            residual[k] = np.max(np.abs(A @ qdd_q))
+            terms[k] = np.max(np.abs(A) @ np.abs(qdd_q))
             energy[k] = yy[-2:]
             if wrench is not None:
                 wrench[k] = w
@@ -1292,9 +1319,14 @@ def _collect(model: TowingModel, drive: _Drive, t, segments, info) -> TowingRun:
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(lam))):
         row = int(np.argmax(~np.all(np.isfinite(lam), axis=1)))
         raise SimulationError(f"non-finite state at t = {t[row]:.9g} s")
+    _check_constraint_drift(residual, terms, t, q)
     work, dissipated = energy[:, 0], energy[:, 1]
     d_ke = ke - ke[0]
-    denom = max(np.max(np.abs(d_ke)), np.max(np.abs(work)), np.max(dissipated), 1e-300)
+    # The energy scale includes T itself: a run at constant speed (ΔT = W = 0) is not
+    # measured against round-off.
+    denom = max(
+        np.max(np.abs(d_ke)), np.max(np.abs(work)), np.max(dissipated), np.max(ke), 1e-300
+    )
     checks = {
         "power_balance_error": float(np.max(np.abs(d_ke - work + dissipated)) / denom),
         "constraint_residual_m_s": float(np.max(residual)),

@@ -10,12 +10,15 @@ import math
 
 import numpy as np
 
-from mecanum.errors import ConfigError, ShapeError, SimulationError
+from mecanum.errors import ConfigError, ExpressionError, ShapeError, SimulationError
 
 __all__ = [
     "DEFAULT_RTOL",
     "DIVERGENCE_RATE",
     "MAX_OUTPUT_ROWS",
+    "MAX_RK4_STEPS",
+    "STALL_EVALUATIONS",
+    "guard_inputs",
     "initial_angles",
     "integrate",
     "output_times",
@@ -31,6 +34,65 @@ ATOL_FRACTION = 1e-3
 MAX_OUTPUT_ROWS = 10_000_000
 #: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
 DIVERGENCE_RATE = 1e5
+#: An output interval up to this much (relative) longer than the RK4 step is one step. Output
+#: times k·dt carry a few ulp of t of rounding, which relative to a 1 ms step at t = 10 s
+#: is ~2e-12: a tighter slack cut hundreds of 1 ms intervals into two half steps.
+STEP_SLACK = 1e-9
+#: Largest number of fixed RK4 steps a run may take ((t_end − t_start)/step): the cost of a
+#: run is bounded like its output (a step of 1e-9 s over 10 s would run for hours).
+MAX_RK4_STEPS = 10_000_000
+
+
+def _state(y) -> str:
+    """A state vector on one line (an error message is one line)."""
+    return np.array2string(np.asarray(y, dtype=float), precision=6, max_line_width=10**6)
+
+
+#: The integrator is stuck when this many derivative evaluations advance the time by less
+#: than :data:`STALL_FRACTION` of the run: a smooth run takes a few thousand evaluations in
+#: all; a non-smooth input (|1 − t|^-0.9) or a stiff system makes the adaptive step
+#: collapse, and the run would grind on for hours instead of stopping within seconds.
+STALL_EVALUATIONS = 50_000
+STALL_FRACTION = 1e-8
+
+
+def guard_inputs(rhs, t0: float, t_end: float | None = None):
+    """``rhs`` with its input failures after ``t0`` and a stalled integration as errors.
+
+    An input expression that is not finite at the start time is invalid input
+    (:class:`~mecanum.errors.ExpressionError`, CLI exit 2). One that becomes non-finite
+    at a time the integrator reaches later (``1/(1 - t)`` through t = 1, between two
+    output times) stops the run: :class:`~mecanum.errors.SimulationError` (exit 1)
+    with the time and the state reached. With ``t_end``, :data:`STALL_EVALUATIONS`
+    evaluations that advance the time by less than :data:`STALL_FRACTION` of the run
+    stop it too, with the time and the state where the step collapsed.
+    """
+    progress = STALL_FRACTION * (t_end - t0) if t_end is not None else None
+    mark = [float(t0), 0]  # time reached, evaluations since it was last passed
+
+    def guarded(tt, y, *args):
+        if progress is not None:
+            if tt > mark[0] + progress:
+                mark[0], mark[1] = float(tt), 0
+            else:
+                mark[1] += 1
+                if mark[1] > STALL_EVALUATIONS:
+                    raise SimulationError(
+                        f"the integrator is stuck at t = {tt:.12g} s: {STALL_EVALUATIONS:,} "
+                        f"evaluations advanced the time by less than {progress:.3g} s (an "
+                        "input or the motion is not smooth there, or the system is stiff; "
+                        f"--method rk4 --step S steps through it) (state {_state(y)})"
+                    )
+        try:
+            return rhs(tt, y, *args)
+        except ExpressionError as exc:
+            if float(tt) == float(t0):
+                raise
+            raise SimulationError(
+                f"{exc}, reached while integrating (state {_state(y)})"
+            ) from None
+
+    return guarded
 
 
 def output_times(t_start: float, t_end: float, dt: float) -> np.ndarray:
@@ -77,20 +139,21 @@ def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | 
     one above :data:`DIVERGENCE_RATE` stops the run at once as diverging, instead of
     letting the adaptive integrator shrink its step towards the singularity.
     """
-    last = [float(t[0])]
+    last = [float(t[0]), y0]
+    rhs = guard_inputs(rhs, float(t[0]), float(t[-1]))
 
     def checked(tt, y):
-        last[0] = float(tt)
+        last[0], last[1] = float(tt), y
         with np.errstate(all="ignore"):  # a non-finite value is reported just below
             dy = rhs(tt, y)
         if not np.all(np.isfinite(dy)):
             raise SimulationError(
-                f"non-finite derivative at t = {tt:.9g} s (state {np.array2string(y, precision=6)})"
+                f"non-finite derivative at t = {tt:.9g} s (state {_state(y)})"
             )
         if rates is not None and np.max(np.abs(dy[rates])) > DIVERGENCE_RATE:
             raise SimulationError(
                 f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s at "
-                f"t = {tt:.9g} s (pose {np.array2string(y[:3], precision=6)})")
+                f"t = {tt:.9g} s (pose {_state(y[:3])})")
         return dy
 
     if method == "adaptive":
@@ -101,9 +164,10 @@ def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | 
         sol = solve_ivp(checked, (t[0], t[-1]), y0, method="DOP853", t_eval=t,
                         rtol=rtol, atol=atol)
         if sol.status != 0:
-            raise SimulationError(f"integrator failed at t = {last[0]:.9g} s: {sol.message}")
-        return sol.y.T.copy(), {"method": "DOP853", "rtol": rtol, "atol": atol.tolist(),
-                                "nfev": int(sol.nfev)}
+            raise SimulationError(f"integrator failed at t = {last[0]:.9g} s: {sol.message} "
+                                  f"(state {_state(last[1])})")
+        return _finite(sol.y.T.copy(), t), {"method": "DOP853", "rtol": rtol,
+                                            "atol": atol.tolist(), "nfev": int(sol.nfev)}
     if method == "rk4":
         if step is None or not math.isfinite(step) or not step > 0:
             raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
@@ -112,20 +176,37 @@ def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | 
         nfev = 0
         for k in range(t.size - 1):
             span = t[k + 1] - t[k]
-            m = max(1, math.ceil(span / step * (1 - 1e-12)))
+            m = max(1, math.ceil(span / step * (1 - STEP_SLACK)))
             h = span / m
             tk = t[k]
             for j in range(m):
                 tj = tk + j * h
-                k1 = checked(tj, y)
-                k2 = checked(tj + h / 2, y + h / 2 * k1)
-                k3 = checked(tj + h / 2, y + h / 2 * k2)
-                k4 = checked(tj + h, y + h * k3)
-                y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+                with np.errstate(over="ignore", invalid="ignore"):  # reported by checked/_finite
+                    k1 = checked(tj, y)
+                    k2 = checked(tj + h / 2, y + h / 2 * k1)
+                    k3 = checked(tj + h / 2, y + h / 2 * k2)
+                    k4 = checked(tj + h, y + h * k3)
+                    y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
             nfev += 4 * m
             out[k + 1] = y
-        return out, {"method": "rk4", "step_s": step, "nfev": nfev}
+        return _finite(out, t), {"method": "rk4", "step_s": step, "nfev": nfev}
     raise ConfigError(f"method must be 'adaptive' or 'rk4', got {method!r}")
+
+
+def _finite(y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """``y`` (N, m) if every value is finite; else the first row that is not, as an error.
+
+    Every derivative is checked as it is evaluated, but a finite derivative can still
+    carry the state past float64's range in one step: no such row is ever returned.
+    """
+    bad = ~np.all(np.isfinite(y), axis=1)
+    if np.any(bad):
+        row = int(np.argmax(bad))
+        raise SimulationError(
+            f"the state became non-finite at t = {t[row]:.9g} s (state {_state(y[row])}; "
+            f"last finite state at t = {t[max(row - 1, 0)]:.9g} s: {_state(y[max(row - 1, 0)])})"
+        )
+    return y
 
 
 def initial_angles(n: int, initial_wheel_angles) -> np.ndarray:

@@ -33,7 +33,7 @@ from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, se2_exp, world_to_body
 from mecanum.geometry import RobotSpec
 from mecanum.kinematics import KinematicModel
-from mecanum.simulate._integrate import DIVERGENCE_RATE, MAX_OUTPUT_ROWS
+from mecanum.simulate._integrate import DIVERGENCE_RATE, MAX_OUTPUT_ROWS, STEP_SLACK
 
 __all__ = ["BatchRun", "bytes_per_robot", "odometry_batch", "simulate_batch"]
 
@@ -165,7 +165,7 @@ def _grid(t_end: float, step: float, dt: float | None, n_robots: int) -> _Grid:
     t_end, step = float(t_end), float(step)
     dt = None if dt is None else float(dt)
     if dt is None:
-        n = max(1, math.ceil(t_end / step * (1 - 1e-12)))
+        n = max(1, math.ceil(t_end / step * (1 - STEP_SLACK)))
         return _Grid(n_steps=n, h=t_end / n, record_every=0, t=None)
     intervals = round(t_end / dt)
     if intervals < 1 or abs(intervals * dt - t_end) > 1e-9 * t_end:
@@ -178,7 +178,7 @@ def _grid(t_end: float, step: float, dt: float | None, n_robots: int) -> _Grid:
             f"{n_robots} robots × {intervals + 1} rows exceed the limit of "
             f"{MAX_RECORDED:,} recorded rows; choose a larger dt"
         )
-    sub = max(1, math.ceil(dt / step * (1 - 1e-12)))
+    sub = max(1, math.ceil(dt / step * (1 - STEP_SLACK)))
     t = dt * np.arange(intervals + 1)
     t[-1] = t_end
     return _Grid(n_steps=intervals * sub, h=t_end / (intervals * sub), record_every=sub, t=t)

@@ -13,6 +13,7 @@ drift of the integrable relations of (K9), ψ − ψ0 = k·(φ − φ0) and w·(
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -24,10 +25,12 @@ from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, world_to_body
 from mecanum.geometry import RobotSpec
+from mecanum.simulate import _plain
 from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
     DIVERGENCE_RATE,
+    STEP_SLACK,
     initial_angles,
     integrate,
     output_times,
@@ -154,7 +157,11 @@ def simulate_dynamics(
         Adaptive DOP853 (``rtol``), or fixed-step RK4 with ``step`` [s].
     compiled : bool, default True
         With ``method="rk4"``, run the compiled kernel (numba); False runs the same
-        RK4 in Python (the reference the kernel is tested against).
+        RK4 in Python (the reference the kernel is tested against). The first short run of
+        a process that has not loaded numba (at most ``_plain.PLAIN_MAX_WORK`` substeps ×
+        wheels: 10 s at 1 kHz of four wheels) runs the kernel's loop on plain Python floats
+        instead, with the same results bit for bit, because that ends before numba would
+        have loaded; ``solver["engine"]`` says which ran ("compiled" or "python").
 
     Returns
     -------
@@ -220,7 +227,7 @@ def simulate_dynamics(
         if np.max(np.abs(rates)) > DIVERGENCE_RATE:
             raise SimulationError(
                 f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s at "
-                f"t = {tt:.9g} s (pose {np.array2string(y[:3], precision=6)})")
+                f"t = {tt:.9g} s (pose {_state(y[:3])})")
         tau = wheel_torque(inputs(tt), rates)
         gen = tau @ J
         c = np.array([-m_tot * w * vy - w * w * by, m_tot * w * vx + w * w * bx,
@@ -293,6 +300,33 @@ def sample_inputs(func: TimeFunction, times: np.ndarray) -> np.ndarray:
     return np.array([float(func(tt)) for tt in times])
 
 
+def _tabulate(func: TimeFunction, times: np.ndarray) -> np.ndarray:
+    """``func`` at ``times`` for the compiled RK4; an :class:`Expression` unchecked (the
+    caller finds the first non-finite value and reports it with the state reached)."""
+    evaluate = getattr(func, "evaluate", None)
+    if evaluate is not None:
+        return np.broadcast_to(np.asarray(evaluate(times, check=False), dtype=float), times.shape)
+    with np.errstate(all="ignore"):
+        return sample_inputs(func, times)
+
+
+def _input_failure(funcs, stop, times, mids, u_start, u_mid) -> str:
+    """Which input is not finite where RK4 step ``stop`` needs it, and at which time."""
+    if not np.all(np.isfinite(u_mid[stop])):
+        when, values = mids[stop], u_mid[stop]
+    else:
+        when, values = times[stop + 1], u_start[stop + 1]
+    i = int(np.flatnonzero(~np.isfinite(values))[0])
+    name = getattr(funcs[i], "name", f"input {i + 1}")
+    text = getattr(funcs[i], "text", None)
+    what = f"{name}: {text!r}" if text is not None else name
+    return f"{what} is not finite at t = {when:.9g} (value {values[i]})"
+
+
+def _state(y) -> str:
+    return np.array2string(np.asarray(y, dtype=float), precision=6, max_line_width=10**6)
+
+
 def _substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     """RK4 substep boundaries (S + 1,) for the output times ``t``, and flags (S + 1,) True at
     output rows.
@@ -303,7 +337,7 @@ def _substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     intervals cost 3 µs each, most of a short compiled run.
     """
     span = np.diff(t)
-    m = np.maximum(1, np.ceil(span / step * (1 - 1e-12))).astype(np.int64)
+    m = np.maximum(1, np.ceil(span / step * (1 - STEP_SLACK))).astype(np.int64)
     h = span / m
     ends = np.cumsum(m)
     owner = np.repeat(np.arange(span.size), m)
@@ -318,21 +352,42 @@ def _substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     return times, rec
 
 
+#: Runs of this process that took the plain-float RK4 (:mod:`mecanum.simulate._plain`).
+_PLAIN_RUNS = 0
+
+
 def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu, cv, motors):
     """Fixed-step RK4 through the compiled kernel; same substeps as the Python RK4."""
     if step is None or not math.isfinite(step) or not step > 0:
         raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
-    from mecanum.simulate import _kernels  # numba: loaded only for compiled runs
-
+    global _PLAIN_RUNS
     times, rec = _substep_grid(t, step)
+    short = (times.size - 1) * J.shape[0] <= _plain.PLAIN_MAX_WORK
+    if short and _PLAIN_RUNS == 0 and "mecanum.simulate._kernels" not in sys.modules:
+        # A one-shot short run (the command line's): the same loop on Python floats ends
+        # before numba would have loaded. A second run in the same process loads the
+        # compiled kernel, so that a loop of runs pays numba's load once.
+        _PLAIN_RUNS += 1
+        kernel, engine = _plain, "python"
+    else:
+        from mecanum.simulate import _kernels  # numba: loaded only for long compiled runs
+
+        kernel, engine = _kernels, "compiled"
     mids = times[:-1] + 0.5 * np.diff(times)
     n = J.shape[0]
-    u_start = np.stack([sample_inputs(f, times) for f in funcs], axis=1)
-    u_mid = np.stack([sample_inputs(f, mids) for f in funcs], axis=1)
-    for name, arr, when in (("input", u_start, times), ("input", u_mid, mids)):
-        bad = ~np.all(np.isfinite(arr), axis=1)
-        if np.any(bad):
-            raise SimulationError(f"non-finite {name} at t = {when[np.argmax(bad)]:.9g} s")
+    for f in funcs:  # a non-finite input at an output time is invalid input (exit 2)
+        sample_inputs(f, t)
+    u_start = np.stack([_tabulate(f, times) for f in funcs], axis=1)
+    u_mid = np.stack([_tabulate(f, mids) for f in funcs], axis=1)
+    # RK4 step s uses the inputs at substep s, at its midpoint and at substep s + 1: the
+    # first step that meets a non-finite input is not taken, the run stops at its start.
+    blocked = ~np.all(np.isfinite(u_start[1:]), axis=1) | ~np.all(np.isfinite(u_mid), axis=1)
+    stop = int(np.argmax(blocked)) if np.any(blocked) else None
+    if stop is not None:
+        failure = _input_failure(funcs, stop, times, mids, u_start, u_mid)
+        rec = rec[: stop + 1].copy()
+        rec[-1] = True
+        times, u_start, u_mid = times[: stop + 1], u_start[: stop + 1], u_mid[:stop]
     has_motor = motors is not None
     if has_motor:
         ra = np.array([mo.resistance for mo in motors])
@@ -340,26 +395,32 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
         kteff = np.array([mo.torque_constant * mo.gear_ratio * mo.efficiency for mo in motors])
     else:
         ra = ken = kteff = np.ones(n)
-    rows, status, reached = _kernels.rk4_dynamics(
+    rows, status, reached = kernel.rk4_dynamics(
         np.ascontiguousarray(y0, dtype=float), times, u_start, u_mid, rec,
         np.ascontiguousarray(J), np.ascontiguousarray(Minv), float(m_tot), float(bx), float(by),
         bool(voltage_drive), np.ascontiguousarray(cu, dtype=float),
         np.ascontiguousarray(cv, dtype=float), has_motor, ra, ken, kteff, DIVERGENCE_RATE)
-    if status != _kernels.OK:
+    if status != kernel.OK:
         at = times[min(reached, times.size - 1)]
         state = rows[-1, :3] if rows.shape[0] else y0[:3]
+        when = times[np.flatnonzero(rec)[rows.shape[0] - 1]] if rows.shape[0] else times[0]
         what = (f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s"
-                if status == _kernels.DIVERGED else "the state became non-finite")
-        raise SimulationError(f"{what} at t = {at:.9g} s (last pose "
-                              f"{np.array2string(state, precision=6)})")
+                if status == kernel.DIVERGED else "the state became non-finite")
+        raise SimulationError(f"{what} at t = {at:.9g} s (last output row t = {when:.9g} s: "
+                              f"pose {_state(state)})")
+    if stop is not None:
+        raise SimulationError(f"{failure}, reached while integrating (state at "
+                              f"t = {times[-1]:.9g} s: {_state(rows[-1])})")
     return rows, {"method": "rk4", "step_s": step, "nfev": 4 * (times.size - 1),
-                  "engine": "compiled"}
+                  "engine": engine}
 
 
 def _checks(model: DynamicModel, y: np.ndarray, ke: np.ndarray, work: np.ndarray, n: int) -> dict:
     """Accuracy figures of a run: power balance and the drift of the integrable relations."""
     d_ke = ke - ke[0]
-    scale = max(np.max(np.abs(d_ke)), np.max(np.abs(work)), 1e-300)
+    # The energy scale includes T itself: a coasting run (ΔT = W = 0) is not measured
+    # against round-off.
+    scale = max(np.max(np.abs(d_ke)), np.max(np.abs(work)), np.max(np.abs(ke)), 1e-300)
     kin = model.kinematics
     dphi = y[:, 3:3 + n] - y[0, 3:3 + n]
     dpsi = y[:, 2] - y[0, 2]
