@@ -23,6 +23,8 @@ REQUIRED = (
     "naive_rk4_10s_ms",
     "ours_realtime_factor",
     "mujoco_realtime_factor",
+    "sweep_dask_ratio_2_to_1",
+    "sweep_dask_overhead_ms_per_task",
 )
 
 

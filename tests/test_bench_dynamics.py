@@ -99,13 +99,6 @@ def test_naive_kkt_rk4_agrees_with_ours(thesis_naive):
         assert max(diff.values()) < RK4_AGREEMENT, diff
 
 
-def test_plain_float_rk4_is_the_kernel_arithmetic(thesis_naive):
-    robot, _ = thesis_naive
-    plain = bd.plain_float_rk4(robot, bd.torque_functions(), SHORT_RUN, bd.STEP)
-    ours = bd.final_state(bd.ours(robot, SHORT_RUN, SHORT_RUN, method="rk4", step=bd.STEP))
-    assert max(bd.state_difference(plain, ours, 4).values()) < SAME_ARITHMETIC
-
-
 def test_naive_and_ours_differ_at_order_four(thesis_naive):
     robot, eqs = thesis_naive
     gaps = []
@@ -139,8 +132,9 @@ def test_substep_grid_partitions_each_output_interval(t_end, dt, step):
         substeps = np.diff(inner)
         assert substeps.max() <= step * (1 + 1e-9), (k, substeps.max())
         np.testing.assert_allclose(substeps, span / substeps.size, rtol=1e-9, atol=0)
-        # as few substeps as the step allows
-        assert substeps.size == max(1, int(np.ceil(span / step * (1 - 1e-12))))
+        # as few substeps as the step allows, an interval up to 1e-9 longer than the step
+        # being one step (output times k·dt carry rounding of a few ulp of t)
+        assert substeps.size == max(1, int(np.ceil(span / step * (1 - 1e-9))))
 
 
 def test_command_argv_uses_the_same_torques():

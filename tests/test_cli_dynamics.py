@@ -213,10 +213,22 @@ def test_power_balance_and_constraint_drift_are_reported(tmp_path, capsys):
     assert side["solver"]["method"] == "DOP853"
 
 
-def test_rk4_run_records_the_compiled_engine(tmp_path, capsys):
-    out = tmp_path / "rk4.csv"
-    _, side, _, _ = run_ok(capsys, *simulate_args(out, "--method", "rk4", "--step", "0.01"))
+def test_rk4_run_records_its_engine_and_both_engines_write_the_same_file(tmp_path, capsys):
+    # A one-shot command (a fresh process, numba not loaded) runs the short RK4 on plain
+    # floats; in a process that has the compiled kernel loaded the same command runs
+    # compiled. The two CSV files are the same bytes.
+    from mecanum.simulate import _kernels  # noqa: F401 (loaded: this process runs compiled)
+
+    argv = simulate_args(tmp_path / "compiled.csv", "--method", "rk4", "--step", "0.01")
+    _, side, _, _ = run_ok(capsys, *argv)
     assert side["solver"] == {"method": "rk4", "step_s": 0.01, "nfev": 400, "engine": "compiled"}
+    plain = tmp_path / "plain.csv"
+    argv = simulate_args(plain, "--method", "rk4", "--step", "0.01")
+    exe = Path(sys.executable).with_name("mecanum")
+    done = subprocess.run([str(exe), *argv], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert read_sidecar(plain)["solver"]["engine"] == "python"
+    assert plain.read_bytes() == (tmp_path / "compiled.csv").read_bytes()
 
 
 # -- the traction check ---------------------------------------------------------------------
@@ -486,11 +498,16 @@ def test_layout_bad_robot(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     ("solver", "allowed"),
-    [((), set()), (("--method", "rk4", "--step", "0.5"), {"numba"})],
-    ids=["adaptive", "rk4"],
+    [
+        ((), set()),
+        (("--method", "rk4", "--step", "0.5"), set()),
+        (("--method", "rk4", "--step", "1e-5"), {"numba"}),
+    ],
+    ids=["adaptive", "rk4-short", "rk4-long"],
 )
 def test_simulate_imports_no_sympy_or_matplotlib(tmp_path, solver, allowed):
-    # sympy is for `equations` only; numba only for the compiled RK4.
+    # sympy is for `equations` only; numba only for the compiled RK4 of a long run (a short
+    # one-shot run takes the plain-float loop: 1e5 substeps of 4 wheels is above its bound).
     out = tmp_path / "o.csv"
     proc = subprocess.run(
         [sys.executable, "-X", "importtime", "-m", "mecanum", *simulate_args(out, *solver)],

@@ -9,6 +9,7 @@ import pytest
 
 from mecanum.dynamics.traction import check_traction, static_normal_loads
 from mecanum.errors import ConfigError, SimulationError
+from mecanum.expressions import parse_expression
 from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot, preset
 from mecanum.motor import MAXON_DCX16S
 from mecanum.simulate import simulate_dynamics
@@ -92,6 +93,57 @@ def test_rotating_initial_heading_rotates_trajectory():
     np.testing.assert_allclose(turned.pose[:, 2], base.pose[:, 2] + alpha, rtol=0, atol=1e-9)
     np.testing.assert_allclose(turned.twist_body, base.twist_body, rtol=0,
                                atol=1e-9 * np.max(np.abs(base.twist_body)))
+
+
+def _kernel_arguments(robot, **kw):
+    """The arguments simulate_dynamics passes to the RK4 kernel for a run."""
+    from mecanum.simulate import _kernels
+
+    seen = {}
+    original = _kernels.rk4_dynamics
+
+    def spy(*args):
+        seen["args"] = args
+        return original(*args)
+
+    _kernels.rk4_dynamics = spy
+    try:
+        simulate_dynamics(robot, method="rk4", **kw)
+    except SimulationError:  # a diverging run: the kernel ran and said so
+        pass
+    finally:
+        _kernels.rk4_dynamics = original
+    return seen["args"]
+
+
+@pytest.mark.parametrize(
+    "case",
+    ["torques", "voltages", "three_wheels", "diverging"],
+)
+def test_plain_float_rk4_is_the_compiled_kernel_bit_for_bit(case):
+    # The one-shot engine of a short run (mecanum.simulate._plain) repeats the kernel's
+    # arithmetic operation for operation: the rows, the status and the step reached agree
+    # exactly, not just to round-off.
+    from mecanum.simulate import _kernels, _plain
+
+    robot = off_centre_robot()
+    if case == "three_wheels":
+        from dataclasses import replace
+
+        robot = replace(preset("kiwi"), body=BodySpec(mass=2.0, inertia=0.02))
+    kw = {"t_end": 2.0, "dt": 0.1, "step": 1e-3}
+    if case == "torques" or case == "three_wheels":
+        kw["torques"] = TORQUES[: robot.n_wheels]
+    elif case == "diverging":
+        kw["torques"] = [parse_expression("exp(8*t)")] * robot.n_wheels
+    else:
+        robot = preset("thesis")
+        kw["voltages"] = [parse_expression(e) for e in ("3*sin(t)", "2", "-1", "0.5*t")]
+    args = _kernel_arguments(robot, **kw)
+    compiled, plain = _kernels.rk4_dynamics(*args), _plain.rk4_dynamics(*args)
+    assert plain[1:] == compiled[1:]
+    assert np.array_equal(plain[0], compiled[0])
+    assert (compiled[1] != _kernels.OK) == (case == "diverging")
 
 
 def test_compiled_rk4_equals_python_rk4():

@@ -5,10 +5,11 @@ bench`` runs) executes them; :mod:`mecanum.benchmarks.runner` formats and writes
 Timings never decide a test; they live here.
 
 A benchmark module (:mod:`~mecanum.benchmarks.kinematics`, :mod:`~mecanum.benchmarks.dynamics`,
-:mod:`~mecanum.benchmarks.batch`) decorates functions with :func:`benchmark` and is listed in
-:data:`MODULES`. Each function takes ``quick`` (fewer repeats) and returns a :class:`Result`:
-flat ``metrics`` for ``--json`` and ``rows`` for the table in ``docs/performance.md``. A
-metric is None where a peer (robotpy-wpimath, MuJoCo) is not installed.
+:mod:`~mecanum.benchmarks.batch`, :mod:`~mecanum.benchmarks.sweep`) decorates functions with
+:func:`benchmark` and is listed in :data:`MODULES`. Each function takes ``quick`` (fewer
+repeats) and returns a :class:`Result`: flat ``metrics`` for ``--json`` and ``rows`` for the
+table in ``docs/performance.md``. A metric is None where a peer (robotpy-wpimath, MuJoCo,
+dask.distributed) is not installed.
 
 This package sits beside :mod:`mecanum.report` in the layers: it may import everything but
 the command line, and nothing below it imports it. Its heavy imports (numba, sympy, the
@@ -28,6 +29,7 @@ MODULES: tuple[str, ...] = (
     "mecanum.benchmarks.kinematics",
     "mecanum.benchmarks.dynamics",
     "mecanum.benchmarks.batch",
+    "mecanum.benchmarks.sweep",
 )
 
 

@@ -50,7 +50,6 @@ __all__ = [
     "naive_rhs",
     "naive_rk4",
     "ours",
-    "plain_float_rk4",
     "simulate_argv",
     "state_difference",
     "torque_expressions",
@@ -213,76 +212,6 @@ def final_state(run) -> np.ndarray:
     return np.concatenate(
         [run.pose[-1], run.wheel_angles[-1], run.velocity_world[-1], run.wheel_rates[-1]]
     )
-
-
-def plain_float_rk4(robot: RobotSpec, torques: Sequence[Callable], t_end: float, step: float):
-    """The reduced RK4 of the compiled kernel in plain Python floats (bench only).
-
-    The same equations (D7), stages and input sampling as ``_kernels.rk4_dynamics`` in
-    torque drive (pose, wheel angles, ν and the input work; no electrical energy, no
-    recorded rows), to show what a one-shot run costs without loading numba. Returns the
-    final state (q, q̇) in the world frame, as :func:`final_state`.
-    """
-    from mecanum.dynamics.reduced import DynamicModel
-
-    model = DynamicModel(robot)
-    J = model.kinematics.jacobian.tolist()
-    (a0, a1, a2), (b0, b1, b2), (c0, c1, c2) = model.reduced_mass_inv.tolist()
-    m = model.mass.mass
-    bx, by = model.beta.tolist()
-    n = len(J)
-    steps = max(1, math.ceil(t_end / step * (1 - 1e-12)))
-    t = np.linspace(0.0, t_end, steps + 1)
-    mids = t[:-1] + 0.5 * np.diff(t)
-    u_start = np.stack([f(t) for f in torques], axis=1).tolist()
-    u_mid = np.stack([f(mids) for f in torques], axis=1).tolist()
-    t = t.tolist()
-    wheels = range(n)
-
-    def deriv(psi, vx, vy, w, u):
-        g0 = g1 = g2 = power = 0.0
-        rates = []
-        for i in wheels:
-            j0, j1, j2 = J[i]
-            rate = j0 * vx + j1 * vy + j2 * w
-            if abs(rate) > 1e5:
-                raise ArithmeticError("diverged")
-            tau = u[i]
-            rates.append(rate)
-            g0 += tau * j0
-            g1 += tau * j1
-            g2 += tau * j2
-            power += tau * rate
-        r0 = g0 + m * w * vy + w * w * by
-        r1 = g1 - m * w * vx - w * w * bx
-        r2 = g2 - w * (by * vx - bx * vy)
-        cp, sp = math.cos(psi), math.sin(psi)
-        return (cp * vx - sp * vy, sp * vx + cp * vy, w, rates,
-                a0 * r0 + a1 * r1 + a2 * r2, b0 * r0 + b1 * r1 + b2 * r2,
-                c0 * r0 + c1 * r1 + c2 * r2, power)  # fmt: skip
-
-    x = y = psi = vx = vy = w = work = 0.0
-    phi = [0.0] * n
-    for k in range(steps):
-        h = t[k + 1] - t[k]
-        h2, h6 = 0.5 * h, h / 6.0
-        d1 = deriv(psi, vx, vy, w, u_start[k])
-        d2 = deriv(psi + h2 * d1[2], vx + h2 * d1[4], vy + h2 * d1[5], w + h2 * d1[6], u_mid[k])
-        d3 = deriv(psi + h2 * d2[2], vx + h2 * d2[4], vy + h2 * d2[5], w + h2 * d2[6], u_mid[k])
-        d4 = deriv(psi + h * d3[2], vx + h * d3[4], vy + h * d3[5], w + h * d3[6], u_start[k + 1])
-        x += h6 * (d1[0] + 2.0 * d2[0] + 2.0 * d3[0] + d4[0])
-        y += h6 * (d1[1] + 2.0 * d2[1] + 2.0 * d3[1] + d4[1])
-        psi += h6 * (d1[2] + 2.0 * d2[2] + 2.0 * d3[2] + d4[2])
-        r1, r2, r3, r4 = d1[3], d2[3], d3[3], d4[3]
-        for i in wheels:
-            phi[i] += h6 * (r1[i] + 2.0 * r2[i] + 2.0 * r3[i] + r4[i])
-        vx += h6 * (d1[4] + 2.0 * d2[4] + 2.0 * d3[4] + d4[4])
-        vy += h6 * (d1[5] + 2.0 * d2[5] + 2.0 * d3[5] + d4[5])
-        w += h6 * (d1[6] + 2.0 * d2[6] + 2.0 * d3[6] + d4[6])
-        work += h6 * (d1[7] + 2.0 * d2[7] + 2.0 * d3[7] + d4[7])
-    cp, sp = math.cos(psi), math.sin(psi)
-    rates = [j0 * vx + j1 * vy + j2 * w for j0, j1, j2 in J]
-    return np.array([x, y, psi, *phi, cp * vx - sp * vy, sp * vx + cp * vy, w, *rates])
 
 
 def _kernel_arguments(robot: RobotSpec, t_end: float, dt: float) -> tuple:
@@ -698,12 +627,12 @@ def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, fl
     """Phases of the command timed in this process (minimum of ``repeat``): the run, writing
     its CSV, and the plain-float RK4 of the same run for comparison."""
     from mecanum.io.results import write_timeseries_csv
+    from mecanum.simulate import _kernels, _plain
 
-    torques = torque_functions(robot.n_wheels)
     run = ours(robot, T_END, STEP, method="rk4", step=STEP)  # kernels loaded
-    gap = state_difference(plain_float_rk4(robot, torques, T_END, STEP), final_state(run), 4)
-    if max(gap.values()) > 1e-12:  # the same RK4 arithmetic up to the order of sums
-        raise AssertionError(f"plain_float_rk4 disagrees with the kernel: {gap}")
+    args = _kernel_arguments(robot, T_END, STEP)
+    if not np.array_equal(_plain.rk4_dynamics(*args)[0], _kernels.rk4_dynamics(*args)[0]):
+        raise AssertionError("the plain-float RK4 disagrees with the compiled kernel")
     best = dict.fromkeys(("run_s", "write_s", "plain_s"), math.inf)
     for _ in range(repeat):
         start = time.perf_counter()
@@ -711,7 +640,7 @@ def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, fl
         mid = time.perf_counter()
         write_timeseries_csv(out, run.columns(), {"command": "bench"})
         end = time.perf_counter()
-        plain_float_rk4(robot, torques, T_END, STEP)
+        _plain.rk4_dynamics(*args)
         last = time.perf_counter()
         for key, value in (("run_s", mid - start), ("write_s", end - mid),
                            ("plain_s", last - end)):  # fmt: skip
@@ -789,7 +718,7 @@ def simulate_command(quick: bool) -> Result:
         ("in process: simulate_dynamics of the 10 s run (warm)", "simulate_run_in_process_s"),
         (f"in process: write_timeseries_csv of {rows_written:,} rows ({size_mb:.1f} MB)",
          "simulate_csv_write_in_process_s"),
-        ("in process: the same RK4 in plain Python floats (bench only, no numba)",
+        ("in process: the same RK4 on plain Python floats (a one-shot short run's engine)",
          "plain_float_rk4_in_process_s"),
     ]  # fmt: skip
     rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command") for label, key in table]

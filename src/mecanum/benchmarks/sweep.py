@@ -2,8 +2,9 @@
 processes (1 thread each), beside this process and local processes, and the overhead per
 Dask task from a sweep of trivial runs.
 
-Target (issue 7): 2 workers give ≥ 1.7× the throughput of 1 worker. Run it alone with
-``python -m bench.sweep_dask [--quick] [--json]``; the workers need two free cores to show
+Target: 2 workers give ≥ 1.7× the throughput of 1 worker. It runs with the others
+(``mecanum bench``) or alone with ``python -m mecanum.benchmarks.sweep [--quick] [--json]``;
+the workers need two free cores to show
 the ratio (on a shared machine the figure says how busy it is as much as how the code
 scales).
 """
@@ -18,7 +19,7 @@ import os
 import sys
 import time
 
-from bench import Result, Row, benchmark
+from mecanum.benchmarks import Result, Row, benchmark
 from mecanum.geometry import preset
 from mecanum.studies.sweep import (
     DaskBackend,
@@ -126,6 +127,18 @@ def sweep_dask(quick: bool) -> Result:
     runs, so their own cost cancels.
     """
     n = N_RUNS_QUICK if quick else N_RUNS
+    try:
+        import distributed  # noqa: F401 (the peer of this benchmark)
+    except ImportError:
+        keys = ("sweep_dask1_runs_per_s", "sweep_dask2_runs_per_s", "sweep_dask_ratio_2_to_1",
+                "sweep_dask_overhead_ms_per_task")  # fmt: skip
+        return Result(
+            "sweep_dask",
+            "Parameter sweep on Dask",
+            [],
+            dict.fromkeys(keys),
+            ["dask.distributed is not installed: pip install 'mecanum[dask]'"],
+        )
     repeat = 1 if quick else 3
     spec = workload(n)
     run_sweep(workload(4, chunk_size=2))  # warm this process too
@@ -177,7 +190,7 @@ def sweep_dask(quick: bool) -> Result:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m bench.sweep_dask", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m mecanum.benchmarks.sweep", description=__doc__)
     parser.add_argument("--quick", action="store_true", help=f"{N_RUNS_QUICK} runs, not {N_RUNS}")
     parser.add_argument("--json", action="store_true", help="print the metrics as JSON")
     args = parser.parse_args(argv)
