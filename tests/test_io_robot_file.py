@@ -559,8 +559,8 @@ def test_the_example_of_docs_formats_md_loads():
 
 
 def test_the_electrical_motor_example_of_docs_formats_md_loads():
-    # The other toml blocks of formats.md are [motor] tables: each completes BASE.
-    blocks = doc_toml_blocks()[1:]
+    # The robot section's other toml blocks are [motor] tables: each completes BASE.
+    blocks = [b for b in doc_toml_blocks()[1:] if b.lstrip().startswith("[motor]")]
     assert blocks
     for block in blocks:
         text = BASE[: BASE.index("[motor]")] + block

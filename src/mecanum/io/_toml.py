@@ -9,17 +9,57 @@ from __future__ import annotations
 
 import difflib
 import math
+import os
 import re
 import tomllib
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 from mecanum.errors import ConfigError
 
-__all__ = ["exact_degrees", "read_toml", "show", "toml_value", "unknown_keys"]
+__all__ = ["exact_degrees", "read_text_file", "read_toml", "show", "toml_value", "unknown_keys"]
 
 _TOML_POSITION = re.compile(r"\s*\(at line (\d+), column (\d+)\)$")
 _TOML_END = re.compile(r"\s*\(at end of document\)$")
+
+
+def read_text_file(path: str | os.PathLike, kind: str, *, missing: str | None = None) -> str:
+    """The UTF-8 text of the ``kind`` file (``"robot"``, ``"trailer"``, ...) at ``path``.
+
+    Every reader of the project's TOML files refuses the same things in the same words: an
+    empty name, a directory, a missing file (``missing`` replaces "no such KIND file"), bytes
+    that are not UTF-8 (with the byte), a file that cannot be read.
+
+    Raises
+    ------
+    ConfigError
+        Naming the path.
+
+    Examples
+    --------
+    >>> read_text_file("no-such.toml", "scenario")
+    Traceback (most recent call last):
+    ...
+    mecanum.errors.ConfigError: no-such.toml: no such scenario file
+    """
+    source = str(path)
+    absent = missing or f"no such {kind} file"
+    if not source.strip():  # Path("") is the working directory: say what was given
+        raise ConfigError(f"{source!r}: {absent} (an empty file name)")
+    p = Path(path)
+    if p.is_dir():
+        raise ConfigError(f"{source}: is a directory, not a {kind} file")
+    if not p.is_file():
+        raise ConfigError(f"{source}: {absent}")
+    try:
+        return p.read_bytes().decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise ConfigError(
+            f"{source}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
+        ) from None
+    except OSError as exc:
+        raise ConfigError(f"{source}: cannot read the {kind} file: {exc.strerror or exc}") from None
 
 
 def show(value: Any) -> str:

@@ -49,14 +49,13 @@ import math
 import os
 import re
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 from mecanum._validation import check_finite, check_positive
 from mecanum.errors import ConfigError
 from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, preset, preset_names
 from mecanum.io._toml import exact_degrees as _exact_degrees
-from mecanum.io._toml import read_toml
+from mecanum.io._toml import read_text_file, read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import toml_value as _toml_value
 from mecanum.io._toml import unknown_keys as _unknown_keys
@@ -157,26 +156,11 @@ def load_robot(spec: str | os.PathLike) -> RobotSpec:
     """
     if isinstance(spec, str) and spec in preset_names():
         return preset(spec)
-    path = Path(spec)
     source = str(spec)
+    presets = f"neither a robot file nor a preset (presets: {', '.join(preset_names())})"
     if not source.strip():  # Path("") is the working directory: say what was given
-        raise ConfigError(
-            f"{source!r}: neither a robot file nor a preset (presets: {', '.join(preset_names())})"
-        )
-    if path.is_dir():
-        raise ConfigError(f"{source}: is a directory, not a robot file")
-    if not path.is_file():
-        raise ConfigError(
-            f"{source}: neither a robot file nor a preset (presets: {', '.join(preset_names())})"
-        )
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            f"{source}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
-        ) from None
-    except OSError as exc:
-        raise ConfigError(f"{source}: cannot read the robot file: {exc.strerror or exc}") from None
+        raise ConfigError(f"{source!r}: {presets}")
+    text = read_text_file(spec, "robot", missing=presets)
     return parse_robot_toml(text, source=source)
 
 

@@ -43,7 +43,7 @@ from typing import Any
 from mecanum.articulated import TrailerSpec
 from mecanum.errors import ConfigError, InputError
 from mecanum.geometry import RobotSpec, preset, preset_names
-from mecanum.io._toml import read_toml
+from mecanum.io._toml import read_text_file, read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import unknown_keys as _unknown_keys
 
@@ -270,20 +270,7 @@ def load_scenario(path: str | os.PathLike) -> ScenarioSpec:
     """
     source = str(path)
     p = Path(path)
-    if p.is_dir():
-        raise ConfigError(f"{source}: is a directory, not a scenario file")
-    if not p.is_file():
-        raise ConfigError(f"{source}: no such scenario file")
-    try:
-        text = p.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            f"{source}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
-        ) from None
-    except OSError as exc:
-        raise ConfigError(
-            f"{source}: cannot read the scenario file: {exc.strerror or exc}"
-        ) from None
+    text = read_text_file(path, "scenario")
     return parse_scenario_toml(text, source=source, base=p.parent, stem=p.stem)
 
 

@@ -47,7 +47,7 @@ from typing import Any
 
 from mecanum.errors import ConfigError, InputError
 from mecanum.geometry import RobotSpec, preset_names
-from mecanum.io._toml import read_toml
+from mecanum.io._toml import read_text_file, read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import unknown_keys as _unknown_keys
 from mecanum.io.robot_file import _motor as _parse_motor
@@ -159,18 +159,7 @@ def load_sweep_spec(path: str | os.PathLike) -> SweepSpec:
     """
     p = Path(path)
     source = str(path)
-    if p.is_dir():
-        raise ConfigError(f"{source}: is a directory, not a sweep file")
-    if not p.is_file():
-        raise ConfigError(f"{source}: no such sweep file")
-    try:
-        text = p.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            f"{source}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
-        ) from None
-    except OSError as exc:
-        raise ConfigError(f"{source}: cannot read the sweep file: {exc.strerror or exc}") from None
+    text = read_text_file(path, "sweep")
     return parse_sweep_toml(text, source=source, base_dir=p.parent)
 
 

@@ -37,13 +37,12 @@ import math
 import os
 import re
 from collections.abc import Mapping
-from pathlib import Path
 from typing import Any
 
 from mecanum.articulated import TrailerSpec, scenario_of
 from mecanum.errors import ConfigError
 from mecanum.io._toml import exact_degrees as _exact_degrees
-from mecanum.io._toml import read_toml
+from mecanum.io._toml import read_text_file, read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import toml_value as _toml_value
 from mecanum.io._toml import unknown_keys as _unknown_keys
@@ -123,24 +122,8 @@ def load_trailer(path: str | os.PathLike) -> TrailerSpec:
     ...
     mecanum.errors.ConfigError: no-such-trailer.toml: no such trailer file
     """
-    p = Path(path)
     source = str(path)
-    if not source.strip():  # Path("") is the working directory: say what was given
-        raise ConfigError(f"{source!r}: no such trailer file (an empty file name)")
-    if p.is_dir():
-        raise ConfigError(f"{source}: is a directory, not a trailer file")
-    if not p.is_file():
-        raise ConfigError(f"{source}: no such trailer file")
-    try:
-        text = p.read_bytes().decode("utf-8")
-    except UnicodeDecodeError as exc:
-        raise ConfigError(
-            f"{source}: not a UTF-8 text file ({exc.reason} at byte {exc.start})"
-        ) from None
-    except OSError as exc:
-        raise ConfigError(
-            f"{source}: cannot read the trailer file: {exc.strerror or exc}"
-        ) from None
+    text = read_text_file(path, "trailer")
     return parse_trailer_toml(text, source=source)
 
 
