@@ -22,3 +22,17 @@ def thesis() -> RobotSpec:
 @pytest.fixture(scope="session")
 def thesis_model(thesis) -> KinematicModel:
     return KinematicModel(thesis)
+
+
+@pytest.fixture(scope="session")
+def demo_build(tmp_path_factory):
+    """``mecanum demo --out PARENT/report`` run once for the session: the report directory.
+
+    The demo takes about 20 s; the tests that read its report (its sections, the browser, the
+    files it writes) share this build and must not change it. PARENT holds nothing else.
+    """
+    from mecanum.cli import main
+
+    out = tmp_path_factory.mktemp("demo-session") / "report"
+    assert main(["demo", "--out", str(out)]) == 0
+    return out

@@ -145,11 +145,9 @@ class _Page(HTMLParser):
 
 
 @pytest.fixture(scope="module")
-def out(tmp_path_factory):
-    d = tmp_path_factory.mktemp("demo")
-    report = build_demo(d)
-    assert report == d / "report.html"
-    return d
+def out(demo_build):
+    assert (demo_build / "report.html").is_file()
+    return demo_build
 
 
 @pytest.fixture(scope="module")

@@ -299,10 +299,9 @@ def test_a_robot_named_like_a_path_never_becomes_one(tmp_path, capsys):
 
 
 @pytest.mark.slow
-def test_demo_writes_only_inside_its_directory(tmp_path, capsys):
-    out = tmp_path / "report"
-    code = main(["demo", "--out", str(out)])
-    assert code == 0, capsys.readouterr().err
+def test_demo_writes_only_inside_its_directory(demo_build):
+    # demo_build (tests/conftest.py) ran `mecanum demo --out PARENT/report` in an empty PARENT.
+    tmp_path = demo_build.parent
     written = snapshot(tmp_path)
     assert written and all(name.startswith("report/") for name in written), sorted(written)
     assert not [n for n in written if Path(n).name.startswith(".")]  # no temporary left

@@ -20,7 +20,7 @@ from matplotlib import image
 
 from browser.harness import open_page, screenshot_is_blank
 from mecanum.cli import main
-from mecanum.report.demo import THESIS_IDS, build_demo
+from mecanum.report.demo import THESIS_IDS
 from mecanum.report.results import build_results_report
 
 pytestmark = pytest.mark.slow
@@ -42,9 +42,8 @@ def _wait_for_plots(page) -> None:
 
 
 @pytest.fixture(scope="module")
-def demo_page(tmp_path_factory):
-    out = tmp_path_factory.mktemp("demo-browser")
-    report = build_demo(out)
+def demo_page(demo_build):
+    report = demo_build / "report.html"
     with open_page(report.as_uri(), timeout_ms=RENDER_TIMEOUT_MS) as (page, log):
         _wait_for_plots(page)
         yield page, log
