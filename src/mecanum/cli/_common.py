@@ -407,14 +407,18 @@ def load_robot(text: str, problems: list[str]):
         return None
 
 
-def mass_properties(robot, problems: list[str]) -> None:
-    """Record that dynamics cannot run without [body], in the library's words."""
+def mass_properties(robot, problems: list[str], source: str | None = None) -> None:
+    """Record that dynamics cannot run without [body], in the library's words.
+
+    ``source`` is the ``--robot`` value (a preset or a file): the message starts with it.
+    """
     from mecanum.dynamics.reduced import MassProperties
 
     try:
         MassProperties.of(robot)
     except InputError as exc:
-        problems.extend(lines(exc))
+        where = f"--robot {source}: " if source else ""
+        problems.extend(where + line for line in lines(exc))
 
 
 def wheels_without_motor(robot) -> list[str]:

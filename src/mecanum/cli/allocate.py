@@ -162,7 +162,7 @@ def _limit_options(args: argparse.Namespace, robot, problems: list[str]):
 
 def _check_robot(args: argparse.Namespace, robot, problems: list[str]) -> None:
     """What the objective needs of the robot: [body], and motors unless it is "torque"."""
-    mass_properties(robot, problems)
+    mass_properties(robot, problems, args.robot)
     missing = wheels_without_motor(robot)
     if args.objective != "torque" and missing:
         problems.append(

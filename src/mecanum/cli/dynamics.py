@@ -177,7 +177,7 @@ def run_simulate(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot, problems)
     drive = _drive(args, robot, problems)
     if robot is not None:
-        mass_properties(robot, problems)
+        mass_properties(robot, problems, args.robot)
     mu = friction(args, robot, problems)
     if problems:
         raise UsageError(problems=problems)
@@ -240,7 +240,7 @@ def run_equations(args: argparse.Namespace) -> int:
     )
     robot = load_robot(args.robot, problems)
     if robot is not None:
-        mass_properties(robot, problems)
+        mass_properties(robot, problems, args.robot)
     if problems:
         raise UsageError(problems=problems)
     # sympy (~1 s to import) is loaded here only.
