@@ -155,6 +155,7 @@ GOOD = "t_s,x_m,y_m,psi_rad,phi1_rad,phi2_rad,phi3_rad,phi4_rad\n"
         ("t_s,phidot1\n0,0\n1,0\n", ["'phidot1'", "has no unit", "phidot1_rad_s"]),
         ("t_s,psi_rad,x_m,y_m,psi_deg,phi1_rad\n0,0,0,0,0,0\n", ["'psi_rad' and 'psi_deg'"]),
         ("t_s,t_s,phi1_rad\n0,0,0\n", ["'t_s' appears more than once"]),
+        ("t_s,,phi1_rad\n0,0,0\n1,0,0\n", ["column 2 of the header has no name"]),
         ("t_s,phi0_rad\n0,0\n1,0\n", ["'phi0_rad'", "numbered from 1"]),
         ("t_s,X_m,y_m,psi_rad,phi1_rad\n0,0,0,0,0\n", ["'X_m'", "case-sensitive"]),
         ("t_s,phi1_ticks\n0,0\n1,0\n", ["'phi1_ticks'", "phi1_rad, phi1_deg, phi1_rev"]),

@@ -160,7 +160,13 @@ def _parse_header(names: Sequence[str], where: str, n_wheels: int | None):
     seen: set[tuple[str, int | None]] = set()  # quantities given, with a good unit or not
     ignored: list[str] = []
     problems: list[str] = []
-    for name in names:
+    for position, name in enumerate(names, 1):
+        if not name.strip():
+            problems.append(
+                f"{where}: column {position} of the header has no name; every column needs one "
+                "(t_s, x_m, phi1_rad, ...)"
+            )
+            continue
         m = _NAME.match(name)
         if m is None:
             near = _NAME_ANY_CASE.match(name)
