@@ -29,7 +29,7 @@ from mecanum.io.results import read_sidecar, read_timeseries_csv
 from mecanum.kinematics import KinematicModel
 from mecanum.motor import MAXON_DCX16S
 from mecanum.report import demo as demo_module
-from mecanum.report.demo import build_demo
+from mecanum.report.demo import STAGES, build_demo
 from mecanum.report.html import Report, ReportFigure, ReportTable
 from mecanum.report.sections import kinematics as kinematics_sections
 from mecanum.trajectory import circle, diagonal_line, thesis_lissajous
@@ -1072,7 +1072,9 @@ def test_rebuilding_replaces_the_files(tmp_path, out):
     target = tmp_path / "again"
     shutil.copytree(out, target)
     before = (target / "fig2_4.csv").read_bytes()
-    assert build_demo(target, dt=1.0, dpi=20) == target / "report.html"
+    stages: list[str] = []
+    assert build_demo(target, dt=1.0, dpi=20, progress=stages.append) == target / "report.html"
+    assert tuple(stages) == STAGES  # each stage announced once, in order
     assert (target / "fig2_4.csv").read_bytes() != before  # dt = 1 s: other rows
     assert read_timeseries_csv(target / "fig2_4.csv")["t_s"].size == 11
     names = sorted(p.name for p in target.iterdir())

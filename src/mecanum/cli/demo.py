@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import sys
 
 from mecanum.cli._common import EXIT_OK, Commands, UsageError, add_force, out_dir
 
@@ -22,6 +23,20 @@ def add_parser(commands: Commands) -> None:
     f.parser.set_defaults(handler=run_demo)
 
 
+def _progress_bar(total: int):
+    """A tqdm bar of the demo's stages on stderr; silent when stderr is not a terminal."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=total,
+        unit="stage",
+        file=sys.stderr,
+        disable=not sys.stderr.isatty(),
+        dynamic_ncols=True,
+        bar_format="{desc:<22} {bar} {n_fmt}/{total_fmt} [{elapsed}]",
+    )
+
+
 def run_demo(args: argparse.Namespace) -> int:
     """``mecanum demo``: write DIR/report.html with its figures and CSV files."""
     problems: list[str] = []
@@ -31,8 +46,18 @@ def run_demo(args: argparse.Namespace) -> int:
     assert out is not None
     # Imported here, not at start-up: the report needs matplotlib. build_demo creates the
     # directory and writes every file atomically.
-    from mecanum.report.demo import build_demo
+    from mecanum.report.demo import STAGES, build_demo
 
-    report = build_demo(out)
+    started: list[str] = []
+    with _progress_bar(len(STAGES)) as bar:
+
+        def progress(stage: str) -> None:
+            if started:  # the stage before this one has finished
+                bar.update()
+            started.append(stage)
+            bar.set_description_str(stage)
+
+        report = build_demo(out, progress=progress)
+        bar.update()
     print(f"wrote {report}")
     return EXIT_OK

@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 from mecanum import __version__
@@ -361,19 +362,40 @@ def _intro(report: Report, robot: RobotSpec) -> None:
     )
 
 
-def _compute(dt: float, dpi: int) -> tuple[RobotSpec, list[Piece]]:
+#: The stages of :func:`build_demo`, in order, as its ``progress`` callback names them.
+STAGES = (
+    "§2.2–2.3 kinematics",
+    "§2.4 dynamics",
+    "§2.5 allocation",
+    "§2.6 trailers",
+    "towing",
+    "report",
+)
+
+
+def _compute(dt: float, dpi: int, progress) -> tuple[RobotSpec, list[Piece]]:
     robot = preset("thesis")
-    pieces = [
-        *kinematics.pieces(robot, dt, dpi),
-        *dynamics.pieces(dt, dpi),
-        *allocation.pieces(dt, dpi),
-        *trailers.pieces(robot, dt, dpi),
-        *towing.pieces(robot, dpi),
-    ]
+    steps = (
+        lambda: kinematics.pieces(robot, dt, dpi),
+        lambda: dynamics.pieces(dt, dpi),
+        lambda: allocation.pieces(dt, dpi),
+        lambda: trailers.pieces(robot, dt, dpi),
+        lambda: towing.pieces(robot, dpi),
+    )
+    pieces: list[Piece] = []
+    for stage, step in zip(STAGES, steps, strict=False):
+        progress(stage)
+        pieces.extend(step())
     return robot, pieces
 
 
-def build_demo(out_dir: str | os.PathLike, *, dt: float = DEMO_DT, dpi: int = DEFAULT_DPI) -> Path:
+def build_demo(
+    out_dir: str | os.PathLike,
+    *,
+    dt: float = DEMO_DT,
+    dpi: int = DEFAULT_DPI,
+    progress: Callable[[str], None] | None = None,
+) -> Path:
     """Reproduce thesis chapter 2 (§2.2–2.6) with the corrected model into ``out_dir``.
 
     Writes ``report.html`` (self-contained, offline), one PNG and one CSV with its
@@ -400,6 +422,9 @@ def build_demo(out_dir: str | os.PathLike, *, dt: float = DEMO_DT, dpi: int = DE
         Output interval of every run [s].
     dpi : int
         Resolution of the PNGs.
+    progress : callable, optional
+        Called with the name of each stage (:data:`STAGES`) as it starts (the command line
+        shows a progress bar with it).
 
     Returns
     -------
@@ -413,7 +438,9 @@ def build_demo(out_dir: str | os.PathLike, *, dt: float = DEMO_DT, dpi: int = DE
     """
     start = time.perf_counter()
     out = Path(out_dir)
-    robot, pieces = _compute(dt, dpi)
+    progress = progress or (lambda stage: None)
+    robot, pieces = _compute(dt, dpi, progress)
+    progress(STAGES[-1])
     report = Report(
         "mecanum demo: thesis chapter 2 reproduced with the corrected model",
         subtitle="Kinematics of the four-wheel Mecanum robot (§2.2), the roller-angle "
