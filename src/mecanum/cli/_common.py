@@ -393,6 +393,65 @@ def out_dir(text: str, flag: str, problems: list[str], *, force: bool, names: Se
     return d
 
 
+#: The flags of a measured-run log that apply to ROS 2 bags only, with the read_rosbag option
+#: each sets (``mecanum verify``, ``mecanum mounting``).
+BAG_FLAGS = {
+    "--joints": "joints",
+    "--joint-topic": "joint_topic",
+    "--pose-topic": "pose_topic",
+    "--tf-frames": "tf_frames",
+}
+
+
+def add_bag_flags(f: Flags, *, pose_help: str) -> None:
+    """The options of a ROS 2 bag given as ``--log`` (a CSV log takes none of them)."""
+    f.many(
+        "--joints",
+        metavar="NAME",
+        help="bags: the JointState names of wheels 1..n, in wheel order (default: the "
+        "robot file's wheel names)",
+    )
+    f.one("--joint-topic", metavar="T", help="bags: the sensor_msgs/JointState topic")
+    f.one("--pose-topic", metavar="T", help=pose_help)
+    f.many("--tf-frames", metavar="FRAME", help="bags: PARENT CHILD of the ground truth in /tf")
+
+
+def load_log(args: argparse.Namespace, robot, problems: list[str]):
+    """The measured run of ``--log`` and the bag flags, or None with its problems recorded."""
+    if robot is not None and args.joints is not None and len(args.joints) != robot.n_wheels:
+        problems.append(
+            f"--joints names {len(args.joints)} joint(s); robot {robot.name!r} has "
+            f"{robot.n_wheels} wheels"
+        )
+    if args.tf_frames is not None and len(args.tf_frames) != 2:
+        problems.append(
+            f"--tf-frames takes 2 frames, PARENT CHILD; got "
+            f"{len(args.tf_frames)}: {' '.join(args.tf_frames)}"
+        )
+    given = {flag: getattr(args, opt) for flag, opt in BAG_FLAGS.items()}
+    given = {flag: v for flag, v in given.items() if v is not None}
+    from mecanum.io.measured import is_rosbag, load_measured_run
+
+    if not Path(args.log).exists():
+        problems.append(f"--log {args.log}: no such file or bag")
+    elif given and not is_rosbag(Path(args.log)):
+        problems.append(
+            f"{', '.join(given)}: apply to ROS 2 bags only; --log {args.log} is not a bag"
+        )
+    if robot is None or problems:
+        return None
+    options = {BAG_FLAGS[flag]: v for flag, v in given.items()}
+    if "tf_frames" in options:
+        options["tf_frames"] = tuple(options["tf_frames"])
+    try:
+        return load_measured_run(args.log, robot, **options)
+    except InputError as exc:
+        found = lines(exc)
+        named = any(args.log in p for p in found)  # the reader's messages name the file
+        problems.extend(found if named else [f"--log {args.log}: {p}" for p in found])
+        return None
+
+
 def load_robot(text: str, problems: list[str]):
     """The robot of --robot (a preset or a robot file), or None with its problems recorded."""
     from mecanum.io import robot_file

@@ -5,17 +5,18 @@ from __future__ import annotations
 import argparse
 import json
 
-from mecanum.cli._common import EXIT_OK, Commands, UsageError, add_robot, load_robot, positive
+from mecanum.cli._common import (
+    EXIT_OK,
+    Commands,
+    UsageError,
+    add_bag_flags,
+    add_robot,
+    load_log,
+    load_robot,
+    positive,
+)
 
 __all__ = ["add_parser", "run_mounting"]
-
-#: The flags that apply to ROS 2 bags only, with the read_rosbag option each sets.
-_BAG_FLAGS = {
-    "--joints": "joints",
-    "--joint-topic": "joint_topic",
-    "--pose-topic": "pose_topic",
-    "--tf-frames": "tf_frames",
-}
 
 
 def add_parser(commands: Commands) -> None:
@@ -31,20 +32,11 @@ def add_parser(commands: Commands) -> None:
     )
     add_robot(f)
     f.one("--log", required=True, metavar="FILE", help="measured-run CSV or ROS 2 bag")
-    f.many(
-        "--joints",
-        metavar="NAME",
-        help="bags: the JointState names of wheels 1..n, in wheel order "
-        "(default: the robot file's wheel names)",
-    )
-    f.one("--joint-topic", metavar="T", help="bags: the sensor_msgs/JointState topic")
-    f.one(
-        "--pose-topic",
-        metavar="T",
-        help="bags: the ground truth, a nav_msgs/Odometry or geometry_msgs/PoseStamped "
+    add_bag_flags(
+        f,
+        pose_help="bags: the ground truth, a nav_msgs/Odometry or geometry_msgs/PoseStamped "
         "topic, /tf, or none (read no ground truth)",
     )
-    f.many("--tf-frames", metavar="FRAME", help="bags: PARENT CHILD of the ground truth in /tf")
     f.one(
         "--window",
         metavar="S",
@@ -56,37 +48,15 @@ def add_parser(commands: Commands) -> None:
 
 def run_mounting(args: argparse.Namespace) -> int:
     """``mecanum mounting``: run the mounting check on a log and print what it found."""
-    from pathlib import Path
-
     problems: list[str] = []
     robot = load_robot(args.robot, problems)
     window = positive(args.window, "--window", problems, "s") if args.window else None
-    if args.tf_frames is not None and len(args.tf_frames) != 2:
-        problems.append(
-            f"--tf-frames takes 2 frames, PARENT CHILD; got {len(args.tf_frames)}: "
-            + " ".join(args.tf_frames)
-        )
-    from mecanum.io.measured import is_rosbag
-
-    log = Path(args.log)
-    given = {flag: getattr(args, opt) for flag, opt in _BAG_FLAGS.items()}
-    given = {flag: v for flag, v in given.items() if v is not None}
-    if not log.exists():
-        problems.append(f"--log {args.log}: no such file or bag")
-    elif given and not is_rosbag(log):
-        problems.append(
-            f"{', '.join(given)}: apply to ROS 2 bags only; --log {args.log} is not a bag"
-        )
+    run = load_log(args, robot, problems)
     if problems:
         raise UsageError(problems=problems)
 
-    from mecanum.io.measured import load_measured_run
     from mecanum.verify.mounting import DEFAULT_WINDOW, check_mounting
 
-    options = {_BAG_FLAGS[flag]: v for flag, v in given.items()}
-    if "tf_frames" in options:
-        options["tf_frames"] = tuple(options["tf_frames"])
-    run = load_measured_run(log, robot, **options)
     report = check_mounting(robot, run, window=DEFAULT_WINDOW if window is None else window)
     if args.json:
         print(json.dumps(report.to_dict(), indent=2, allow_nan=False))

@@ -18,9 +18,11 @@ from mecanum.cli._common import (
     EXIT_OK,
     Commands,
     UsageError,
+    add_bag_flags,
     add_force,
     fmt,
     lines,
+    load_log,
     load_robot,
     out_dir,
     positive,
@@ -33,13 +35,6 @@ __all__ = ["add_parser", "run_verify"]
 #: that the output check runs before the library is imported).
 _OUTPUTS = ("report.html", "metrics.json", "error.png", "path.png", "slip.png", "dynamic.png")
 _CALIBRATED = "calibrated_robot.toml"
-#: The flags that apply to ROS 2 bags only, with the read_rosbag option each sets.
-_BAG_FLAGS = {
-    "--joints": "joints",
-    "--joint-topic": "joint_topic",
-    "--pose-topic": "pose_topic",
-    "--tf-frames": "tf_frames",
-}
 
 
 def add_parser(commands: Commands) -> None:
@@ -77,20 +72,11 @@ def add_parser(commands: Commands) -> None:
         "strafe_efficiency, motor, or single names (radius_2, l1, ...); default radius, "
         "lever_arms, strafe_efficiency and, with voltages, motor",
     )
-    f.many(
-        "--joints",
-        metavar="NAME",
-        help="bags: the JointState names of wheels 1..n, in wheel order (default: the "
-        "robot file's wheel names)",
-    )
-    f.one("--joint-topic", metavar="T", help="bags: the sensor_msgs/JointState topic")
-    f.one(
-        "--pose-topic",
-        metavar="T",
-        help="bags: the ground truth, a nav_msgs/Odometry or geometry_msgs/PoseStamped "
+    add_bag_flags(
+        f,
+        pose_help="bags: the ground truth, a nav_msgs/Odometry or geometry_msgs/PoseStamped "
         "topic, or /tf",
     )
-    f.many("--tf-frames", metavar="FRAME", help="bags: PARENT CHILD of the ground truth in /tf")
     f.one(
         "--window",
         default="0.25",
@@ -170,44 +156,7 @@ def run_verify(args: argparse.Namespace) -> int:
     if args.parameters and not args.calibrate:
         problems.append("--parameters needs --calibrate")
     robot = load_robot(args.robot, problems)
-    if robot is not None and args.joints is not None and len(args.joints) != robot.n_wheels:
-        problems.append(
-            f"--joints names {len(args.joints)} joint(s); robot {robot.name!r} has "
-            f"{robot.n_wheels} wheels"
-        )
-    if args.tf_frames is not None and len(args.tf_frames) != 2:
-        problems.append(
-            f"--tf-frames takes 2 frames, PARENT CHILD; got "
-            f"{len(args.tf_frames)}: {' '.join(args.tf_frames)}"
-        )
-    given = {flag: getattr(args, opt) for flag, opt in _BAG_FLAGS.items()}
-    given = {flag: v for flag, v in given.items() if v is not None}
-    from pathlib import Path
-
-    from mecanum.io.measured import is_rosbag
-
-    if not Path(args.log).exists():
-        problems.append(f"--log {args.log}: no such file or bag")
-    elif given and not is_rosbag(Path(args.log)):
-        problems.append(
-            f"{', '.join(given)}: apply to ROS 2 bags only; --log {args.log} is not a bag"
-        )
-    run = None
-    if robot is not None and not problems:
-        from mecanum.io.measured import load_measured_run
-
-        options = {_BAG_FLAGS[flag]: v for flag, v in given.items()}
-        if "tf_frames" in options:
-            options["tf_frames"] = tuple(options["tf_frames"])
-        try:
-            run = load_measured_run(args.log, robot, **options)
-        except InputError as exc:
-            found = lines(exc)
-            problems.extend(
-                found
-                if any(args.log in p for p in found)
-                else [f"--log {args.log}: {p}" for p in found]
-            )
+    run = load_log(args, robot, problems)
     if run is not None and run.pose is None:
         problems.append(
             f"--log {args.log}: has no ground-truth pose (columns x_m, y_m, "
