@@ -18,14 +18,12 @@ from __future__ import annotations
 
 import ast
 import sys
-import threading
-from collections.abc import Callable
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
 
+from hang import within
 from mecanum.errors import ExpressionError, InputError
 from mecanum.expressions import MAX_DEPTH, MAX_LENGTH, MAX_NODES, parse_expression
 
@@ -48,31 +46,6 @@ _ALLOWED_SYMPY = {
     # the benchmark's "naive" yardstick: lambdify of M, h, A it derives from the robot spec.
     ("benchmarks/dynamics.py", "lambdify"),
 }
-
-
-def within(seconds: float, fn: Callable[[], Any]) -> Any:
-    """``fn()`` run in a worker thread; fail the test if it has not returned in ``seconds``.
-
-    A thread, not ``signal.alarm``: a signal is only handled between bytecodes, so it
-    cannot interrupt one long C-level operation (a huge integer power), while a join
-    with a timeout always returns.  Exceptions of ``fn`` are re-raised here.
-    """
-    box: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            box["value"] = fn()
-        except BaseException as exc:  # re-raised in the test's thread
-            box["error"] = exc
-
-    worker = threading.Thread(target=target, daemon=True)
-    worker.start()
-    worker.join(seconds)
-    if worker.is_alive():
-        pytest.fail(f"did not finish within {seconds} s (taken to hang)")
-    if "error" in box:
-        raise box["error"]
-    return box.get("value")
 
 
 # -- the source: no eval, exec, compile -----------------------------------------------------

@@ -18,7 +18,6 @@ from __future__ import annotations
 import json
 import math
 import tempfile
-import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
@@ -28,6 +27,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from hang import within
 from mecanum.errors import InputError
 from mecanum.expressions import FUNCTIONS, parse_expression
 from mecanum.io.results import read_timeseries_csv, write_timeseries_csv
@@ -50,29 +50,6 @@ def fuzz(max_examples: int):
         suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
         database=None,
     )
-
-
-def within(seconds: float, fn: Callable[[], Any]) -> Any:
-    """``fn()`` in a worker thread; fail if it has not returned within ``seconds``.
-
-    (A thread, not ``signal.alarm``: a signal cannot interrupt one long C call.)
-    """
-    box: dict[str, Any] = {}
-
-    def target() -> None:
-        try:
-            box["value"] = fn()
-        except BaseException as exc:  # re-raised in the test's thread
-            box["error"] = exc
-
-    worker = threading.Thread(target=target, daemon=True)
-    worker.start()
-    worker.join(seconds)
-    if worker.is_alive():
-        pytest.fail(f"did not finish within {seconds} s (taken to hang)")
-    if "error" in box:
-        raise box["error"]
-    return box.get("value")
 
 
 def only_input_errors(fn: Callable[[], Any]) -> Any:
