@@ -6,6 +6,16 @@ can catch everything mecanum raises on purpose with one ``except``.
 
 The command line maps :class:`InputError` subclasses to exit code 2 and
 :class:`ComputationError` subclasses to exit code 1.
+
+Every error may carry structured fields beside its message, so that a caller reads the
+time of a singular configuration or the wheel at fault from the error, never from its
+text: ``t`` (the time reached [s]), ``state`` (the state vector there), ``wheel`` (a
+1-based wheel number) and ``kind`` (a short machine-readable word, e.g. ``"singular"``,
+``"limit"``, ``"diverged"``).
+
+>>> err = SingularConfigurationError("t = 2.5 s: singular", t=2.5, kind="singular")
+>>> err.t, err.kind, str(err)
+(2.5, 'singular', 't = 2.5 s: singular')
 """
 
 from __future__ import annotations
@@ -25,7 +35,28 @@ __all__ = [
 
 
 class MecanumError(Exception):
-    """Base class of every error mecanum raises on purpose."""
+    """Base class of every error mecanum raises on purpose.
+
+    Parameters
+    ----------
+    *args
+        The message (one line per problem), as for :class:`Exception`.
+    t : float, optional
+        Time reached when the error happened [s].
+    state : array_like, optional
+        State vector at ``t`` (its layout is the raising model's).
+    wheel : int, optional
+        The 1-based wheel the error concerns.
+    kind : str, optional
+        A short machine-readable word for what happened.
+    """
+
+    def __init__(self, *args, t=None, state=None, wheel=None, kind=None):
+        super().__init__(*args)
+        self.t = None if t is None else float(t)
+        self.state = state
+        self.wheel = wheel
+        self.kind = kind
 
 
 class InputError(MecanumError, ValueError):
@@ -39,9 +70,15 @@ class ConfigError(InputError):
     several mistakes is reported once and completely.
     """
 
-    def __init__(self, message: str | None = None, *, problems: list[str] | tuple[str, ...] = ()):
+    def __init__(
+        self,
+        message: str | None = None,
+        *,
+        problems: list[str] | tuple[str, ...] = (),
+        **fields,
+    ):
         self.problems: tuple[str, ...] = tuple(problems) if problems else (message or "",)
-        super().__init__(message if message is not None else "\n".join(self.problems))
+        super().__init__(message if message is not None else "\n".join(self.problems), **fields)
 
 
 class ShapeError(InputError):

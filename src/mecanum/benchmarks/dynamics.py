@@ -11,7 +11,7 @@ solve the KKT system
 
 with ``numpy.linalg.solve``, for the state (q, q̇) of size 2 (3 + n). It is derived here,
 from the wheel-centre positions and the roller-axis condition, independently of
-:mod:`mecanum.dynamics` (``tests/test_bench_dynamics.py`` checks it against
+:mod:`mecanum.dynamics` (``tests/benchmarks/test_bench_dynamics.py`` checks it against
 :class:`mecanum.dynamics.kkt.KKTModel`, so the yardstick is a real one).
 
 Ours: :func:`mecanum.simulate.simulate_dynamics` with ``method="rk4"`` (the compiled

@@ -20,7 +20,7 @@ longer than ``queue_seconds`` for a slot gets 503.
 Why the standard library's server and not a web framework: the explorer has five fixed
 routes, JSON in and out, no sessions, templates or uploads; ``http.server`` serves that
 with no dependency, and its threading server holds the load test of
-``tests/test_server.py`` (1,000 requests from 8 clients). It is meant for a local user:
+``tests/server/test_server.py`` (1,000 requests from 8 clients). It is meant for a local user:
 it binds 127.0.0.1 unless told otherwise.
 """
 

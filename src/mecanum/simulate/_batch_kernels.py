@@ -84,7 +84,7 @@ _C2, _C4, _C6, _C8, _C10, _C12, _C14 = (-1 / 2, 1 / 24, -1 / 720, 1 / 40320, -1 
 #: and the one division; a fused multiply-add counts two): 4 accelerations :func:`_accel` of 59
 #: (g − Dν 18, τ·φ̇ 5, c(ν) 15, M_r⁻¹ r 15, P_el 6), 4 turns :func:`_turn` of 34 (a² 1,
 #: sin a 13, cos a 14, the rotation 6), 46 for the stage states and headings and 61 for the
-#: update. ``tests/test_simulate_batch.py`` counts them by running the Python source of
+#: update. ``tests/simulate/test_simulate_batch.py`` counts them by running the Python source of
 #: :func:`rk4_step` on numbers that count their operations.
 FLOPS_PER_ROBOT_STEP = 479
 

@@ -10,7 +10,7 @@ cost ten times a float's) runs about 1.5 µs per stage and wheel, so below
 The arithmetic is the kernel's, operation for operation, in the same order and in IEEE
 double precision without contraction (numba runs with ``fastmath=False``), and the heading's
 cosine and sine come from the same libm through :mod:`math`: the two engines give the same
-numbers, which ``tests/test_simulate_dynamic.py`` checks bit for bit.
+numbers, which ``tests/simulate/test_simulate_dynamic.py`` checks bit for bit.
 """
 
 from __future__ import annotations

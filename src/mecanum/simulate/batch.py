@@ -7,7 +7,7 @@ cores and vectorised across robots). The kernel integrates the body twist ν (wh
 equations (D7) do not depend on the pose), the heading ψ with (cos ψ, sin ψ) turned
 incrementally by each stage's small angle instead of calling sin and cos, the position, the
 integrated twist Θ = ∫ν dt (the wheel angles are φ₀ + J_B Θ) and the energies. It agrees
-with the general model's RK4 to round-off (``tests/test_simulate_batch.py``).
+with the general model's RK4 to round-off (``tests/simulate/test_simulate_batch.py``).
 
 Inputs are held over equal segments of the run (a zero-order hold, as a motor controller
 updates its command at a fixed rate): torques or voltages of shape (n,) or (B, n) (constant),
@@ -122,7 +122,7 @@ def bytes_per_robot(n_wheels: int, *, n_segments: int = 1, n_records: int = 0) -
     recorded rows of 10 and the histories built from them (pose 3, twist 3, wheel angles n,
     work 1). The block-local copies of the
     kernel (``CHUNK`` robots per thread) do not grow with B. Measured with tracemalloc in
-    ``tests/test_simulate_batch.py``.
+    ``tests/simulate/test_simulate_batch.py``.
 
     Examples
     --------

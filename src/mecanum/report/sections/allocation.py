@@ -65,7 +65,7 @@ def dcx16s_robot(gear_ratio: float = 1.0) -> RobotSpec:
     J_Gzz = 0.05 kg·m² and four 0.3 kg wheels with J_w33 = 3.75e-4, J_w22 = 2.275e-4
     kg·m²: 4.2 kg in all) with the thesis' 6 V motor behind an ideal gearbox (η = 1) of
     ratio ``gear_ratio``; direct drive by default. The robot of the 171 V feasibility
-    example of ``docs/theory/allocation.md`` §3 and ``tests/test_allocation.py``.
+    example of ``docs/theory/allocation.md`` §3 and ``tests/allocation/test_allocation.py``.
 
     Examples
     --------

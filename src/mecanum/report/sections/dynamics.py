@@ -487,7 +487,7 @@ def _printed_piece(dt: float, dpi: int) -> Piece:
         "of ERRATA D3 read as intended) beside the corrected equations (simulate_dynamics, "
         "(D7)).",
         "The case is the one worked out in docs/theory/dynamics.md §12 (ERRATA D11) and "
-        "tests/test_dynamics_printed.py: (m_G, J_Gzz, m_w, J_w22, J_w33) = (2, 3, 0.5, 0.2, "
+        "tests/dynamics/test_dynamics_printed.py: (m_G, J_Gzz, m_w, J_w22, J_w33) = (2, 3, 0.5, 0.2, "
         "0.3) in SI on l1 = 2.4, l2 = 1.6, d1 = 1.2, d2 = 0.8, R = 1.0 m — G 0.4 m ahead of "
         "and 0.2 m left of the wheels' centre — from rest, torques M = ("
         + ", ".join(x.replace("*", "·").replace("-", "−") for x in D11_TORQUES)
