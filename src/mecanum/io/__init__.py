@@ -19,14 +19,19 @@ from mecanum.io.results import (
     write_timeseries_csv,
 )
 from mecanum.io.robot_file import (
+    ROBOT_KEYS,
+    RobotKey,
     load_robot,
     parse_robot_toml,
+    robot_file_keys,
     robot_from_dict,
     robot_to_dict,
     robot_to_toml,
 )
 
 __all__ = [
+    "ROBOT_KEYS",
+    "RobotKey",
     "atomic_write_bytes",
     "atomic_write_text",
     "check_output_path",
@@ -34,6 +39,7 @@ __all__ = [
     "parse_robot_toml",
     "read_sidecar",
     "read_timeseries_csv",
+    "robot_file_keys",
     "robot_from_dict",
     "robot_to_dict",
     "robot_to_toml",

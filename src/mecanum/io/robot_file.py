@@ -59,12 +59,16 @@ from mecanum.io._toml import read_text_file, read_toml
 from mecanum.io._toml import show as _show
 from mecanum.io._toml import toml_value as _toml_value
 from mecanum.io._toml import unknown_keys as _unknown_keys
+from mecanum.io.robot_keys import ROBOT_KEYS, RobotKey, robot_file_keys
 from mecanum.motor import MotorSpec
 
 __all__ = [
+    "ROBOT_KEYS",
     "SCHEMA_VERSION",
+    "RobotKey",
     "load_robot",
     "parse_robot_toml",
+    "robot_file_keys",
     "robot_from_dict",
     "robot_to_dict",
     "robot_to_toml",
@@ -73,53 +77,31 @@ __all__ = [
 #: The robot-file schema this module reads and writes.
 SCHEMA_VERSION = 1
 
-# key -> (spec field, meaning shown when the key is missing)
-_BODY_KEYS = {
-    "mass_kg": ("mass", "the chassis mass m_G [kg]"),
-    "inertia_kg_m2": ("inertia", "the chassis inertia J_Gzz about G [kg·m²]"),
-}
-_WHEEL_REQUIRED = {
-    "x_m": ("x", "the wheel-centre x in the body frame, from G [m]"),
-    "y_m": ("y", "the wheel-centre y in the body frame, from G [m]"),
-    "radius_m": ("radius", "the rolling radius [m]"),
-    "roller_angle_deg": ("roller_angle", "δ, the angle between axle and roller axis [deg]"),
-}
-_WHEEL_OPTIONAL = {
-    "heading_deg": "heading",
-    "mass_kg": "mass",
-    "inertia_axle_kg_m2": "inertia_axle",
-    "inertia_vertical_kg_m2": "inertia_vertical",
-}
-_WHEEL_KEYS = ("name", *_WHEEL_REQUIRED, *_WHEEL_OPTIONAL, "motor")
-_MOTOR_VOLTAGE = {"nominal_voltage_V": ("nominal_voltage", "the nominal voltage U_n [V]")}
+
+def _required(section: str, *groups: str) -> dict[str, tuple[str, str]]:
+    """key -> (spec field, meaning shown when the key is missing), from :data:`ROBOT_KEYS`."""
+    keys = robot_file_keys(section, *groups, kind="number")
+    return {k: (v.field, v.meaning) for k, v in keys.items()}
+
+
+def _optional(section: str, *groups: str) -> dict[str, str]:
+    """key -> spec field, from :data:`ROBOT_KEYS`."""
+    return {k: v.field for k, v in robot_file_keys(section, *groups, kind="number").items()}
+
+
+_BODY_KEYS = _required("body", "required")
+_WHEEL_REQUIRED = _required("wheels", "required")
+_WHEEL_OPTIONAL = _optional("wheels", "optional")
+_WHEEL_KEYS = tuple(robot_file_keys("wheels"))
+_MOTOR_VOLTAGE = _required("motor", "voltage")
 # A motor is given by its datasheet values or by its electrical constants (MotorSpec).
-_MOTOR_DATASHEET = {
-    "nominal_torque_Nm": ("nominal_torque", "the torque at the nominal point [N·m]"),
-    "nominal_speed_rad_s": ("nominal_speed", "the motor speed at the nominal point [rad/s]"),
-    "stall_torque_Nm": ("stall_torque", "the stall torque at U_n [N·m]"),
-}
-_MOTOR_ELECTRICAL = {
-    "resistance_ohm": ("resistance", "the armature resistance R_a [Ω]"),
-    "torque_constant_Nm_A": ("torque_constant", "the torque constant k_t [N·m/A]"),
-}
-_MOTOR_ELECTRICAL_OPTIONAL = {"back_emf_constant_V_s_rad": "back_emf_constant"}
-_MOTOR_OPTIONAL = {
-    "gear_ratio": "gear_ratio",
-    "efficiency": "efficiency",
-    "max_current_A": "max_current",
-    "max_speed_rad_s": "max_speed",
-}
-_MOTOR_KEYS = (
-    *_MOTOR_VOLTAGE,
-    *_MOTOR_DATASHEET,
-    *_MOTOR_ELECTRICAL,
-    *_MOTOR_ELECTRICAL_OPTIONAL,
-    *_MOTOR_OPTIONAL,
-)
-_TOP_KEYS = (
-    "schema_version", "name", "description", "friction_coefficient", "body", "wheels", "motor",
-)  # fmt: skip
-_DEGREE_KEYS = {"roller_angle_deg", "heading_deg"}
+_MOTOR_DATASHEET = _required("motor", "datasheet")
+_MOTOR_ELECTRICAL = _required("motor", "electrical")
+_MOTOR_ELECTRICAL_OPTIONAL = _optional("motor", "electrical_optional")
+_MOTOR_OPTIONAL = _optional("motor", "optional")
+_MOTOR_KEYS = tuple(robot_file_keys("motor"))
+_TOP_KEYS = tuple(robot_file_keys(""))
+_DEGREE_KEYS = {k.key for k in ROBOT_KEYS if k.unit == "deg"}
 
 
 # -- reading --------------------------------------------------------------------------------
