@@ -196,6 +196,29 @@ class RobotSpec:
         wheel = self.wheels[index]
         return wheel.motor if wheel.motor is not None else self.motor
 
+    def wheels_without_motor(self) -> tuple[int, ...]:
+        """The wheels that have no drive, neither their own nor the robot's.
+
+        The one query behind every "needs a motor for every wheel" check (voltage
+        drive, current and speed limits, electrical objectives): empty when every
+        wheel can be driven.
+
+        Returns
+        -------
+        tuple of int
+            Wheel numbers, 1-based (wheel i is ``wheels[i - 1]``), increasing.
+
+        Examples
+        --------
+        >>> r = preset("thesis")
+        >>> r.wheels_without_motor()
+        ()
+        >>> import dataclasses
+        >>> dataclasses.replace(r, motor=None).wheels_without_motor()
+        (1, 2, 3, 4)
+        """
+        return tuple(i + 1 for i in range(len(self.wheels)) if self.motor_of(i) is None)
+
 
 def _collect_wheels(fields) -> tuple[WheelSpec, ...]:
     """Build every wheel, then raise once with the problems of all of them."""

@@ -396,7 +396,7 @@ def parse_scenario_toml(
 def _check_motor_figures(robot: RobotSpec, outputs: OutputsSpec, report) -> None:
     """Voltage and current figures need a motor on every wheel."""
     asked = [f for f in outputs.figures if f in ("voltages", "currents")]
-    missing = [i + 1 for i in range(robot.n_wheels) if robot.motor_of(i) is None]
+    missing = robot.wheels_without_motor()
     if asked and missing:
         report(
             f"[outputs] figures: {', '.join(asked)} need a motor on every wheel, but robot "

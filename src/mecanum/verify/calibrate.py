@@ -181,7 +181,7 @@ def parameter_names(
             run is not None
             and run.voltage is not None
             and robot.body is not None
-            and all(robot.motor_of(i) is not None for i in range(robot.n_wheels))
+            and not robot.wheels_without_motor()
         )
         return names, motor
     known = [p for g in GROUPS[:4] for p in _kinematic_names(robot, g)]
@@ -594,13 +594,13 @@ def _fit_motor(
             "dynamics need the mass and inertia)"
         )
         return None
-    motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
-    if any(m is None for m in motors):
+    if robot.wheels_without_motor():
         warnings.append(
             "motor: not identified: the robot file needs a [motor] (its gear "
             "ratio and efficiency are kept)"
         )
         return None
+    motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
     if any(m != motors[0] for m in motors):
         warnings.append("motor: the wheels have different motors; one motor is fitted for all")
     m0 = motors[0]
