@@ -1,0 +1,240 @@
+"""Motor constants and wheel friction identified from a voltage (and current) log.
+
+The window balance of ``docs/theory/calibration.md`` (C6)–(C8): the reduced dynamics
+integrated over short windows, linear in the motor gain a, the damping c and the
+Coulomb friction τ_c; with currents, U = R_a I + k_e N φ̇ separates R_a, k_e, k_t and the
+viscous friction b.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from mecanum.geometry import RobotSpec
+from mecanum.motor import MotorSpec
+from mecanum.verify.calibration_fit import EXCITATION_LIMIT, _weighted_fit
+from mecanum.verify.calibration_parameters import _NEEDS
+from mecanum.verify.compare import DriveFriction
+from mecanum.verify.measured import MeasuredRun
+
+__all__ = ["MOTOR_WINDOW", "MotorFit"]
+
+
+#: Window length [s] of the motor identification: short enough to resolve the step
+#: responses (mechanical time constants of 0.05–0.5 s), long enough to average noise.
+MOTOR_WINDOW = 0.05
+
+
+#: Electrical fit: a change of the voltage by more than this fraction of its largest value
+#: between two samples is a step, and the windows across it are left out.
+VOLTAGE_STEP = 0.05
+
+
+@dataclass(frozen=True, slots=True)
+class MotorFit:
+    """Motor constants and wheel friction identified from a voltage log.
+
+    Attributes
+    ----------
+    values, sigma : dict
+        ``motor_gain_Nm_V`` a = η N k_t/R_a, ``motor_damping_Nm_s_rad`` c (back-EMF
+        damping η N² k_t k_e/R_a plus viscous friction), ``coulomb_friction_Nm`` τ_c; with
+        currents also ``armature_resistance_ohm`` R_a, ``back_emf_constant_V_s_rad`` k_e,
+        ``torque_constant_Nm_A`` k_t and ``viscous_friction_Nm_s_rad`` b (σ by linear
+        propagation).
+    nominal : dict
+        The same quantities of the nominal motor (friction 0).
+    motor : MotorSpec or None
+        The identified motor for the robot file (None if the fit is not physical).
+    friction : DriveFriction
+    """
+
+    values: dict
+    sigma: dict
+    nominal: dict
+    motor: MotorSpec | None
+    friction: DriveFriction
+
+
+def _window_indices(t: np.ndarray, window: float) -> list[tuple[int, int]]:
+    out, k = [], 0
+    while k < t.size - 1:
+        stop = max(int(np.searchsorted(t, t[k] + window * (1 - 1e-9))), k + 1)
+        if stop > t.size - 1:
+            break
+        out.append((k, stop))
+        k = stop + 1
+    return out
+
+
+def _fit_motor(
+    robot: RobotSpec, run: MeasuredRun, warnings: list[str], smoothing: float
+) -> MotorFit | None:
+    from scipy.integrate import trapezoid
+
+    if robot.body is None:
+        warnings.append(
+            f"motor: not identified: robot {robot.name!r} has no [body] (the "
+            "dynamics need the mass and inertia)"
+        )
+        return None
+    if robot.wheels_without_motor():
+        warnings.append(
+            "motor: not identified: the robot file needs a [motor] (its gear "
+            "ratio and efficiency are kept)"
+        )
+        return None
+    motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
+    if any(m != motors[0] for m in motors):
+        warnings.append("motor: the wheels have different motors; one motor is fitted for all")
+    m0 = motors[0]
+    N, eta = m0.gear_ratio, m0.efficiency
+    from mecanum.dynamics.reduced import DynamicModel
+
+    dyn = DynamicModel(robot)
+    J = dyn.kinematics.jacobian
+    P = dyn.kinematics.solver(tuple(range(robot.n_wheels)))
+    t = run.t
+    rates = run.wheel_rates()
+    phi = run.wheel_angles()
+    nu = rates @ P.T
+    bias = dyn.bias(nu)
+    sat = np.tanh(rates / smoothing)
+    dt = np.diff(t)
+    lhs, A_u, A_c, A_f = [], [], [], []
+    for a, b in _window_indices(t, MOTOR_WINDOW):
+        sl = slice(a, b + 1)
+        lhs.append(dyn.reduced_mass @ (nu[b] - nu[a]) + trapezoid(bias[sl], t[sl], axis=0))
+        # The logged voltage is held from its sample to the next (zero-order hold).
+        A_u.append(J.T @ (run.voltage[a:b] * dt[a:b, None]).sum(axis=0))
+        A_c.append(-J.T @ (phi[b] - phi[a]))
+        A_f.append(-J.T @ trapezoid(sat[sl], t[sl], axis=0))
+    lhs, A = np.array(lhs), np.stack([np.array(A_u), np.array(A_c), np.array(A_f)], axis=-1)
+    if lhs.shape[0] < 6:
+        warnings.append("motor: not identified: the run is too short for the motor windows")
+        return None
+    a_nom = eta * N * m0.torque_constant_per_volt
+    c_nom = eta * N**2 * m0.speed_constant
+    x0 = np.array([a_nom, c_nom, 0.0])
+    scale = np.array([a_nom, c_nom, max(a_nom * m0.nominal_voltage * 0.01, 1e-12)])
+
+    def rows_of(x):
+        return A @ x - lhs
+
+    fit = _weighted_fit(rows_of, x0, scale, np.eye(3))
+    sig = np.sqrt(np.clip(np.diag(fit.cov), 0, None))
+    names = ("motor_gain_Nm_V", "motor_damping_Nm_s_rad", "coulomb_friction_Nm")
+    values = dict(zip(names, (float(v) for v in fit.x), strict=True))
+    sigma = dict(zip(names, (float(v) for v in sig), strict=True))
+    nominal = {names[0]: a_nom, names[1]: c_nom, names[2]: 0.0}
+    for name, v, s, sc in zip(names, fit.x, sig, scale, strict=True):
+        if not s < EXCITATION_LIMIT * max(abs(v), sc) * 4:
+            warnings.append(
+                f"{name}: not excited by this run (σ = {s:.3g}); it needs {_NEEDS['motor']}"
+            )
+    a, c, tau_c = fit.x
+    viscous = 0.0
+    motor = None
+    if run.current is not None:
+        ra, ke_n, sra, ske_n = _fit_electrical(run, _window_indices(t, MOTOR_WINDOW))
+        ke = ke_n / N
+        kt = a * ra / (eta * N)
+        b_visc = c - a * N * ke
+        skt = abs(kt) * math.hypot(sigma[names[0]] / a, sra / ra)
+        sb = math.hypot(sigma[names[1]], N * math.hypot(ke * sigma[names[0]], a * ske_n / N))
+        values.update(
+            armature_resistance_ohm=ra,
+            back_emf_constant_V_s_rad=ke,
+            torque_constant_Nm_A=kt,
+            viscous_friction_Nm_s_rad=b_visc,
+        )
+        sigma.update(
+            armature_resistance_ohm=sra,
+            back_emf_constant_V_s_rad=ske_n / N,
+            torque_constant_Nm_A=skt,
+            viscous_friction_Nm_s_rad=sb,
+        )
+        nominal.update(
+            armature_resistance_ohm=m0.resistance,
+            back_emf_constant_V_s_rad=m0.back_emf_constant,
+            torque_constant_Nm_A=m0.torque_constant,
+            viscous_friction_Nm_s_rad=0.0,
+        )
+        viscous = max(b_visc, 0.0)
+        if ra > 0 and kt > 0 and ke > 0:
+            motor = MotorSpec.from_electrical(
+                resistance=ra,
+                torque_constant=kt,
+                back_emf_constant=ke,
+                nominal_voltage=m0.nominal_voltage,
+                gear_ratio=N,
+                efficiency=eta,
+                max_current=m0.max_current,
+                max_speed=m0.max_speed,
+            )
+    else:
+        warnings.append(
+            "motor_damping_Nm_s_rad: the back-EMF damping η N² k_t k_e / R_a and the viscous "
+            "friction b appear only in combination (their sum); log the currents I{i}_A to "
+            "separate them. The robot file gets an ideal motor (k_e = k_t) with this total "
+            "damping; k_t and R_a appear only as k_t / R_a"
+        )
+        if a > 0 and c > 0:
+            k = c / (a * N)
+            motor = MotorSpec.from_electrical(
+                resistance=eta * N * k / a,
+                torque_constant=k,
+                back_emf_constant=k,
+                nominal_voltage=m0.nominal_voltage,
+                gear_ratio=N,
+                efficiency=eta,
+                max_current=m0.max_current,
+                max_speed=m0.max_speed,
+            )
+    if motor is None:
+        warnings.append(
+            "motor: the identified constants are not physical (not all > 0); "
+            "the robot file keeps the nominal motor"
+        )
+    friction = DriveFriction(coulomb=max(float(tau_c), 0.0), viscous=viscous, smoothing=smoothing)
+    return MotorFit(values=values, sigma=sigma, nominal=nominal, motor=motor, friction=friction)
+
+
+def _fit_electrical(run: MeasuredRun, windows):
+    """R_a [Ω] and k_e N [V·s/rad] from U = R_a I + k_e N φ̇, with σ.
+
+    Integrated over each window, so that no derivative of the encoder angles is needed:
+    Σ U_j Δt_j (voltages held, zero-order hold) = R_a ∫I dt + k_e N (φ_b − φ_a); one row
+    per window and wheel (windows share no sample, so the rows are independent).
+    """
+    from scipy.integrate import trapezoid
+    from scipy.optimize import least_squares
+
+    t, phi = run.t, run.wheel_angles()
+    dt = np.diff(t)
+    lhs, a_i, a_w = [], [], []
+    step = VOLTAGE_STEP * max(float(np.abs(run.voltage).max()), 1e-300)
+    for a, b in windows:
+        # Across a voltage step the current jumps (no inductance in the model): no
+        # quadrature over the samples integrates it, so such windows are left out.
+        if np.abs(np.diff(run.voltage[a : b + 1], axis=0)).max(initial=0.0) > step:
+            continue
+        lhs.append((run.voltage[a:b] * dt[a:b, None]).sum(axis=0))
+        a_i.append(trapezoid(run.current[a : b + 1], t[a : b + 1], axis=0))
+        a_w.append(phi[b] - phi[a])
+    U = np.concatenate(lhs)
+    A = np.stack([np.concatenate(a_i), np.concatenate(a_w)], axis=1)
+    colscale = np.maximum(np.sqrt(np.mean(A**2, axis=0)), 1e-300)
+
+    def fun(x):
+        return A @ (x / colscale) - U
+
+    res = least_squares(fun, np.zeros(2), method="lm")
+    s2 = float(res.fun @ res.fun) / max(U.size - 2, 1)
+    cov = s2 * np.linalg.pinv(res.jac.T @ res.jac)
+    x = res.x / colscale
+    sig = np.sqrt(np.clip(np.diag(cov), 0, None)) / colscale
+    return float(x[0]), float(x[1]), float(sig[0]), float(sig[1])
