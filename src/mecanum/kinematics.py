@@ -437,7 +437,7 @@ def forward_kinematics(robot: RobotSpec, rates_known, known: Sequence[int] | Non
     --------
     >>> from mecanum.geometry import preset
     >>> res = forward_kinematics(preset("thesis"), [0.0, 1.0, 1.0], known=(0, 1, 2))
-    >>> res.twist_body.round(12), res.rates[3].round(12)      # thesis Fig 2.4 at t = 1 s
+    >>> res.twist_body.round(12) + 0.0, res.rates[3].round(12) + 0.0  # Fig 2.4 at t = 1 s
     (array([0.005, 0.005, 0.   ]), np.float64(0.0))
     """
     return KinematicModel.of(robot).forward(rates_known, known)
