@@ -31,7 +31,7 @@ from mecanum.motor import MAXON_DCX16S
 from mecanum.report import demo as demo_module
 from mecanum.report.demo import STAGES, build_demo
 from mecanum.report.html import Report, ReportFigure, ReportTable
-from mecanum.report.sections import kinematics as kinematics_sections
+from mecanum.studies.thesis import kinematics as kinematics_sections
 from mecanum.trajectory import circle, diagonal_line, thesis_lissajous
 
 R, L, D = 0.01, 0.1, 0.05

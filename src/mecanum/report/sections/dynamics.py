@@ -3,21 +3,15 @@
 Figs 2.10 and 2.11 (equal torques, in the thesis' own units and in SI, against their
 closed forms and the power balance), the printed equations (8)–(10) against the
 corrected ones on an off-centre robot (ERRATA D9–D11), and the thesis robot driven by
-voltages through its motors (the first-order lag of the motor model).
+voltages through its motors (the first-order lag of the motor model). The runs and their
+checks are computed in :mod:`mecanum.studies.thesis.dynamics`; this module renders them.
 """
 
 from __future__ import annotations
 
-import math
-from collections.abc import Sequence
-
 import numpy as np
-from scipy.integrate import cumulative_simpson
 
-from mecanum.dynamics.printed import PrintedThesisModel, simulate_printed
-from mecanum.dynamics.traction import static_normal_loads
-from mecanum.expressions import parse_expression
-from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot, preset
+from mecanum.geometry import RobotSpec
 from mecanum.io.results import robot_to_dict
 from mecanum.plotting import (
     figure_png,
@@ -31,28 +25,31 @@ from mecanum.plotting import (
     plot_wheel_rates,
 )
 from mecanum.report.html import ReportTable
-from mecanum.report.sections.piece import (
-    COMMAND,
-    DEMO_T_END,
-    GENERATOR,
-    Piece,
-    _e,
-    _g,
-    _rel,
-    _row_at,
+from mecanum.report.sections.piece import COMMAND, GENERATOR, Piece, _closed_form_marks, _e, _g
+from mecanum.studies.thesis import DEMO_T_END
+from mecanum.studies.thesis.dynamics import (
+    D11_T_END,
+    D11_TORQUES,
+    DRIVE_VOLTAGE,
+    SI_TORQUE,
+    THESIS_UNITS_NOTE,
+    equal_torques,
+    mass_values,
+    off_centre_robot,
+    printed_vs_corrected,
+    thesis_unit_robot,
+    voltage_drive,
 )
-from mecanum.simulate import simulate_dynamics
 
-#: Times at which Figs 2.10/2.11 are compared with their closed forms [s].
-FIG_2_10_CHECK_TIMES = (1.0, 2.0, 5.0, 10.0)
-#: The thesis' torque unit "N·mm" read in SI, for the SI twins of Figs 2.10/2.11 [N·m].
-SI_TORQUE = 1e-3
-#: The off-centre case of docs/theory/dynamics.md §12 (ERRATA D11): torques M_i(t) [N·m] of
-#: wheels 1–4 and the time span [s].
-D11_TORQUES = ("-0.5 + 0.5*sin(t)", "1", "-0.3*t", "0.8 + 0.4*cos(t)")
-D11_T_END = 5.0
-#: The voltage step of the voltage-driven example, on every motor [V] (the DCX 16 S's U_n).
-DRIVE_VOLTAGE = 6.0
+__all__ = [
+    "D11_TORQUES",
+    "D11_T_END",
+    "DRIVE_VOLTAGE",
+    "SI_TORQUE",
+    "off_centre_robot",
+    "pieces",
+    "thesis_unit_robot",
+]
 
 #: Thesis units (ERRATA D12): the numbers of Figs 2.10/2.11 plugged in as printed — lengths
 #: in mm, masses in a unit "u", torques in u·mm²/s². Axis labels and CSV suffixes.
@@ -71,75 +68,7 @@ _THESIS_SUFFIXES = (
     ("_N", "_u_mm_s2"),
     ("_J", "_u_mm2_s2"),
 )
-_THESIS_UNITS_NOTE = (
-    "thesis units (ERRATA D12): the numbers of Figs 2.10/2.11 as printed, lengths in mm, "
-    "masses in the thesis' unit of mass u, inertias in u·mm², torques and energies in "
-    "u·mm²/s², forces in u·mm/s²; the robot's *_m, *_kg and *_kg_m2 entries hold these "
-    "numbers (mm, u, u·mm²)"
-)
-#: Closed forms are drawn as markers on every this many output rows.
-_MARK_EVERY = 50
-
-
-def thesis_unit_robot() -> RobotSpec:
-    """The robot of Figs 2.10/2.11 in thesis units (ERRATA D12).
-
-    l = 100, d = 50, R = 10 (the thesis' millimetres, taken as numbers), every mass and
-    inertia 1 (the thesis' "all the inertial parameters … are taken as the unit").
-
-    Examples
-    --------
-    >>> r = thesis_unit_robot()
-    >>> float(r.wheels[0].radius), float(r.body.mass + sum(w.mass for w in r.wheels))
-    (10.0, 5.0)
-    """
-    return mecanum_robot(
-        l1=100,
-        l2=100,
-        d1=50,
-        d2=50,
-        radius=10,
-        name="thesis-units",
-        body=BodySpec(mass=1, inertia=1),
-        wheel_mass=1,
-        wheel_inertia_axle=1,
-        wheel_inertia_vertical=1,
-        description=_THESIS_UNITS_NOTE,
-    )
-
-
-def off_centre_robot() -> RobotSpec:
-    """The off-centre case of ``docs/theory/dynamics.md`` §12 (ERRATA D11), in SI.
-
-    (m_G, J_Gzz, m_w, J_w22, J_w33) = (2, 3, 0.5, 0.2, 0.3) on l1 = 2.4, l2 = 1.6,
-    d1 = 1.2, d2 = 0.8, R = 1.0 m: G is 0.4 m ahead of and 0.2 m left of the wheels'
-    centre; rollers (45°, −45°, −45°, 45°).
-
-    Examples
-    --------
-    >>> [(w.x, w.y) for w in off_centre_robot().wheels][::3]
-    [(2.4, 1.2), (-1.6, -0.8)]
-    """
-    return mecanum_robot(
-        l1=2.4,
-        l2=1.6,
-        d1=1.2,
-        d2=0.8,
-        radius=1.0,
-        name="off-centre (ERRATA D11)",
-        body=BodySpec(mass=2.0, inertia=3.0),
-        wheel_mass=0.5,
-        wheel_inertia_vertical=0.2,
-        wheel_inertia_axle=0.3,
-    )
-
-
-def _effective_mass(robot: RobotSpec) -> tuple[float, float, float, float]:
-    """(m, 4 J_w33 / R², m + 4 J_w33 / R², R) of a symmetric four-wheel robot."""
-    w = robot.wheels[0]
-    m = robot.body.mass + sum(x.mass for x in robot.wheels)
-    spin = sum(x.inertia_axle / x.radius**2 for x in robot.wheels)
-    return m, spin, m + spin, w.radius
+_THESIS_UNITS_NOTE = THESIS_UNITS_NOTE
 
 
 def _thesis_units(ax) -> None:
@@ -176,65 +105,26 @@ def _dynamic_sidecar(robot: RobotSpec, run, figure: str, inputs: dict, **extra) 
     return side
 
 
-def _closed_form_marks(ax, t, values, label: str) -> None:
-    ax.plot(
-        t[::_MARK_EVERY],
-        values[::_MARK_EVERY],
-        "o",
-        ms=4.5,
-        mfc="none",
-        mec="k",
-        mew=1.0,
-        label=label,
-    )
-
-
-def _relative_error(x: np.ndarray, exact: np.ndarray) -> np.ndarray:
-    """|x − exact| / |exact| where exact ≠ 0 (NaN elsewhere; exact zeros show as gaps)."""
-    with np.errstate(divide="ignore", invalid="ignore"):
-        err = np.abs(x - exact) / np.abs(exact)
-    return np.where((exact != 0) & (err > 0), err, np.nan)
-
-
 def _equal_torques_piece(
     *, key: str, figure: str, power: int, dt: float, dpi: int, first: bool
 ) -> Piece:
     """Fig 2.10 (M = 1, power 0) or Fig 2.11 (M = t, power 1), thesis units and SI."""
-    tu_robot, si_robot = thesis_unit_robot(), preset("thesis")
-    tu_text = "1" if power == 0 else "t"
-    si_text = f"{SI_TORQUE!r}" if power == 0 else f"{SI_TORQUE!r}*t"
-    tu_torque = parse_expression(tu_text, name="M")
-    si_torque = parse_expression(si_text, name="M")
-    run = simulate_dynamics(tu_robot, torques=[tu_torque] * 4, t_end=DEMO_T_END, dt=dt)
-    si = simulate_dynamics(si_robot, torques=[si_torque] * 4, t_end=DEMO_T_END, dt=dt)
-    printed = simulate_printed(tu_robot, [tu_torque] * 4, t_end=DEMO_T_END, dt=dt)
-    t = run.t
-    # (D10): ẍ (m + 4J/R²) = 4M/R with M = M0 t^p, so x = (4 M0/R) t^(p+2) / ((p+1)(p+2) m_eff).
-    fact = (power + 1) * (power + 2)
-    m, spin, m_eff, R = _effective_mass(tu_robot)
-    force = 4.0 / R  # per unit torque
-    x_cf = force * t ** (power + 2) / (fact * m_eff)
-    m_si, spin_si, m_eff_si, R_si = _effective_mass(si_robot)
-    x_si_cf = 4.0 * SI_TORQUE / R_si * t ** (power + 2) / (fact * m_eff_si)
+    res = equal_torques(power, dt)
+    tu_robot, si_robot = res.tu_robot, res.si_robot
+    tu_text, si_text = res.tu_text, res.si_text
+    run, si, t = res.run, res.si, res.run.t
+    fact, force = res.fact, res.force
+    m, spin, m_eff, R = res.masses
+    m_si, spin_si, m_eff_si, _ = res.si_masses
+    x_cf, x_si_cf = res.x_closed_form, res.si_x_closed_form
     x, x_si = run.pose[:, 0], si.pose[:, 0]
-    err, err_si = _relative_error(x, x_cf), _relative_error(x_si, x_si_cf)
-    worst, worst_si = float(np.nanmax(err)), float(np.nanmax(err_si))
-    off_axis = float(np.abs(run.pose[:, 1:]).max())
-    printed_gap = float(np.abs(printed.pose - run.pose).max())
-    rows = []
-    for tc in FIG_2_10_CHECK_TIMES:
-        i = _row_at(run, tc)
-        rows.append(
-            [
-                _g(tc),
-                _g(x[i], 10),
-                _g(x_cf[i], 10),
-                _e(_rel(x[i], x_cf[i])),
-                _g(x_si[i], 10),
-                _g(x_si_cf[i], 10),
-                _e(_rel(x_si[i], x_si_cf[i])),
-            ]
-        )
+    err, err_si = res.error, res.si_error
+    worst, worst_si = res.worst, res.si_worst
+    off_axis, printed_gap = res.off_axis, res.printed_gap
+    rows = [
+        [_g(tc), _g(a, 10), _g(b, 10), _e(ab), _g(c, 10), _g(d, 10), _e(cd)]
+        for tc, a, b, ab, c, d, cd in res.rows
+    ]
     formula = f"0.4 t{'²' if power == 0 else '³'}/({fact}·5.04)"
     si_formula = "2M t²/(R (m + 4J_w33/R²))" if power == 0 else "2 t³·10⁻³/(3R (m + 4J_w33/R²))"
     torque_label = "M = 1" if power == 0 else "M = t"
@@ -251,12 +141,7 @@ def _equal_torques_piece(
         rows,
         caption=f"{figure}: the simulated x against the closed forms",
     )
-    rate_end = float(si.wheel_rates[-1, 0])
-    motor = si_robot.motor
-    torque_end = float(si.torques[-1, 0])
-    motor_limit = (
-        motor.torque_constant_per_volt * motor.nominal_voltage - torque_end
-    ) / motor.speed_constant
+    rate_end, torque_end, motor_limit = res.rate_end, res.torque_end, res.motor_limit
     motor_note = (
         f"At 10 s the wheels turn at {_g(rate_end, 4)} rad/s; the preset's Maxon DCX 16 S "
         f"delivers {_g(torque_end * 1e3, 3)} mN·m at 6 V only below "
@@ -304,7 +189,7 @@ def _equal_torques_piece(
         )
     paragraphs += [
         f"Check in this run (thesis units): x(10 s) = {_g(x[-1], 10)} mm, closed form "
-        f"{formula} = {_g(x_cf[-1], 10)} mm, relative error {_e(_rel(x[-1], x_cf[-1]))}; the "
+        f"{formula} = {_g(x_cf[-1], 10)} mm, relative error {_e(res.end_error)}; the "
         f"largest relative error of x over 0–10 s is {_e(worst)}; max |y|, |ψ| = "
         f"{_e(off_axis)}. Power balance: ΔT = {_g(run.kinetic_energy[-1] - run.kinetic_energy[0])}"
         f" u·mm²/s² against W = {_g(run.input_work[-1])} (relative error "
@@ -321,8 +206,7 @@ def _equal_torques_piece(
     # The pose panel (with its ψ twin axis) sits at the right edge, above the error panel.
     (a_path, a_rate, a_tq, a_pose), (a_lam, a_en, a_si, a_err) = fig.subplots(2, 4)
     plot_path(run, ax=a_path)
-    centres = np.array([(w.x, w.y) for w in tu_robot.wheels])
-    size = float(np.ptp(centres, axis=0).max())
+    size = res.robot_size
     a_path.set_title(
         f"path of G, zoomed: the {_g(size)} mm robot\nis outside the view", fontsize="medium"
     )
@@ -395,21 +279,6 @@ def _equal_torques_piece(
     )
 
 
-def _mass_values(robot: RobotSpec) -> list[float]:
-    w = robot.wheels[0]
-    return [
-        w.x,
-        w.y,
-        w.radius,
-        robot.body.mass,
-        robot.body.inertia,
-        w.mass,
-        w.inertia_vertical,
-        w.inertia_axle,
-        _effective_mass(robot)[2],
-    ]
-
-
 def _mass_table(tu_robot: RobotSpec, si_robot: RobotSpec) -> ReportTable:
     names = [
         ("l = l1 = l2", "mm", "m"),
@@ -425,7 +294,7 @@ def _mass_table(tu_robot: RobotSpec, si_robot: RobotSpec) -> ReportTable:
     rows = [
         [name, f"{_g(a)} {unit_tu}", f"{_g(b, 4)} {unit_si}"]
         for (name, unit_tu, unit_si), a, b in zip(
-            names, _mass_values(tu_robot), _mass_values(si_robot), strict=True
+            names, mass_values(tu_robot), mass_values(si_robot), strict=True
         )
     ]
     return ReportTable(
@@ -436,45 +305,16 @@ def _mass_table(tu_robot: RobotSpec, si_robot: RobotSpec) -> ReportTable:
 
 
 def _printed_piece(dt: float, dpi: int) -> Piece:
-    robot = off_centre_robot()
-    torques = _expr_torques(D11_TORQUES)
-    bad = simulate_printed(robot, torques, t_end=D11_T_END, dt=dt, corrected=False)
-    fixed = simulate_printed(robot, torques, t_end=D11_T_END, dt=dt, corrected=True)
-    good = simulate_dynamics(robot, torques=torques, t_end=D11_T_END, dt=dt)
+    res = printed_vs_corrected(dt)
+    robot, bad, fixed, good = res.robot, res.bad, res.fixed, res.good
     t = good.t
-    agree_pose = float(np.abs(fixed.pose - good.pose).max())
-    agree_vel = float(np.abs(fixed.velocity_world - good.velocity_world).max())
-    travelled = float(np.sum(np.hypot(*np.diff(good.pose[:, :2], axis=0).T)))
-    gap = float(math.hypot(*(bad.pose[-1, :2] - good.pose[-1, :2])))
-    dpsi = float(bad.pose[-1, 2] - good.pose[-1, 2])
-
-    def balance(run) -> tuple[float, float, float]:
-        dT = float(run.kinetic_energy[-1] - run.kinetic_energy[0])
-        W = float(run.input_work[-1])
-        return dT, W, abs(dT - W) / max(abs(dT), abs(W))
-
-    dT_bad, W_bad, err_bad = balance(bad)
-    dT_good, W_good, err_good = balance(good)
-    # Where the energy comes from. With the printed accelerations in the true T = ½ q̇ᵀ A_c q̇,
-    # dT/dt − Σ M_i φ̇_i = q̇ᵀ[(A_c − A_p) q̈ + (B_c − B_p)(ẋψ̇, ẏψ̇, ψ̇²)]
-    #                   = ψ̇ Δa33 ψ̈ − ψ̇² (Δa34 ẋ + Δa35 ẏ),
-    # Δa33 the D9 term, Δa34 = a34_p − a34_c, Δa35 = a35_p − a35_c the D10 parts.
-    printed_model = PrintedThesisModel(robot)
-    corrected_model = PrintedThesisModel(robot, corrected=True)
-    psi, vel = bad.pose[:, 2], bad.velocity_world
-    A_p, B_p = printed_model.coefficients(psi)
-    A_c, B_c = corrected_model.coefficients(psi)
-    d_a33 = float(A_c[0, 2, 2] - A_p[0, 2, 2])
-    w = vel[:, 2]
-    created_d9 = 0.5 * d_a33 * (w**2 - w[0] ** 2)
-    d10_power = -(w**2) * ((B_p - B_c)[:, 2, 0] * vel[:, 0] + (B_p - B_c)[:, 2, 1] * vel[:, 1])
-    created_d10 = cumulative_simpson(d10_power, x=bad.t, initial=0.0)
-    residual = bad.energy_residual
-    split_err = float(np.abs(created_d9 + created_d10 - residual).max()) / float(
-        np.abs(residual).max()
-    )
-    p = printed_model.parameters
-    wheel_yaw = 2 * p.wheel_mass * (p.l1**2 + p.l2**2 + p.d1**2 + p.d2**2)
+    agree_pose, agree_vel = res.agree_pose, res.agree_velocity
+    travelled, gap, dpsi = res.travelled, res.gap, res.heading_gap
+    dT_bad, W_bad, err_bad = res.balance_printed
+    dT_good, W_good, err_good = res.balance_corrected
+    created_d9, created_d10, residual = res.created_d9, res.created_d10, res.residual
+    split_err, wheel_yaw = res.split_error, res.wheel_yaw
+    a33_printed, a33_corrected = res.a33_printed, res.a33_corrected
 
     def fmt_pose(q) -> str:
         return f"({_g(q[0], 5)}, {_g(q[1], 5)}) m, ψ = {_g(q[2], 5)} rad"
@@ -487,7 +327,8 @@ def _printed_piece(dt: float, dpi: int) -> Piece:
         "of ERRATA D3 read as intended) beside the corrected equations (simulate_dynamics, "
         "(D7)).",
         "The case is the one worked out in docs/theory/dynamics.md §12 (ERRATA D11) and "
-        "tests/dynamics/test_dynamics_printed.py: (m_G, J_Gzz, m_w, J_w22, J_w33) = (2, 3, 0.5, 0.2, "
+        "tests/dynamics/test_dynamics_printed.py: (m_G, J_Gzz, m_w, J_w22, J_w33) = "
+        "(2, 3, 0.5, 0.2, "
         "0.3) in SI on l1 = 2.4, l2 = 1.6, d1 = 1.2, d2 = 0.8, R = 1.0 m — G 0.4 m ahead of "
         "and 0.2 m left of the wheels' centre — from rest, torques M = ("
         + ", ".join(x.replace("*", "·").replace("-", "−") for x in D11_TORQUES)
@@ -503,7 +344,7 @@ def _printed_piece(dt: float, dpi: int) -> Piece:
         "Which errata: put the printed accelerations into the true kinetic energy and "
         "dT/dt − Σ M_i φ̇_i = ψ̇ Δa33 ψ̈ − ψ̇² (Δa34 ẋ + Δa35 ẏ). Δa33 = 2m_w(l1² + l2² + "
         f"d1² + d2²) = {_g(wheel_yaw, 4)} kg·m² is what D9 drops from a33 (printed "
-        f"{_g(A_p[0, 2, 2], 4)} against {_g(A_c[0, 2, 2], 4)} kg·m²); Δa34, Δa35 are the "
+        f"{_g(a33_printed, 4)} against {_g(a33_corrected, 4)} kg·m²); Δa34, Δa35 are the "
         "spurious 2m_w parts of D10 (the ẋψ̇, ẏψ̇ terms of eq (3) that cancel against "
         f"−∂T/∂ψ, D2/D4). Along the printed run D9 creates ½Δa33 ψ̇(5)² = "
         f"{_g(created_d9[-1], 4)} J and D10 {_g(created_d10[-1], 3)} J; together they are the "
@@ -581,8 +422,8 @@ def _printed_piece(dt: float, dpi: int) -> Piece:
             "printed_power_balance_error": err_bad,
             "corrected_power_balance_error": err_good,
             "printed_corrected_vs_simulate_dynamics_max_pose_diff": agree_pose,
-            "a33_printed_kg_m2": float(A_p[0, 2, 2]),
-            "a33_corrected_kg_m2": float(A_c[0, 2, 2]),
+            "a33_printed_kg_m2": a33_printed,
+            "a33_corrected_kg_m2": a33_corrected,
         },
     )
     return Piece(
@@ -599,39 +440,22 @@ def _printed_piece(dt: float, dpi: int) -> Piece:
     )
 
 
-def _expr_torques(texts: Sequence[str]) -> list:
-    return [parse_expression(t, name=f"M{i + 1}") for i, t in enumerate(texts)]
-
-
 def _voltage_piece(dt: float, dpi: int) -> Piece:
-    robot = preset("thesis")
+    res = voltage_drive(dt)
+    robot, run = res.robot, res.run
     motor = robot.motor
-    U = DRIVE_VOLTAGE
-    volts = [parse_expression(f"{U!r}", name=f"U{i + 1}") for i in range(4)]
-    run = simulate_dynamics(robot, voltages=volts, t_end=DEMO_T_END, dt=dt)
+    U = res.voltage
     t = run.t
-    m, spin, m_eff, R = _effective_mass(robot)
+    m, spin, m_eff, _ = res.masses
     cu, cv = motor.torque_constant_per_volt, motor.speed_constant
     ke, ra = motor.back_emf_constant, motor.resistance
-    # m_eff v̇ = 4 (C_u U − C_v v/R)/R: v = v_ss (1 − e^(−t/T)).
-    v_ss = R * cu * U / cv
-    tau = m_eff * R**2 / (4 * cv)
-    decay = np.exp(-t / tau)
-    v_cf = v_ss * (1 - decay)
-    x_cf = v_ss * (t - tau * (1 - decay))
-    i_cf = U / ra * decay
-    v = run.twist_body[:, 0]
-    err_v = float(np.nanmax(_relative_error(v, v_cf)))
-    err_x = float(np.nanmax(_relative_error(run.pose[:, 0], x_cf)))
-    err_i = float(np.abs(run.currents - i_cf[:, None]).max() / (U / ra))
-    copper = cumulative_simpson(ra * np.sum(run.currents**2, axis=1), x=t, initial=0.0)
-    mech = run.input_work
-    e_el = run.electrical_energy
-    err_e = float(np.abs(e_el - mech - copper).max() / np.abs(e_el).max())
-    half = 0.5 * m_eff * v_ss**2
-    loads = static_normal_loads(robot)
-    lam0 = float(np.abs(run.traction[0]).max())
-    mu_needed = lam0 / float(loads.min())
+    v_ss, tau = res.v_ss, res.time_constant
+    v_cf, x_cf, i_cf = res.speed_closed_form, res.x_closed_form, res.current_closed_form
+    v = res.speed
+    err_v, err_x, err_i = res.speed_error, res.x_error, res.current_error
+    copper, mech, e_el = res.copper, run.input_work, run.electrical_energy
+    err_e, half = res.energy_error, res.half_energy
+    loads, lam0, mu_needed = res.loads, res.traction_start, res.mu_needed
     paragraphs = [
         "Thesis §2.5 models each drive as M = C_u U − C_v φ̇, with the Maxon DCX 16 S data "
         f"(units corrected in ERRATA S7): C_u = M_stall/U_n = {_g(cu, 4)} N·m/V, "

@@ -3,48 +3,47 @@
 Fig 2.4 and 2.5 (forward kinematics from three wheel rates, against their closed
 forms), Figs 2.6–2.8 (inverse kinematics of trajectories, with the round trip through
 the forward model), Table 2.1 and Fig 2.9 (the printed roller-angle inputs replayed,
-ERRATA R1–R5) and the roller-angle study done right.
+ERRATA R1–R5) and the roller-angle study done right. The runs and their checks are
+computed in :mod:`mecanum.studies.thesis.kinematics` and
+:mod:`mecanum.studies.roller_angle`; this module renders them.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from mecanum.expressions import parse_expression
 from mecanum.geometry import RobotSpec
 from mecanum.io.results import robot_to_dict
-from mecanum.kinematics import KinematicModel
 from mecanum.plotting import ROW_MARGINS, figure_png, new_figure, plot_roller_study, plot_run
 from mecanum.report.html import ReportTable
-from mecanum.report.sections.piece import (
-    COMMAND,
-    DEMO_T_END,
-    GENERATOR,
-    Piece,
-    _e,
-    _g,
-    _rel,
-    _row_at,
-)
-from mecanum.simulate import KinematicRun, inverse_trajectory, simulate_forward
+from mecanum.report.sections.piece import COMMAND, GENERATOR, Piece, _e, _g
+from mecanum.simulate import KinematicRun
 from mecanum.studies.roller_angle import PRINTED_TABLE_2_1, RollerStudyResult, roller_study
+from mecanum.studies.thesis.kinematics import (
+    CIRCLE_PERIOD,
+    CIRCLE_RADIUS,
+    DIAGONAL_SPEED,
+    FIG_2_4_CHECK_TIMES,
+    RoundTripResult,
+    forward_ramp,
+    forward_sine,
+    inverse_round_trip,
+)
 from mecanum.trajectory import circle, diagonal_line, thesis_lissajous
 
-#: Speed of each coordinate on the Fig 2.6 diagonal, dx/dt = dy/dt [m/s] (our choice).
-DIAGONAL_SPEED = 0.02
-#: Circle of Fig 2.7 (our choice): radius [m], one revolution in the span of the figure [s].
-CIRCLE_RADIUS, CIRCLE_PERIOD = 0.1, 10.0
-#: Times at which Fig 2.4 is compared with x = y = R t²/4 [s].
-FIG_2_4_CHECK_TIMES = (1.0, 2.0, 5.0, 10.0)
+__all__ = [
+    "CIRCLE_PERIOD",
+    "CIRCLE_RADIUS",
+    "DIAGONAL_SPEED",
+    "FIG_2_4_CHECK_TIMES",
+    "FIG_2_9_DELTAS",
+    "pieces",
+]
+
 #: Roller angles the thesis shows in Fig 2.9 [deg].
 FIG_2_9_DELTAS = (10.0, 30.0, 45.0, 60.0)
-
-
-def _expr_rates(texts: Sequence[str]) -> list:
-    return [parse_expression(t, name=f"phidot{i + 1}") for i, t in enumerate(texts)]
 
 
 def _render(run: KinematicRun, title: str, dpi: int) -> bytes:
@@ -67,30 +66,22 @@ def _sidecar(robot: RobotSpec, run: KinematicRun, figure: str, inputs: dict) -> 
 
 
 def _fig_2_4(robot: RobotSpec, dt: float, dpi: int) -> Piece:
-    R = robot.wheels[0].radius
-    run = simulate_forward(
-        robot, _expr_rates(["0", "t", "t"]), known=(0, 1, 2), t_end=DEMO_T_END, dt=dt
-    )
-    rows, worst = [], 0.0
-    for tc in FIG_2_4_CHECK_TIMES:
-        i = _row_at(run, tc)
-        x, y = run.pose[i, :2]
-        exact = R * run.t[i] ** 2 / 4
-        ex, ey = _rel(x, exact), _rel(y, exact)
-        worst = max(worst, ex, ey)
-        rows.append([_g(tc), _g(x, 12), _g(y, 12), _g(exact, 12), _e(ex), _e(ey)])
-    x10 = run.pose[-1, 0]
+    res = forward_ramp(robot, dt)
+    run = res.run
+    rows = [
+        [_g(tc), _g(x, 12), _g(y, 12), _g(exact, 12), _e(ex), _e(ey)]
+        for tc, x, y, exact, ex, ey in res.rows
+    ]
     paragraphs = [
         "Thesis: Fig 2.4 shows the path of G for φ̇1 = 0, φ̇2 = φ̇3 = t (thesis robot, "
         "rollers (45°, −45°, −45°, 45°)) as a plot without numbers.",
         "Model: wheels 1–3 give the body twist ν = (R t/2, R t/2, 0), so the robot moves "
         "along the diagonal without turning: x = y = R t²/4, ψ = 0, and wheel 4 stands still "
         "(φ̇4 = φ̇2 − φ̇3 + φ̇1 = 0, the compatibility relation of the layout).",
-        f"Check in this run: x(10 s) = {_g(x10, 12)} m, closed form R t²/4 = "
-        f"{_g(R * 100 / 4, 12)} m, relative error {_e(_rel(x10, R * 25))}; the largest relative "
-        f"error of x and y at t = 1, 2, 5, 10 s is {_e(worst)}. max |ψ| = "
-        f"{_e(np.abs(run.pose[:, 2]).max())} rad, max |φ4| = "
-        f"{_e(np.abs(run.wheel_angles[:, 3]).max())} rad.",
+        f"Check in this run: x(10 s) = {_g(res.x_end, 12)} m, closed form R t²/4 = "
+        f"{_g(res.x_end_closed_form, 12)} m, relative error {_e(res.x_end_error)}; the largest "
+        f"relative error of x and y at t = 1, 2, 5, 10 s is {_e(res.worst)}. max |ψ| = "
+        f"{_e(res.max_abs_psi)} rad, max |φ4| = {_e(res.max_abs_phi4)} rad.",
     ]
     table = ReportTable(
         ["t [s]", "x [m]", "y [m]", "R t²/4 [m]", "rel. error x", "rel. error y"],
@@ -111,17 +102,9 @@ def _fig_2_4(robot: RobotSpec, dt: float, dpi: int) -> Piece:
 
 
 def _fig_2_5(robot: RobotSpec, dt: float, dpi: int) -> Piece:
-    w = robot.wheels[0]
-    R, lever = w.radius, abs(w.x) + abs(w.y)  # l + d
-    run = simulate_forward(
-        robot, _expr_rates(["0", "sin(t)", "cos(t)"]), known=(0, 1, 2), t_end=DEMO_T_END, dt=dt
-    )
-    t = run.t
-    psi_exact = R * (1 - np.cos(t) - np.sin(t)) / (2 * lever)
-    err_psi = np.abs(run.pose[:, 2] - psi_exact).max()
-    phi4_exact = 1 - np.cos(t) - np.sin(t)  # φ̇4 = φ̇1 + φ̇2 − φ̇3 integrated
-    err_phi4 = np.abs(run.wheel_angles[:, 3] - phi4_exact).max()
-    xy = run.pose[:, :2]
+    res = forward_sine(robot, dt)
+    run, psi_exact, err_psi = res.run, res.psi_closed_form, res.psi_error
+    (x_lo, x_hi), (y_lo, y_hi) = res.x_range, res.y_range
     paragraphs = [
         "Thesis: Fig 2.5 shows the path for φ̇1 = 0, φ̇2 = sin t, φ̇3 = cos t as a plot "
         "without numbers.",
@@ -132,10 +115,10 @@ def _fig_2_5(robot: RobotSpec, dt: float, dpi: int) -> Piece:
         "the path panel is zoomed and arrows show the heading.",
         f"Check in this run: ψ(10 s) = {_g(run.pose[-1, 2], 10)} rad, closed form "
         f"{_g(psi_exact[-1], 10)} rad; max |ψ − closed form| over 0–10 s = {_e(err_psi)} rad "
-        f"(relative to max |ψ| = {_g(np.abs(psi_exact).max(), 4)} rad: "
-        f"{_e(err_psi / np.abs(psi_exact).max())}); max |φ4 − (1 − cos t − sin t)| = "
-        f"{_e(err_phi4)} rad. The path stays within x ∈ [{_g(xy[:, 0].min(), 3)}, "
-        f"{_g(xy[:, 0].max(), 3)}] m, y ∈ [{_g(xy[:, 1].min(), 3)}, {_g(xy[:, 1].max(), 3)}] m.",
+        f"(relative to max |ψ| = {_g(res.max_abs_psi, 4)} rad: "
+        f"{_e(err_psi / res.max_abs_psi)}); max |φ4 − (1 − cos t − sin t)| = "
+        f"{_e(res.phi4_error)} rad. The path stays within x ∈ [{_g(x_lo, 3)}, "
+        f"{_g(x_hi, 3)}] m, y ∈ [{_g(y_lo, 3)}, {_g(y_hi, 3)}] m.",
     ]
     return Piece(
         key="fig2_5",
@@ -153,33 +136,6 @@ def _fig_2_5(robot: RobotSpec, dt: float, dpi: int) -> Piece:
 # -- inverse kinematics: Figs 2.6–2.8 ------------------------------------------------------
 
 
-class _TrajectoryRates:
-    """Wheel rates φ̇(t) that make G follow a trajectory, as rate functions of t.
-
-    Used to drive the forward model with the inverse solution (the round trip). One
-    evaluation serves all wheels at the same t.
-    """
-
-    def __init__(self, robot: RobotSpec, trajectory) -> None:
-        self._model = KinematicModel.of(robot)
-        self._traj = trajectory
-        self._last: tuple[float, np.ndarray] | None = None
-
-    def _rates(self, t):
-        if np.ndim(t) == 0:
-            tf = float(t)
-            if self._last is not None and self._last[0] == tf:
-                return self._last[1]
-            r = self._model.inverse_world(self._traj.velocity(tf), self._traj.pose(tf)[2])
-            self._last = (tf, r)
-            return r
-        t = np.asarray(t, dtype=float)
-        return self._model.inverse_world(self._traj.velocity(t), self._traj.pose(t)[..., 2])
-
-    def wheel(self, i: int) -> Callable:
-        return lambda t: self._rates(t)[..., i]
-
-
 def _inverse_piece(
     robot: RobotSpec,
     trajectory,
@@ -193,26 +149,10 @@ def _inverse_piece(
     dpi: int,
     extra: str = "",
 ) -> Piece:
-    run = inverse_trajectory(robot, trajectory, t_end=DEMO_T_END, dt=dt)
-    J = KinematicModel.of(robot).jacobian
-    # With ψ ≡ 0 the rates are J_B·(ẋ, ẏ, 0) with constant J_B, so φ_i(t) = J_B,i·Δp(t).
-    dp = run.pose - run.pose[0]
-    phi_exact = dp @ J.T
-    err_phi = np.abs(run.wheel_angles - phi_exact).max()
-    scale_phi = max(np.abs(phi_exact).max(), 1e-300)
-    rates = _TrajectoryRates(robot, trajectory)
-    back = simulate_forward(
-        robot,
-        [rates.wheel(i) for i in range(3)],
-        known=(0, 1, 2),
-        t_end=DEMO_T_END,
-        dt=dt,
-        initial_pose=run.pose[0],
-    )
-    err_pos = np.hypot(*(back.pose[:, :2] - run.pose[:, :2]).T).max()
-    err_psi = np.abs(back.pose[:, 2] - run.pose[:, 2]).max()
-    err_4 = np.abs(back.wheel_rates[:, 3] - run.wheel_rates[:, 3]).max()
-    peak = np.abs(run.wheel_rates).max(axis=0)
+    res: RoundTripResult = inverse_round_trip(robot, trajectory, dt)
+    run, peak = res.run, res.peak_rates
+    err_phi, scale_phi = res.phi_error, res.phi_scale
+    err_pos, err_psi, err_4 = res.position_error, res.heading_error, res.phidot4_error
     paragraphs = [
         thesis,
         choice,

@@ -5,7 +5,8 @@ A :class:`Piece` is one section of ``report.html``: its paragraphs, tables, one 
 yet written (:func:`mecanum.report.demo.build_demo` writes them all at the end, so a
 failure leaves nothing half-written). The helpers format numbers for the text: ``_g``
 to significant digits, ``_e`` an error in e-notation, ``_deg`` an angle in degrees,
-``_set`` a set of known wheels 1-based.
+``_set`` a set of known wheels 1-based; ``_closed_form_marks`` draws a closed form as
+markers on a figure's axes.
 """
 
 from __future__ import annotations
@@ -16,11 +17,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from mecanum.report.html import ReportTable
+from mecanum.studies.thesis import DEMO_DT, DEMO_T_END
 
-#: Output interval of every run of the demo [s].
-DEMO_DT = 0.01
-#: Time span of every figure [s]; the thesis' Table 2.1 uses 10 s, its figures do not say.
-DEMO_T_END = 10.0
+__all__ = ["COMMAND", "DEMO_DT", "DEMO_T_END", "GENERATOR", "Piece"]
+
+#: Closed forms are drawn as markers on every this many output rows.
+_MARK_EVERY = 50
 #: The ``command`` of every sidecar, and the function that made the files.
 COMMAND = ["mecanum", "demo"]
 GENERATOR = "mecanum.report.demo.build_demo"
@@ -52,18 +54,6 @@ def _e(x: float) -> str:
     return "0" if x == 0 else f"{x:.1e}"
 
 
-def _rel(a: float, b: float) -> float:
-    return abs(a - b) / abs(b) if b != 0 else abs(a - b)
-
-
-def _row_at(run, t: float) -> int:
-    """The output row of ``run`` at time ``t`` [s] (exactly on the grid, else an error)."""
-    i = int(np.argmin(np.abs(run.t - t)))
-    if abs(run.t[i] - t) > 1e-9:
-        raise RuntimeError(f"no output row at t = {t} s")
-    return i
-
-
 def _set(known) -> str:
     return "{" + ", ".join(str(k + 1) for k in known) + "}"
 
@@ -71,3 +61,16 @@ def _set(known) -> str:
 def _deg(a: float, digits: int = 5) -> str:
     d = math.degrees(float(a))
     return f"{_g(0.0 if abs(d) < 1e-9 else d, digits)}°"  # round-off around 0 shows as 0°
+
+
+def _closed_form_marks(ax, t, values, label: str) -> None:
+    ax.plot(
+        t[::_MARK_EVERY],
+        values[::_MARK_EVERY],
+        "o",
+        ms=4.5,
+        mfc="none",
+        mec="k",
+        mew=1.0,
+        label=label,
+    )

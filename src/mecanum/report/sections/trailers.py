@@ -8,29 +8,23 @@
 * Figs 2.19–2.21, scenario 4 with wheel 6 given, against its closed form.
 
 The thesis gives no simulation inputs (TR11): ours are in
-:mod:`~mecanum.report.sections.trailer_inputs`, and every section states them.
+:mod:`~mecanum.studies.thesis.trailer_inputs`, and every section states them. The runs
+and their checks are computed in :mod:`mecanum.studies.thesis.trailers`; this module
+renders them.
 """
 
 from __future__ import annotations
 
 import math
-import re
 
 import numpy as np
 
-from mecanum.articulated import ArticulatedModel, simulate_trailer
-from mecanum.errors import SingularConfigurationError
 from mecanum.geometry import RobotSpec
 from mecanum.plotting import figure_png, new_figure, plot_hitch_angle, plot_trailer_paths
-from mecanum.report.sections.dynamics import _closed_form_marks
-from mecanum.report.sections.piece import DEMO_T_END, Piece, _deg, _e, _g, _set
+from mecanum.report.sections.piece import Piece, _closed_form_marks, _deg, _e, _g, _set
 from mecanum.report.sections.trailer_inputs import (
-    HALF_TRACK,
-    PHIDOT6_SLOPE,
-    ROD_LENGTH,
     SCENARIO_4_PHIDOT6,
     TOW_RATE,
-    TOW_SLOPE,
     TOWED_THETA0,
     TR3_BETA0,
     TR3_MARGIN,
@@ -39,80 +33,31 @@ from mecanum.report.sections.trailer_inputs import (
     TR3_THETA0,
     TRAILER_ROLLERS_DEG,
     TRAILER_WHEEL_RADIUS,
-    rate_functions,
     run_columns,
-    thesis_trailer,
     trailer_sidecar,
 )
 from mecanum.report.sections.trailer_matrices import matrices_piece
+from mecanum.studies.thesis.trailers import scenario_2_run, scenario_4_run, singularity_run
 
 __all__ = ["pieces"]
-
-#: Span before t* over which the fold's power laws (T14) are fitted [s].
-FOLD_WINDOW = 0.2
-
-
-class _PrintedLateralRow(ArticulatedModel):
-    """Scenario 2 with its no-side-slip rows as printed: +l in the θ̇ column (ERRATA TR4).
-
-    The model's entry is −l by construction (hitch at G, joint at T); this model puts the
-    printed +l there and changes nothing else, so that its runs show what the printed
-    matrix does.
-    """
-
-    def constraint_matrix(self, q) -> np.ndarray:
-        A = super().constraint_matrix(q).copy()
-        for i, label in enumerate(self.mechanism.row_labels):
-            if label.endswith("no side slip"):
-                A[..., i, self.theta_index] = +self.trailer.rod_length
-        return A
 
 
 # -- scenario 1: the singular configuration (TR3) ---------------------------------------------
 
 
 def _singularity_piece(robot: RobotSpec, dt: float, dpi: int) -> Piece:
-    trailer = thesis_trailer(1)
-    texts = [TOW_RATE] * 3 + [TR3_PHIDOT5]
-    known = (0, 1, 2, 4)
-    kw = dict(known=known, dt=dt, beta0=TR3_BETA0, theta0=TR3_THETA0)
-    try:
-        simulate_trailer(robot, trailer, rate_functions(texts), t_end=TR3_T_END, **kw)
-    except SingularConfigurationError as exc:
-        message = str(exc)
-    else:
-        raise RuntimeError("the TR3 run did not reach its singular configuration")
-    found = re.match(r"t = (\S+) s", message)
-    if found is None:
-        raise RuntimeError(f"no time in the singular-configuration message: {message}")
-    t_star = float(found.group(1))
-    run = simulate_trailer(robot, trailer, rate_functions(texts), t_end=t_star - TR3_MARGIN, **kw)
-    model = ArticulatedModel.of(robot, trailer)
-    gamma = run.beta - run.theta
-    tau = t_star - run.t
-    # det A_U ∝ −l p cos(β − θ) (docs/theory/trailers.md §4) along the run.
-    q = np.column_stack([run.pose, run.beta, run.theta, run.wheel_angles])
-    A = model.constraint_matrix(q)[:, list(model.rows), :]
-    known_cols = {model.wheel_index[k] for k in known}
-    cols_u = [j for j in range(len(model.coordinates)) if j not in known_cols]
-    dets = np.linalg.det(A[..., cols_u])
-    ratio = dets / np.cos(gamma)
-    spread = float(np.ptp(ratio) / np.max(np.abs(ratio)))
-    # The fits use the samples of the last FOLD_WINDOW, at least the last three.
-    near = np.flatnonzero((tau > 0) & (tau < FOLD_WINDOW))
-    if near.size < 3:
-        near = np.arange(tau.size - 3, tau.size)
-    window = float(tau[near[0]])
-    slope_cos = float(np.polyfit(np.log(tau[near]), np.log(np.cos(gamma[near])), 1)[0])
-    slope_rate = float(np.polyfit(np.log(tau[near]), np.log(np.abs(run.beta_rate[near])), 1)[0])
-    analysis = model.known_set(known)
+    res = singularity_run(robot, dt)
+    trailer, texts, known = res.trailer, list(res.texts), res.known
+    message, t_star, run = res.message, res.t_star, res.run
+    gamma, tau, spread = res.gamma, res.tau, res.spread
+    window, slope_cos, slope_rate = res.window, res.slope_cos, res.slope_rate
     paragraphs = [
         "Thesis (§2.6 a., scenario 1: conventional trailer wheels, free joint): DOF = 4, and "
         "{1, 2, 3, 4} cannot be given ('an angular velocity other than φ̇4 should be chosen'). "
         "True, and incomplete (ERRATA TR3): every other 4-set is generically solvable, but "
         "three robot wheels with one trailer wheel are singular where the rod lies along "
         "the trailer axle — det A_U = −l p cos(β − θ) up to the robot block's constant. The "
-        f"model says: {analysis.description}.",
+        f"model says: {res.description}.",
         f"The run of TR3: φ̇1 = φ̇2 = φ̇3 = {TOW_RATE.replace('*', ' ')} (the thesis' scenario-2 "
         f"input; TR3 does not give the robot's rates), φ̇5 = {TR3_PHIDOT5.replace('*', ' ')} "
         f"rad/s, β0 = {TR3_BETA0:g} rad, θ0 = {TR3_THETA0:g} rad, ψ0 = 0, to "
@@ -210,32 +155,19 @@ def _same_view(*axes) -> None:
         a.set_ylim(min(y[0] for y in ys), max(y[1] for y in ys))
 
 
-def _towed(theta0: float, x: np.ndarray, sign: float) -> np.ndarray:
-    """tan(θ/2) = tan(θ0/2) e^(∓x/l), (T13): towed (sign −1) or, as printed, pushed (+1)."""
-    return 2 * np.arctan(math.tan(theta0 / 2) * np.exp(sign * x / ROD_LENGTH))
-
-
 def _scenario_2_piece(robot: RobotSpec, dt: float, dpi: int) -> Piece:
-    trailer = thesis_trailer(2)
-    texts = [TOW_RATE] * 3
-    kw = dict(known=(0, 1, 2), t_end=DEMO_T_END, dt=dt, theta0=TOWED_THETA0)
-    run = simulate_trailer(robot, trailer, rate_functions(texts), **kw)
-    printed = _PrintedLateralRow(robot, trailer).simulate(rate_functions(texts), **kw)
-    R, l, p, Rt = robot.wheels[0].radius, ROD_LENGTH, HALF_TRACK, TRAILER_WHEEL_RADIUS
+    res = scenario_2_run(robot, dt)
+    trailer, texts, run, printed = res.trailer, list(res.texts), res.run, res.printed
     t, x = run.t, run.pose[:, 0]
-    x_cf = R * t**2 / 4
-    th_cf = _towed(TOWED_THETA0, x, -1.0)
-    th_pr_cf = _towed(TOWED_THETA0, printed.pose[:, 0], +1.0)
-    err_x = float(np.max(np.abs(x - x_cf) / np.where(x_cf > 0, x_cf, 1.0)))
-    err_th = float(np.max(np.abs(run.theta - th_cf) / np.abs(th_cf)))
-    err_pr = float(np.max(np.abs(printed.theta - th_pr_cf) / np.abs(th_pr_cf)))
-    # Rolling rows with ψ ≡ 0, ẏ = 0, θ̇ = −ẋ sin θ / l: φ̇5,6 = ẋ (cos θ ± (p/l) sin θ)/R_t.
-    xd = run.velocity_world[:, 0]
-    rates_cf = np.column_stack(
-        [xd * (np.cos(th_cf) + s * p / l * np.sin(th_cf)) / Rt for s in (1, -1)]
+    x_cf, th_cf, th_pr_cf = res.x_closed_form, res.theta_closed_form, res.printed_theta_closed_form
+    err_x, err_th, err_pr = res.x_error, res.theta_error, res.printed_theta_error
+    xd, rates_cf, err_rates, rolling = (
+        res.speed,
+        res.rates_closed_form,
+        res.rates_error,
+        res.rolling,
     )
-    err_rates = float(np.max(np.abs(run.wheel_rates[:, 4:] - rates_cf)))
-    rolling = xd[-1] / Rt
+    Rt = TRAILER_WHEEL_RADIUS
     paragraphs = [
         "Thesis (§2.6 b., scenario 2: conventional trailer wheels, the rod fixed "
         "perpendicular to the axle): DOF = 3, 'φ1 through φ3 can still be chosen', and with "
@@ -354,38 +286,18 @@ def _scenario_2_piece(robot: RobotSpec, dt: float, dpi: int) -> Piece:
 
 
 def _scenario_4_piece(robot: RobotSpec, dt: float, dpi: int) -> Piece:
-    trailer = thesis_trailer(4)
-    texts = [TOW_RATE] * 3 + [SCENARIO_4_PHIDOT6]
-    known = (0, 1, 2, 5)
-    run = simulate_trailer(
-        robot, trailer, rate_functions(texts), known=known, t_end=DEMO_T_END, dt=dt, theta0=0.0
+    res = scenario_4_run(robot, dt)
+    trailer, texts, known, run = res.trailer, list(res.texts), res.known, res.run
+    t = run.t
+    a, k6, th_cf, th_inf, err_th = (
+        res.a,
+        res.k6,
+        res.theta_closed_form,
+        res.theta_inf,
+        res.theta_error,
     )
-    R, l, p, Rt = robot.wheels[0].radius, ROD_LENGTH, HALF_TRACK, TRAILER_WHEEL_RADIUS
-    d5, d6 = trailer.roller_angles
-    t, x = run.t, run.pose[:, 0]
-    # Row 6 with ψ ≡ 0, v_G = (ẋ, 0), ẋ = R(0.5 t), φ̇6 = c t: in s = x_G,
-    # dθ/ds = (a − sin(θ + δ6))/k6, a = 2 c R_t sin δ6 / R, k6 = l cos δ6 + p sin δ6; with
-    # w = tan((θ + δ6)/2) and the roots w1,2 = (1 ± √(1 − a²))/a of a w² − 2w + a:
-    # (w − w1)/(w − w2) = (w0 − w1)/(w0 − w2) e^(√(1 − a²) s/k6).
-    c_rate, c_tow = PHIDOT6_SLOPE, TOW_SLOPE
-    a = c_rate * Rt * math.sin(d6) / (R * c_tow)
-    k6 = l * math.cos(d6) + p * math.sin(d6)
-    k5 = l * math.cos(d5) - p * math.sin(d5)
-    root = math.sqrt(1 - a * a)
-    w1, w2 = (1 + root) / a, (1 - root) / a
-    w0 = math.tan((0.0 + d6) / 2)
-    r = (w0 - w1) / (w0 - w2) * np.exp(root * x / k6)
-    th_cf = 2 * np.arctan((w1 - r * w2) / (1 - r)) - d6
-    th_inf = math.asin(a) - d6
-    err_th = float(np.max(np.abs(run.theta - th_cf)))
-    # Fig 2.21: φ̇4 from the robot alone, φ̇4 = φ̇1 + φ̇2 − φ̇3 (kinematics.md (K8)).
-    r4 = run.wheel_rates[:, 0] + run.wheel_rates[:, 1] - run.wheel_rates[:, 2]
-    err_4 = float(np.max(np.abs(run.wheel_rates[:, 3] - r4)))
-    # Row 5: R_t sin δ5 φ̇5 = ẋ sin(θ + δ5) + θ̇ k5.
-    xd = run.velocity_world[:, 0]
-    r5 = (xd * np.sin(run.theta + d5) + run.theta_rate * k5) / (Rt * math.sin(d5))
-    err_5 = float(np.max(np.abs(run.wheel_rates[:, 4] - r5)))
-    rolling = R * c_tow / Rt
+    r4, r5, err_4, err_5 = res.rate4, res.rate5, res.rate4_error, res.rate5_error
+    rolling = res.rolling
     paragraphs = [
         "Thesis (§2.6 b., scenario 4: Mecanum trailer wheels, fixed joint): DOF = 4; with "
         "φ̇1, φ̇2, φ̇3 and φ̇6 given, Figs 2.19–2.21 show the robot's path, the trailer's path "
