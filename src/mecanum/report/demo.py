@@ -27,8 +27,9 @@ against its closed form or the power balance, and writes into one directory
 * ``<figure>.csv`` + ``<figure>.csv.json``: the data behind each figure, in the
   time-series format of ``docs/formats.md``.
 
-The sections are computed in :mod:`mecanum.report.sections` (one module per part of
-the thesis); this module assembles the page. Everything is computed and rendered in
+The sections are computed in :mod:`mecanum.studies.thesis` and rendered in
+:mod:`mecanum.report.sections` (one module per part of the thesis); this module
+assembles the page. Everything is computed and rendered in
 memory first; the files are then written atomically (``mecanum.io``), the CSVs first
 and the report last, so a failure never leaves a half-written report.
 """
@@ -54,7 +55,8 @@ from mecanum.report.interactive import (
 )
 from mecanum.report.results import parameter_table, robot_table
 from mecanum.report.sections import allocation, dynamics, kinematics, towing, trailers
-from mecanum.report.sections.allocation import (
+from mecanum.report.sections.piece import DEMO_DT, DEMO_T_END, Piece, _g
+from mecanum.studies.thesis.allocation import (
     DIAGONAL_CASES,
     GEAR_RATIOS,
     LISSAJOUS_PERIOD,
@@ -62,7 +64,7 @@ from mecanum.report.sections.allocation import (
     TURNING_RATE,
     dcx16s_robot,
 )
-from mecanum.report.sections.dynamics import (
+from mecanum.studies.thesis.dynamics import (
     D11_T_END,
     D11_TORQUES,
     DRIVE_VOLTAGE,
@@ -70,9 +72,8 @@ from mecanum.report.sections.dynamics import (
     off_centre_robot,
     thesis_unit_robot,
 )
-from mecanum.report.sections.kinematics import CIRCLE_PERIOD, CIRCLE_RADIUS, DIAGONAL_SPEED
-from mecanum.report.sections.piece import DEMO_DT, DEMO_T_END, Piece, _g
-from mecanum.report.sections.trailer_inputs import thesis_trailer
+from mecanum.studies.thesis.kinematics import CIRCLE_PERIOD, CIRCLE_RADIUS, DIAGONAL_SPEED
+from mecanum.studies.thesis.trailer_inputs import thesis_trailer
 
 __all__ = [
     "CIRCLE_PERIOD",

@@ -1,7 +1,7 @@
 """Demo section of §2.5, beyond the thesis: feasibility on the Maxon DCX 16 S at 6 V.
 
 The Lissajous on 100 mm wheels within the motor's nominal voltage
-(:func:`~mecanum.studies.thesis.allocation.feasibility_study`): the feasibility report,
+(:func:`~mecanum.studies.thesis.feasibility.feasibility_study`): the feasibility report,
 the time scaling, the slow-down each gear ratio needs, the power bound and the closed loop.
 """
 
@@ -19,7 +19,8 @@ from mecanum.report.sections.allocation_style import (
     _worst_violation,
 )
 from mecanum.report.sections.piece import Piece, _g
-from mecanum.studies.thesis.allocation import GEAR_RATIOS, LISSAJOUS_PERIOD, feasibility_study
+from mecanum.studies.thesis.allocation import GEAR_RATIOS, LISSAJOUS_PERIOD
+from mecanum.studies.thesis.feasibility import feasibility_study
 
 
 def _feasibility_piece(dt: float, dpi: int) -> Piece:

@@ -8,8 +8,9 @@ that :mod:`mecanum.report.sections` renders (text, tables, figures, CSVs):
   §2.3 is :mod:`mecanum.studies.roller_angle`);
 * :mod:`~mecanum.studies.thesis.dynamics` — §2.4, Figs 2.10, 2.11, the printed (8)–(10) and
   the voltage drive;
-* :mod:`~mecanum.studies.thesis.allocation` — §2.5, 'Figure 11', Figs 2.12–2.14, the energy
-  of other allocations and the feasibility on the Maxon DCX 16 S;
+* :mod:`~mecanum.studies.thesis.allocation` — §2.5, 'Figure 11', Figs 2.12–2.14 and the
+  energy of other allocations; :mod:`~mecanum.studies.thesis.feasibility` — the
+  feasibility on the Maxon DCX 16 S;
 * :mod:`~mecanum.studies.thesis.trailer_inputs`, :mod:`~mecanum.studies.thesis.trailer_rows`,
   :mod:`~mecanum.studies.thesis.trailer_model_rows`,
   :mod:`~mecanum.studies.thesis.trailer_matrices` and :mod:`~mecanum.studies.thesis.trailers`
