@@ -23,6 +23,7 @@ from mecanum.studies.sweep.vocabulary import (
     MOTOR_DATASHEET,
     MOTOR_ELECTRICAL,
     MOTOR_KEYS,
+    MOTOR_LIMIT_FIELDS,
     MOTOR_SHARED,
     WHEEL_FIELDS,
     canonical_name,
@@ -169,7 +170,7 @@ def _apply_motor(robot: RobotSpec, key: str, value: float) -> RobotSpec:
                 f"(it takes {', '.join([*MOTOR_SHARED, *keys])})"
             )
         kwargs = {arg: getattr(m, arg) for arg in (*MOTOR_SHARED.values(), *keys.values())}
-        kwargs.update(max_current=m.max_current, max_speed=m.max_speed)
+        kwargs.update({arg: getattr(m, arg) for arg in MOTOR_LIMIT_FIELDS})
         kwargs[MOTOR_KEYS[key]] = value
         return MotorSpec(**kwargs)
 

@@ -71,71 +71,91 @@ DISTRIBUTIONS = {
 }
 
 
-def robot_file_keys() -> dict[str, dict[str, str]]:
-    """The robot-file keys a parameter may set, per table: key → the spec field it sets.
+#: The number keys of the robot file, (table, key, spec field, group) in file order: a copy
+#: of ``mecanum.io.robot_keys.ROBOT_KEYS`` (section, key, field, group), which this layer may
+#: not import (``mecanum.io`` sits above ``mecanum.studies``). Read only through
+#: :func:`robot_file_fields`; ``tests/studies/test_sweep_vocabulary.py`` checks that it
+#: equals the robot file's own table.
+_ROBOT_FILE_NUMBERS = (
+    ("body", "mass_kg", "mass", "required"),
+    ("body", "inertia_kg_m2", "inertia", "required"),
+    ("wheels", "x_m", "x", "required"),
+    ("wheels", "y_m", "y", "required"),
+    ("wheels", "radius_m", "radius", "required"),
+    ("wheels", "roller_angle_deg", "roller_angle", "required"),
+    ("wheels", "heading_deg", "heading", "optional"),
+    ("wheels", "mass_kg", "mass", "optional"),
+    ("wheels", "inertia_axle_kg_m2", "inertia_axle", "optional"),
+    ("wheels", "inertia_vertical_kg_m2", "inertia_vertical", "optional"),
+    ("motor", "nominal_voltage_V", "nominal_voltage", "voltage"),
+    ("motor", "nominal_torque_Nm", "nominal_torque", "datasheet"),
+    ("motor", "nominal_speed_rad_s", "nominal_speed", "datasheet"),
+    ("motor", "stall_torque_Nm", "stall_torque", "datasheet"),
+    ("motor", "resistance_ohm", "resistance", "electrical"),
+    ("motor", "torque_constant_Nm_A", "torque_constant", "electrical"),
+    ("motor", "back_emf_constant_V_s_rad", "back_emf_constant", "electrical_optional"),
+    ("motor", "gear_ratio", "gear_ratio", "optional"),
+    ("motor", "efficiency", "efficiency", "optional"),
+    ("motor", "max_current_A", "max_current", "optional"),
+    ("motor", "max_speed_rad_s", "max_speed", "optional"),
+)
 
-    ``"wheels"``: a ``[[wheels]]`` key → :class:`~mecanum.geometry.WheelSpec` field;
-    ``"body"``: a ``[body]`` key → :class:`~mecanum.geometry.BodySpec` field;
-    ``"motor"``, ``"motor.datasheet"``, ``"motor.electrical"``: a ``[motor]`` key →
-    :class:`~mecanum.motor.MotorSpec` argument — the keys of either form of a motor, then
-    those of a motor given by its datasheet values, then those of one given by its
-    electrical constants. The motor's limits (``max_current_A``, ``max_speed_rad_s``) are
-    not swept. Keys in the order of ``docs/formats.md``.
+
+def robot_file_fields(section: str, *groups: str) -> dict[str, str]:
+    """The number keys of one table of a robot file: key → the spec field it sets, file order.
+
+    Parameters
+    ----------
+    section : {"body", "wheels", "motor"}
+        The table: ``[body]`` (:class:`~mecanum.geometry.BodySpec` fields), ``[[wheels]]``
+        (:class:`~mecanum.geometry.WheelSpec` fields) or ``[motor]``
+        (:class:`~mecanum.motor.MotorSpec` arguments).
+    *groups : str
+        Only the keys of these groups (``"required"``, ``"optional"``; a motor's
+        ``"voltage"``, ``"datasheet"``, ``"electrical"``, ``"electrical_optional"``,
+        ``"optional"``); every key when none is given.
 
     Notes
     -----
-    The one place the sweep knows the robot file's keys. It is a copy of the tables of
-    :mod:`mecanum.io.robot_file` (which this layer may not import: ``mecanum.io`` sits above
-    ``mecanum.studies``), until the robot file's key table lives where studies can read it.
+    The robot file's table (``mecanum.io.robot_keys.robot_file_keys(section, *groups,
+    kind="number")``, its ``field`` per key) read from the one place this layer may:
+    a copy, checked against the table by the tests, until the table sits below
+    ``mecanum.studies`` in the layers.
 
     Examples
     --------
-    >>> list(robot_file_keys()["body"].items())
-    [('mass_kg', 'mass'), ('inertia_kg_m2', 'inertia')]
+    >>> robot_file_fields("body")
+    {'mass_kg': 'mass', 'inertia_kg_m2': 'inertia'}
+    >>> list(robot_file_fields("motor", "datasheet"))
+    ['nominal_torque_Nm', 'nominal_speed_rad_s', 'stall_torque_Nm']
     """
     return {
-        "wheels": {
-            "x_m": "x",
-            "y_m": "y",
-            "radius_m": "radius",
-            "roller_angle_deg": "roller_angle",
-            "heading_deg": "heading",
-            "mass_kg": "mass",
-            "inertia_axle_kg_m2": "inertia_axle",
-            "inertia_vertical_kg_m2": "inertia_vertical",
-        },
-        "body": {"mass_kg": "mass", "inertia_kg_m2": "inertia"},
-        "motor": {
-            "nominal_voltage_V": "nominal_voltage",
-            "gear_ratio": "gear_ratio",
-            "efficiency": "efficiency",
-        },
-        "motor.datasheet": {
-            "nominal_torque_Nm": "nominal_torque",
-            "nominal_speed_rad_s": "nominal_speed",
-            "stall_torque_Nm": "stall_torque",
-        },
-        "motor.electrical": {
-            "resistance_ohm": "resistance",
-            "torque_constant_Nm_A": "torque_constant",
-            "back_emf_constant_V_s_rad": "back_emf_constant",
-        },
+        key: field
+        for table, key, field, group in _ROBOT_FILE_NUMBERS
+        if table == section and (not groups or group in groups)
     }
 
 
-_KEYS = robot_file_keys()
+#: The motor's limits are kept as they are: a sweep does not vary them.
+_MOTOR_LIMITS = ("max_current_A", "max_speed_rad_s")
 # Keys of one wheel that a parameter may set (robot-file key → WheelSpec field).
-WHEEL_FIELDS = _KEYS["wheels"]
+WHEEL_FIELDS = robot_file_fields("wheels")
 # Keys that may be set on every wheel at once (``wheels.KEY``): not the position or heading.
 ALL_WHEEL_KEYS = tuple(k for k in WHEEL_FIELDS if k not in ("x_m", "y_m", "heading_deg"))
 _ALIASES = {"roller_angle_deg": "wheels.roller_angle_deg", "radius_m": "wheels.radius_m"}
 LAYOUT_KEYS = ("l1_m", "l2_m", "d1_m", "d2_m", "l_m", "d_m")
-BODY_FIELDS = {f"body.{key}": field for key, field in _KEYS["body"].items()}
-# motor.KEY → MotorSpec argument, per form of the motor.
-MOTOR_SHARED = _KEYS["motor"]
-MOTOR_DATASHEET = _KEYS["motor.datasheet"]
-MOTOR_ELECTRICAL = _KEYS["motor.electrical"]
+BODY_FIELDS = {f"body.{key}": field for key, field in robot_file_fields("body").items()}
+# motor.KEY → MotorSpec argument: the keys of either form of a motor, then those of each form.
+MOTOR_SHARED = {
+    key: field
+    for key, field in robot_file_fields("motor", "voltage", "optional").items()
+    if key not in _MOTOR_LIMITS
+}
+MOTOR_DATASHEET = robot_file_fields("motor", "datasheet")
+MOTOR_ELECTRICAL = robot_file_fields("motor", "electrical", "electrical_optional")
 MOTOR_KEYS = {**MOTOR_SHARED, **MOTOR_DATASHEET, **MOTOR_ELECTRICAL}
+# The MotorSpec arguments of the limits, carried over unchanged when a motor key is swept.
+MOTOR_LIMIT_FIELDS = tuple(robot_file_fields("motor")[key] for key in _MOTOR_LIMITS)
 
 #: What a parameter name may be, for messages and the docs.
 PARAMETER_HELP = (
