@@ -1,0 +1,271 @@
+"""The kinematic jobs: forward (known wheel rates), inverse (a trajectory) and the layout."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from mecanum.jobs._inputs import (
+    Integrated,
+    RobotJob,
+    expression_problems,
+    known_wheel_problems,
+    nonfinite_problems,
+    parse,
+)
+from mecanum.jobs.base import JobResult, Naming, Problem, literal
+from mecanum.jobs.summary import fmt
+
+__all__ = ["ForwardJob", "InverseJob", "LayoutJob", "layout_data"]
+
+
+def _pose(x0: float, y0: float, psi0: float) -> dict[str, float]:
+    return {"x_m": x0, "y_m": y0, "psi_rad": psi0}
+
+
+@dataclass(frozen=True, kw_only=True)
+class ForwardJob(Integrated, RobotJob):
+    """Drive with the rates of known wheels; integrate the pose (``mecanum forward``).
+
+    Parameters
+    ----------
+    robot : RobotSpec
+    robot_source : str, default ""
+        The robot and where it came from (:class:`~mecanum.jobs._inputs.RobotJob`).
+    rates : tuple of str
+        The rate [rad/s] of each known wheel, an expression in t.
+    known : tuple of int, optional
+        The 1-based numbers of the known wheels, one per rate; default the first
+        ``len(rates)`` wheels.
+    t_end, dt, t_start : float
+        The output grid [s] (:class:`~mecanum.jobs._inputs.Timed`).
+    method, step, rtol
+        The integrator (:class:`~mecanum.jobs._inputs.Integrated`).
+    x0, y0 : float, default 0
+        Initial position of G [m], world frame.
+    psi0 : float, default 0
+        Initial heading [rad].
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> job = ForwardJob(robot=preset("thesis"), rates=("1", "1", "1"), t_end=1.0, dt=0.5)
+    >>> job.problems()
+    []
+    >>> list(job.run().columns)[:4]
+    ['t_s', 'x_m', 'y_m', 'psi_rad']
+    """
+
+    kind = "forward"
+    command = "forward"
+
+    rates: tuple[str, ...]
+    known: tuple[int, ...] | None = None
+    x0: float = 0.0
+    y0: float = 0.0
+    psi0: float = 0.0
+
+    def known_wheels(self) -> tuple[int, ...]:
+        """The 1-based known wheels (the default filled in)."""
+        return tuple(range(1, len(self.rates) + 1)) if self.known is None else self.known
+
+    def problems(self) -> list[Problem]:
+        """Grid, integrator, rate expressions, known wheels; then whether they determine the
+        motion (a known set that cannot is bad input, decided before integrating)."""
+        found = nonfinite_problems(self) + self.integration_problems()
+        for i, text in enumerate(self.rates, 1):
+            found += expression_problems(text, f"{{rates}}[{i}]")
+        robot = self.robot
+        if self.known is None:
+            if len(self.rates) > robot.n_wheels:
+                found.append(
+                    Problem.about(
+                        f"{{rates}} gives {len(self.rates)} expressions but robot "
+                        f"{literal(repr(robot.name))} has {robot.n_wheels} wheels"
+                    )
+                )
+        else:
+            found += known_wheel_problems(robot, self.known, len(self.rates))
+        if found:
+            return found
+        from mecanum.errors import SingularConfigurationError
+        from mecanum.kinematics import KinematicModel
+
+        known = self.known_wheels()
+        try:
+            KinematicModel.of(robot).solver(tuple(k - 1 for k in known))
+        except SingularConfigurationError as exc:
+            words = " ".join(str(k) for k in known)
+            return [Problem(f"{{known}} {words}: {literal(str(exc))}", ("known",))]
+        return []
+
+    def _run(self, naming: Naming) -> JobResult:
+        from mecanum import simulate
+
+        known = self.known_wheels()
+        rates = [parse(text, naming("{rates}") + f"[{i}]") for i, text in enumerate(self.rates, 1)]
+        run = simulate.simulate_forward(
+            self.robot,
+            rates,
+            known=tuple(k - 1 for k in known),
+            t_end=self.t_end,
+            dt=self.dt,
+            t_start=self.t_start,
+            initial_pose=(self.x0, self.y0, self.psi0),
+            **self.solver_options(),
+        )
+        inputs = {
+            "rates": list(self.rates),
+            "known_wheels": list(known),
+            "initial_pose": _pose(self.x0, self.y0, self.psi0),
+        }
+        return run_result(self, run, inputs, summary=(final_pose(run),))
+
+
+@dataclass(frozen=True, kw_only=True)
+class InverseJob(Integrated, RobotJob):
+    """Follow a trajectory of G: the wheel rates and angles (``mecanum inverse``).
+
+    Parameters
+    ----------
+    robot, robot_source
+        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+    x, y : str
+        x(t), y(t) of the centre of mass [m], world frame, expressions in t.
+    psi : str, default "0"
+        The heading ψ(t) [rad], an expression in t.
+    t_end, dt, t_start, method, step, rtol
+        The grid [s] and the integrator of the wheel angles.
+    """
+
+    kind = "inverse"
+    command = "inverse"
+
+    x: str
+    y: str
+    psi: str = "0"
+
+    def problems(self) -> list[Problem]:
+        """Grid, integrator, and every bad expression (not just the first)."""
+        found = nonfinite_problems(self) + self.integration_problems()
+        for name in ("x", "y", "psi"):
+            found += expression_problems(getattr(self, name), f"{{{name}}}")
+        return found
+
+    def _run(self, naming: Naming) -> JobResult:
+        from mecanum.simulate import inverse_trajectory
+
+        run = inverse_trajectory(
+            self.robot,
+            trajectory(self, naming),
+            t_end=self.t_end,
+            dt=self.dt,
+            t_start=self.t_start,
+            **self.solver_options(),
+        )
+        rates = abs(run.wheel_rates)
+        row, wheel = divmod(int(rates.argmax()), rates.shape[1])
+        summary = (
+            f"max |wheel rate| {fmt(rates[row, wheel])} rad/s (wheel {wheel + 1} at "
+            f"t={fmt(run.t[row])} s)",
+        )
+        inputs = {"trajectory": {"x": self.x, "y": self.y, "psi": self.psi}}
+        return run_result(self, run, inputs, summary=summary)
+
+
+def trajectory(job, naming: Naming, names: tuple[str, str, str] = ("x", "y", "psi")):
+    """The ExpressionTrajectory of a job's x, y, psi texts, named in ``naming``'s words."""
+    from mecanum.trajectory import ExpressionTrajectory
+
+    texts = [getattr(job, n) for n in names]
+    return ExpressionTrajectory.from_strings(
+        *texts, names=tuple(naming(f"{{{n}}}") for n in ("x", "y", "psi"))
+    )
+
+
+def final_pose(run) -> str:
+    """``final pose x=... m, y=... m, psi=... rad`` of a run's last row."""
+    x, y, psi = run.pose[-1]
+    return f"final pose x={fmt(x)} m, y={fmt(y)} m, psi={fmt(psi)} rad"
+
+
+def run_result(
+    job,
+    run,
+    inputs: dict[str, Any],
+    *,
+    summary: tuple[str, ...],
+    columns: dict | None = None,
+    extra: dict[str, Any] | None = None,
+    warnings: tuple[str, ...] = (),
+) -> JobResult:
+    """The result of a simulated run: its columns and its sidecar, in the contract's order.
+
+    The sidecar is the robot entries, ``inputs``, the grid, the solver, then ``extra``.
+    """
+    sidecar = {
+        **job.start_sidecar(run.robot),
+        **inputs,
+        "t_start_s": job.t_start,
+        "t_end_s": job.t_end,
+        "dt_s": job.dt,
+        "solver": run.solver,
+        **(extra or {}),
+    }
+    return JobResult(
+        job=job,
+        value=run,
+        columns=run.columns() if columns is None else columns,
+        sidecar=sidecar,
+        summary=summary,
+        warnings=warnings,
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class LayoutJob(RobotJob):
+    """What a wheel layout can do: degrees of freedom, conditioning (``mecanum layout``).
+
+    Parameters
+    ----------
+    robot, robot_source
+        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+
+    The result's value is the :class:`~mecanum.kinematics.KinematicReport`; its summary the
+    description in words; :func:`layout_data` gives it as JSON-ready data.
+    """
+
+    kind = "layout"
+    command = "layout"
+
+    def problems(self) -> list[Problem]:
+        """None: every loaded robot has a layout."""
+        return []
+
+    def _run(self, naming: Naming) -> JobResult:
+        from mecanum.kinematics import KinematicModel
+
+        report = KinematicModel.of(self.robot).report()
+        summary = (f"robot {self.robot.name!r}: {report.describe()}",)
+        return JobResult(job=self, value=report, summary=summary)
+
+
+def layout_data(result: JobResult) -> dict[str, Any]:
+    """The layout report of a :class:`LayoutJob` result as JSON-ready data."""
+    report = result.value
+    return {
+        "robot": result.job.robot.name,
+        "n_wheels": report.n_wheels,
+        "degrees_of_freedom": report.dof,
+        "rank": report.rank,
+        "singular_values": list(report.singular_values),
+        "condition_number": report.condition_number
+        if math.isfinite(report.condition_number)
+        else None,
+        "length_scale_m": report.length_scale,
+        "uncontrolled_twists": [list(v) for v in report.uncontrolled],
+        "compatibility": [[float(c) for c in row] for row in report.compatibility],
+        "description": report.describe(),
+    }
+
