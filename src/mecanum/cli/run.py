@@ -1,25 +1,25 @@
 """The ``run`` command: a scenario file run end to end (``docs/scenarios.md``, ``docs/cli.md``).
 
 ``mecanum run SCENARIO.toml [--out DIR] [--force] [--json]`` reads the scenario
-(:func:`mecanum.io.scenario.load_scenario`), translates it into the command line of the
-command that does its analysis (``forward``, ``inverse``, ``simulate``, ``allocate``,
-``trailer``, ``trailer --dynamics``, ``roller-study``) and calls that command's handler:
-the same checks, the same library calls, the same CSV and sidecar. The handler writes
-into a private staging directory; the figures and the report are drawn from the result
-it computed (``args.result``, :func:`mecanum.cli._common.keep_result`); only when all of
-it succeeded are the files moved into DIR together (:func:`mecanum.io.atomic.write_together`),
+(:func:`mecanum.io.scenario.load_scenario`) and translates it into the job of its analysis
+(:mod:`mecanum.jobs`: ``forward``, ``inverse``, ``simulate``, ``allocate``, ``trailer``,
+``towing``, ``roller-study``) — the job the command of the same name builds from its
+flags: the same checks, the same library calls, the same CSV and sidecar. The job's
+problems are rendered in the scenario's words (``[analysis] t_end_s``, ``[inputs]
+wheel_rates_rad_s``, ...). The CSV, its sidecar and the report are written into a
+private staging directory, the figures drawn from the job's result; only when all of it
+succeeded are the files moved into DIR together (:func:`mecanum.io.atomic.write_together`),
 so a failed run writes nothing. The sidecar records the scenario file's text and the
 equivalent plain command.
 
-On the terminal the command prints the handler's own lines and a short summary table;
+On the terminal the command prints the command's own lines and a short summary table;
 when stdout is not a terminal only the table; with ``--json`` one JSON object.
 """
 
 from __future__ import annotations
 
 import argparse
-import contextlib
-import io
+import dataclasses
 import json
 import re
 import shutil
@@ -38,79 +38,84 @@ from mecanum.cli._common import (
 )
 from mecanum.errors import ComputationError, ConfigError, InputError, SingularConfigurationError
 
-__all__ = ["STOP_MARGIN_S", "add_parser", "command_line", "run_scenario"]
+__all__ = [
+    "STOP_MARGIN_S",
+    "add_parser",
+    "equivalent_command",
+    "run_scenario",
+    "scenario_job",
+    "scenario_names",
+]
 
 #: ``stop_at_singular``: the rows end this long before the singular time t* [s]. At t* the
 #: unknown rates are infinite (they grow like 1/√(t* − t), ERRATA TR3); 1 µs before it they
 #: are finite and the integrator still meets its tolerance (the demo's TR3 margin).
 STOP_MARGIN_S = 1e-6
 
-#: The command of each analysis kind, with the switches it implies.
-_COMMANDS = {
-    "forward": ("forward",),
-    "inverse": ("inverse",),
-    "simulate": ("simulate",),
-    "allocate": ("allocate",),
-    "trailer": ("trailer",),
-    "towing": ("trailer", "--dynamics"),
-    "roller-study": ("roller-study",),
+#: ``[analysis]`` key → the job field it sets (``stop_at_singular`` is the run's own).
+_ANALYSIS_FIELDS = {
+    "t_start_s": "t_start",
+    "t_end_s": "t_end",
+    "dt_s": "dt",
+    "method": "method",
+    "step_s": "step",
+    "rtol": "rtol",
+    "known": "known",
+    "x0_m": "x0",
+    "y0_m": "y0",
+    "psi0_rad": "psi0",
+    "xdot0_m_s": "xdot0",
+    "ydot0_m_s": "ydot0",
+    "psidot0_rad_s": "psidot0",
+    "beta0_rad": "beta0",
+    "theta0_rad": "theta0",
+    "mu": "mu",
+    "objective": "objective",
+    "max_voltage_V": "max_voltage",
+    "max_current_A": "max_current",
+    "max_wheel_speed_rad_s": "max_wheel_speed",
+    "limits": "limits",
+    "scale_to_limits": "scale_to_limits",
+    "closed_loop": "closed_loop",
+    "scenario": "scenario",
+    "bearing_friction_N_m_s_rad": "bearing_friction",
+    "deltas_deg": "deltas_deg",
 }
-#: ``[analysis]`` key → flag of the command (values: numbers, choices, wheel lists).
-_ANALYSIS_FLAGS = {
-    "t_start_s": "--t-start",
-    "t_end_s": "--t-end",
-    "dt_s": "--dt",
-    "method": "--method",
-    "step_s": "--step",
-    "rtol": "--rtol",
-    "known": "--known",
-    "x0_m": "--x0",
-    "y0_m": "--y0",
-    "psi0_rad": "--psi0",
-    "xdot0_m_s": "--xdot0",
-    "ydot0_m_s": "--ydot0",
-    "psidot0_rad_s": "--psidot0",
-    "beta0_rad": "--beta0",
-    "theta0_rad": "--theta0",
-    "mu": "--mu",
-    "objective": "--objective",
-    "max_voltage_V": "--max-voltage",
-    "max_current_A": "--max-current",
-    "max_wheel_speed_rad_s": "--max-wheel-speed",
-    "scenario": "--scenario",
-    "bearing_friction_N_m_s_rad": "--bearing-friction",
-    "deltas_deg": "--deltas-deg",
+#: ``[inputs]`` key → (InputsSpec field, job field).
+_INPUT_FIELDS = {
+    "wheel_rates_rad_s": ("wheel_rates", "rates"),
+    "torques_Nm": ("torques", "torques"),
+    "voltages_V": ("voltages", "voltages"),
+    "x_m": ("x", "x"),
+    "y_m": ("y", "y"),
+    "psi_rad": ("psi", "psi"),
 }
-#: ``[analysis]`` switches: key → (flag, the value that gives the flag).
-_ANALYSIS_SWITCHES = {
+#: How the scenario names the job fields that are no key of its own.
+_OTHER_NAMES = {
+    "robot": "[robot]",
+    "trailer": "[trailer]",
+    "analyze": "[analysis]",
+    "dynamics": '[analysis] kind = "towing"',
+}
+#: The scenario's words for every job field, for the job's problems.
+_NAMES = {
+    **{field: f"[analysis] {key}" for key, field in _ANALYSIS_FIELDS.items()},
+    **{field: f"[inputs] {key}" for key, (_, field) in _INPUT_FIELDS.items()},
+    **_OTHER_NAMES,
+}
+
+#: The run's words for the fields its result's summary names: the summary holds the lines
+#: the analysis' own command prints (``no limits checked (--no-limits)``), in its words.
+_SUMMARY_NAMES = {"limits": "--no-limits"}
+
+#: The command of each job kind for the equivalent command, with the switches it implies.
+_COMMANDS = {"towing": ("trailer", "--dynamics")}
+#: Job switches: field → (flag, the value that gives the flag).
+_SWITCHES = {
     "limits": ("--no-limits", False),
     "scale_to_limits": ("--scale-to-limits", True),
     "closed_loop": ("--closed-loop", True),
 }
-#: ``[inputs]`` key → (InputsSpec field, flag).
-_INPUT_FLAGS = {
-    "wheel_rates_rad_s": ("wheel_rates", "--rates"),
-    "torques_Nm": ("torques", "--torques"),
-    "voltages_V": ("voltages", "--voltages"),
-    "x_m": ("x", "--x"),
-    "y_m": ("y", "--y"),
-    "psi_rad": ("psi", "--psi"),
-}
-#: Messages of the commands name their flags; a scenario's user reads its keys instead.
-_FLAG_KEYS = {
-    **{flag: f"[analysis] {key}" for key, flag in _ANALYSIS_FLAGS.items()},
-    **{flag: f"[analysis] {key}" for key, (flag, _) in _ANALYSIS_SWITCHES.items()},
-    **{flag: f"[inputs] {key}" for key, (_, flag) in _INPUT_FLAGS.items()},
-    "--robot": "[robot]",
-    "--trailer": "[trailer]",
-    "--dynamics": '[analysis] kind = "towing"',
-    "--analyze": "[analysis]",
-}
-_FLAG_PATTERN = re.compile(
-    r"(?<![\w-])("
-    + "|".join(re.escape(f) for f in sorted(_FLAG_KEYS, key=len, reverse=True))
-    + r")(?![\w-])"
-)
 
 
 def add_parser(commands: Commands) -> None:
@@ -118,9 +123,9 @@ def add_parser(commands: Commands) -> None:
     f = commands.add(
         "run",
         "run a scenario file end to end: robot, inputs, analysis, outputs",
-        "Read a scenario TOML file (docs/scenarios.md) and run its analysis with the command "
-        "it names (forward, inverse, simulate, allocate, trailer, towing, roller-study): write "
-        "DIR/<name>.csv with its sidecar, the figures it asks for and, if asked, "
+        "Read a scenario TOML file (docs/scenarios.md) and run its analysis as the command "
+        "it names would (forward, inverse, simulate, allocate, trailer, towing, roller-study): "
+        "write DIR/<name>.csv with its sidecar, the figures it asks for and, if asked, "
         "DIR/report.html; print a summary table.",
     )
     f.parser.add_argument("scenario", metavar="SCENARIO.toml", help="the scenario file")
@@ -135,11 +140,11 @@ def add_parser(commands: Commands) -> None:
     f.parser.set_defaults(handler=run_scenario)
 
 
-# -- the scenario as a command line -------------------------------------------------------
+# -- the scenario as a job ----------------------------------------------------------------
 
 
 def _text(value: Any) -> list[str]:
-    """A setting's value as command-line tokens (floats exactly: repr reads back bit for bit)."""
+    """A value as command-line tokens (floats exactly: repr reads back bit for bit)."""
     if isinstance(value, tuple):
         return [t for v in value for t in _text(v)]
     if isinstance(value, float):
@@ -147,16 +152,20 @@ def _text(value: Any) -> list[str]:
     return [str(value)]
 
 
-def command_line(scenario, *, robot: str, trailer: str | None, out: str) -> list[str]:
-    """The arguments of the command that runs ``scenario`` (after the program name).
+def scenario_job(scenario):
+    """The job of ``scenario``'s analysis: its robot, trailer, settings and inputs.
 
     Parameters
     ----------
     scenario : ScenarioSpec
-    robot, trailer : str
-        The ``--robot`` and ``--trailer`` values (a preset, or a file).
-    out : str
-        The ``--out`` value (absent for a roller study without a CSV).
+        A scenario file, read and checked (:func:`mecanum.io.scenario.load_scenario`).
+
+    Returns
+    -------
+    mecanum.jobs.Job
+        The job of kind ``scenario.analysis.kind`` with the keys the scenario gives (the
+        job's defaults for the others); the robot and trailer named as the scenario names
+        them (:attr:`~mecanum.io.scenario.ScenarioSpec.robot_label`).
 
     Examples
     --------
@@ -165,67 +174,104 @@ def command_line(scenario, *, robot: str, trailer: str | None, out: str) -> list
     ... schema_version = 1
     ... [analysis]
     ... kind = "forward"
-    ... known = [1, 2, 3]
+    ... known = [1, 1, 2]
     ... t_end_s = 10
-    ... dt_s = 0.1
-    ... x0_m = -0.5
+    ... dt_s = 0.5
     ... [inputs]
     ... wheel_rates_rad_s = ["0", "t", "-t"]
     ... ''', source="s.toml")
-    >>> " ".join(command_line(s, robot="thesis", trailer=None, out="s.csv"))[:58]
-    'forward --robot thesis --known 1 2 3 --t-end 10.0 --dt 0.1'
-    >>> command_line(s, robot="thesis", trailer=None, out="s.csv")[-7:]
-    ['-0.5', '--rates', '0', 't', '-t', '--out', 's.csv']
+    >>> job = scenario_job(s)
+    >>> job.kind, job.known, job.t_end, job.rates
+    ('forward', (1, 1, 2), 10.0, ('0', 't', '-t'))
+    >>> [p.render(scenario_names()) for p in job.problems()]
+    ['[analysis] known: wheel 1 is given 2 times']
     """
-    argv = [*_COMMANDS[scenario.analysis.kind], "--robot", robot]
-    if trailer is not None:
-        argv += ["--trailer", trailer]
+    from mecanum.jobs import job_for
+
+    fields: dict[str, Any] = {"robot": scenario.robot, "robot_source": scenario.robot_label}
+    if scenario.trailer is not None:
+        fields["trailer"] = scenario.trailer
+        fields["trailer_source"] = scenario.trailer_label
     for key, value in scenario.analysis.settings:
-        if key in _ANALYSIS_FLAGS:
-            argv += [_ANALYSIS_FLAGS[key], *_text(value)]
-        elif key in _ANALYSIS_SWITCHES:
-            flag, gives = _ANALYSIS_SWITCHES[key]
+        if key in _ANALYSIS_FIELDS:
+            fields[_ANALYSIS_FIELDS[key]] = value
+    for given, field in _INPUT_FIELDS.values():
+        value = getattr(scenario.inputs, given)
+        if value is not None:
+            fields[field] = value
+    return job_for(scenario.analysis.kind, **fields)
+
+
+def scenario_names() -> dict[str, str]:
+    """The scenario's words for the job fields: ``{"t_end": "[analysis] t_end_s", ...}``."""
+    return dict(_NAMES)
+
+
+def equivalent_command(scenario, job, csv: str | Path) -> list[str] | None:
+    """The plain command that writes the same CSV as ``job``, from the job's fields.
+
+    The flags of the settings and inputs the scenario gives, in its order, with the job's
+    values; None when the robot or the trailer is given inline (no file to name).
+
+    Parameters
+    ----------
+    scenario : ScenarioSpec
+    job : mecanum.jobs.Job
+        The scenario's job (:func:`scenario_job`), perhaps with another ``t_end``.
+    csv : path
+        The ``--out`` value.
+    """
+    if scenario.robot_source is None or (
+        scenario.trailer is not None and scenario.trailer_source is None
+    ):
+        return None
+    kind = scenario.analysis.kind
+    argv = ["mecanum", *_COMMANDS.get(kind, (kind,)), "--robot", scenario.robot_source]
+    if scenario.trailer is not None:
+        argv += ["--trailer", scenario.trailer_source]
+    given = [_ANALYSIS_FIELDS[k] for k, _ in scenario.analysis.settings if k in _ANALYSIS_FIELDS]
+    given += [f for g, f in _INPUT_FIELDS.values() if getattr(scenario.inputs, g) is not None]
+    for field in given:
+        value = getattr(job, field)
+        if field in _SWITCHES:
+            flag, gives = _SWITCHES[field]
             if value == gives:
                 argv.append(flag)
-    for field, flag in _INPUT_FLAGS.values():
-        value = getattr(scenario.inputs, field)
-        if value is not None:
-            argv += [flag, *(value if isinstance(value, tuple) else (value,))]
-    return [*argv, "--out", out]
-
-
-def _parse(argv: list[str]) -> argparse.Namespace:
-    """The namespace the command line would give ``argv`` (its parser, its defaults)."""
-    from mecanum.cli import _build_parser
-    from mecanum.cli._common import join_values
-
-    parser, kinds = _build_parser()
-    args = parser.parse_args(join_values(argv, kinds))
-    args.argv = list(argv)
-    return args
+        else:
+            # the command's flag of a field: argparse's dest rule backwards (t_end: --t-end)
+            argv += ["--" + field.replace("_", "-"), *_text(value)]
+    return [*argv, "--out", str(csv)]
 
 
 # -- messages ------------------------------------------------------------------------------
 
 
-def _in_scenario_words(problems: list[str], scenario, replace: dict[str, str]) -> list[str]:
-    """The command's messages with its flags named as the scenario's keys, staging paths out."""
-    out = []
-    for line in problems:
-        for old, new in replace.items():
-            line = line.replace(old, new)
-        line = _FLAG_PATTERN.sub(lambda m: _FLAG_KEYS[m.group(1)], line)
-        out.append(line if line.startswith(scenario.source) else f"{scenario.source}: {line}")
-    return out
+def _in_scenario(problems: list[str], scenario) -> list[str]:
+    """Each line starting with the scenario file."""
+    return [p if p.startswith(scenario.source) else f"{scenario.source}: {p}" for p in problems]
 
 
 def _singular_time(exc: SingularConfigurationError) -> float | None:
-    """t* of a "t = ... s: ... singular configuration" message, or None."""
+    """t* of the failure: its ``t``, else read from a "t = ... s: ..." message.
+
+    The message is read only while the library raises the error without its time.
+    """
+    if exc.t is not None:
+        return exc.t
     found = re.match(r"t = (\S+) s", str(exc))
     try:
         return float(found.group(1)) if found else None
     except ValueError:
         return None
+
+
+def _computation(exc: ComputationError, scenario) -> ComputationError:
+    """The same failure, its message starting with the scenario file, its fields kept."""
+    fields = {"t": exc.t, "state": exc.state, "wheel": exc.wheel, "kind": exc.kind}
+    try:
+        return type(exc)(f"{scenario.source}: {exc}", **fields)
+    except TypeError:  # a subclass with another constructor: keep the class family
+        return ComputationError(f"{scenario.source}: {exc}", **fields)
 
 
 # -- the command -----------------------------------------------------------------------------
@@ -245,9 +291,13 @@ def run_scenario(args: argparse.Namespace) -> int:
     out = out_dir(args.out, "--out", problems, force=args.force, names=names)
     if problems:
         raise UsageError(problems=problems)
+    job = scenario_job(scenario)
+    found = job.problems()
+    if found:
+        raise ConfigError(problems=_in_scenario([p.render(_NAMES) for p in found], scenario))
     stage = Path(tempfile.mkdtemp(prefix="mecanum-run-"))
     try:
-        done = _run_staged(scenario, stage, out)
+        done = _run(scenario, job)
         files = _outputs(scenario, done, stage, out, args)
         out.mkdir(exist_ok=True)
         from mecanum.io.atomic import write_together
@@ -270,126 +320,85 @@ def _output_names(scenario) -> tuple[str, ...]:
     return tuple(names)
 
 
-def _run_staged(scenario, stage: Path, out: Path) -> dict[str, Any]:
-    """Run the scenario's command with its outputs in ``stage``; what it did."""
-    from mecanum.io.robot_file import robot_to_toml
-    from mecanum.io.trailer_file import trailer_to_toml
-
-    replace: dict[str, str] = {}
-    robot = scenario.robot_source
-    if robot is None:  # inline tables: the command reads them from a robot file
-        path = stage / "robot.toml"
-        path.write_text(robot_to_toml(scenario.robot), encoding="utf-8")
-        robot = str(path)
-        replace[robot] = scenario.robot_label
-    trailer = scenario.trailer_source
-    if scenario.trailer is not None and trailer is None:
-        path = stage / "trailer.toml"
-        path.write_text(trailer_to_toml(scenario.trailer), encoding="utf-8")
-        trailer = str(path)
-        replace[trailer] = scenario.trailer_label
-    replace[str(stage)] = str(out)
-    staged_csv = str(stage / scenario.outputs.csv)
-    argv = command_line(scenario, robot=robot, trailer=trailer, out=staged_csv)
-    done: dict[str, Any] = {"argv": argv, "replace": replace, "singular": None}
+def _run(scenario, job) -> dict[str, Any]:
+    """Run the job (to just before a singular configuration if the scenario asks); what it did."""
+    done: dict[str, Any] = {"job": job, "singular": None}
     try:
-        args, details = _call(argv, scenario, replace)
+        done["result"] = _run_job(job, scenario)
     except SingularConfigurationError as exc:
         t_star = _singular_time(exc)
-        t_start = scenario.analysis.get("t_start_s", 0.0)
         if not scenario.analysis.get("stop_at_singular") or t_star is None:
             raise _computation(exc, scenario) from exc
-        if not t_star - STOP_MARGIN_S > t_start:
+        if not t_star - STOP_MARGIN_S > job.t_start:
             raise _computation(exc, scenario) from exc
-        # Rerun to just before t*: the rows up to the singular configuration.
-        i = argv.index("--t-end")
-        argv = [*argv[: i + 1], repr(t_star - STOP_MARGIN_S), *argv[i + 2 :]]
-        done["argv"] = argv
+        # Run again to just before t*: the rows up to the singular configuration.
+        job = dataclasses.replace(job, t_end=t_star - STOP_MARGIN_S)
+        done["job"] = job
         done["singular"] = {"t_s": t_star, "message": str(exc)}
-        args, details = _call(argv, scenario, replace)
-    done["args"] = args
-    done["details"] = [_replace(line, replace) for line in details]
+        done["result"] = _run_job(job, scenario)
+    for line in done["result"].warnings:
+        print(f"mecanum: warning: {line}", file=sys.stderr)
     return done
 
 
-def _replace(line: str, replace: dict[str, str]) -> str:
-    for old, new in replace.items():
-        line = line.replace(old, new)
-    return line
+def _run_job(job, scenario):
+    """``job.run()`` in the scenario's words; its failures starting with the scenario file."""
+    from mecanum.jobs import Naming
 
-
-def _computation(exc: ComputationError, scenario) -> ComputationError:
-    """The same failure, its message starting with the scenario file."""
     try:
-        return type(exc)(f"{scenario.source}: {exc}")
-    except TypeError:  # a subclass with another constructor: keep the class family
-        return ComputationError(f"{scenario.source}: {exc}")
-
-
-def _call(argv: list[str], scenario, replace: dict[str, str]):
-    """Call the command's handler on ``argv``; (its namespace, the lines it printed)."""
-    try:
-        args = _parse(argv)
-    except InputError as exc:  # a value the command's parser refuses
-        raise ConfigError(problems=_in_scenario_words(lines(exc), scenario, replace)) from exc
-    buffer = io.StringIO()
-    try:
-        with contextlib.redirect_stdout(buffer):
-            args.handler(args)
+        return job.run(naming=Naming({**_NAMES, **_SUMMARY_NAMES}))
     except InputError as exc:
-        raise ConfigError(problems=_in_scenario_words(lines(exc), scenario, replace)) from exc
+        raise ConfigError(problems=_in_scenario(lines(exc), scenario)) from exc
     except SingularConfigurationError:
         raise  # the caller decides: stop_at_singular, or exit 1
     except ComputationError as exc:
         raise _computation(exc, scenario) from exc
-    return args, buffer.getvalue().splitlines()
 
 
 # -- outputs ---------------------------------------------------------------------------------
 
 
-def _equivalent_command(scenario, done: dict[str, Any], out: Path) -> list[str] | None:
-    """The plain command that writes the same CSV (None when robot or trailer is inline)."""
-    if scenario.robot_source is None or (
-        scenario.trailer is not None and scenario.trailer_source is None
-    ):
-        return None
-    argv = list(done["argv"])
-    argv[-1] = str(out / scenario.outputs.csv)
-    return ["mecanum", *argv]
+def _details(result, csv: Path) -> list[str]:
+    """The lines the analysis' own command prints, naming the CSV ``csv``."""
+    if result.job.kind == "roller-study":
+        return [*"\n".join(result.summary).splitlines(), f"wrote {csv}"]
+    wrote = f"wrote {csv} ({result.rows} rows, {len(result.columns)} columns)"
+    if result.job.kind == "allocate":
+        return [*result.summary, wrote]
+    return ["; ".join((wrote, *result.summary))]
 
 
 def _outputs(scenario, done: dict[str, Any], stage: Path, out: Path, args) -> dict[str, bytes]:
     """Every file of the run, by name: CSV, sidecar (with the scenario), figures, report."""
-    from mecanum.io.results import read_timeseries_csv
+    from mecanum.jobs import write_result
 
+    result = done["result"]
     csv = stage / scenario.outputs.csv
-    sidecar = json.loads((stage / (scenario.outputs.csv + ".json")).read_text(encoding="utf-8"))
-    sidecar["command"] = ["mecanum", *args.argv]
-    sidecar["robot_source"] = scenario.robot_label
-    if scenario.trailer is not None:
-        sidecar["trailer_source"] = scenario.trailer_label
+    try:
+        side_path = write_result(result, csv, command=["mecanum", *args.argv])
+    except OSError as exc:
+        raise UsageError(f"--out {out}: cannot write: {exc.strerror or exc}") from exc
+    sidecar = json.loads(side_path.read_text(encoding="utf-8"))
     sidecar["scenario_file"] = {
         "path": scenario.source,
         "name": scenario.name,
         "analysis": scenario.analysis.kind,
-        "equivalent_command": _equivalent_command(scenario, done, out),
+        "equivalent_command": equivalent_command(scenario, done["job"], out / scenario.outputs.csv),
         "stopped_at_singular": done["singular"],
         "text": scenario.text,
     }
-    columns = read_timeseries_csv(csv)
-    done["columns"] = columns
+    done["columns"] = result.columns
     done["sidecar"] = sidecar
+    done["details"] = _details(result, out / scenario.outputs.csv)
     done["summary"] = _summary(scenario, done)
     side_bytes = (json.dumps(sidecar, indent=2, ensure_ascii=False) + "\n").encode("utf-8")
-    (stage / (scenario.outputs.csv + ".json")).write_bytes(side_bytes)
+    side_path.write_bytes(side_bytes)
     files = {scenario.outputs.csv: csv.read_bytes(), scenario.outputs.csv + ".json": side_bytes}
-    result = done["args"].result
-    figures = {name: _figure_png(name, result) for name in scenario.outputs.figures}
+    figures = {name: _figure_png(name, result.value) for name in scenario.outputs.figures}
     for name, png in figures.items():
         files[f"{scenario.name}-{name}.png"] = png
     if scenario.outputs.report:
-        files["report.html"] = _report(scenario, done, figures, result, csv)
+        files["report.html"] = _report(scenario, done, figures, result.value, csv)
     return files
 
 
@@ -515,7 +524,7 @@ def _static_report(scenario, done: dict[str, Any], figures: dict[str, bytes], re
         "No external resources: this page works offline.",
     )
     settings = [(f"[analysis] {k}", " ".join(_text(v))) for k, v in scenario.analysis.settings]
-    for key, (field, _) in _INPUT_FLAGS.items():
+    for key, (field, _) in _INPUT_FIELDS.items():
         value = getattr(scenario.inputs, field)
         if value is not None:
             settings.append(
