@@ -21,13 +21,8 @@ from mecanum.cli import main
 from mecanum.errors import ConfigError, InputError
 from mecanum.io.sweep_spec import load_sweep_spec, parse_sweep_toml
 from mecanum.io.sweep_store import read_results_csv
-from mecanum.studies.sweep import (
-    InlineBackend,
-    ProcessBackend,
-    SweepResult,
-    run_list,
-    run_sweep,
-)
+from mecanum.studies.sweep import SweepResult, run_list
+from mecanum.sweeps import InlineBackend, ProcessBackend, run_sweep
 
 ROOT = Path(__file__).parents[2]
 EXAMPLE = ROOT / "examples" / "sweep-roller-angle.toml"
@@ -314,7 +309,7 @@ def test_dask_cluster_on_loopback_equals_this_process(tmp_path, capsys):
         host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True,
         dashboard_address=":0",  # any free port: 8787 may be taken on a shared machine
     ) as cluster:  # fmt: skip
-        from mecanum.studies.sweep import DaskBackend
+        from mecanum.sweeps import DaskBackend
 
         backend = DaskBackend(cluster.scheduler_address)
         backend.open()
@@ -335,7 +330,7 @@ def test_dask_cluster_on_loopback_equals_this_process(tmp_path, capsys):
 
 def test_unreachable_scheduler_is_an_input_error():
     pytest.importorskip("distributed")
-    from mecanum.studies.sweep import DaskBackend
+    from mecanum.sweeps import DaskBackend
 
     with pytest.raises(InputError, match=r"--scheduler tcp://127\.0\.0\.1:9: cannot connect"):
         DaskBackend("tcp://127.0.0.1:9", timeout=0.5).open()

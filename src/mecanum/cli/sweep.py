@@ -111,7 +111,7 @@ def _load_spec(text: str, problems: list[str]):
 
 
 def _backend(flags: dict[str, Any]):
-    from mecanum.studies.sweep import DaskBackend, InlineBackend, ProcessBackend
+    from mecanum.sweeps import DaskBackend, InlineBackend, ProcessBackend
 
     if flags["scheduler"] is not None:
         backend = DaskBackend(flags["scheduler"])
@@ -186,7 +186,7 @@ def run_sweep_command(args: argparse.Namespace) -> int:
 
 def _run(spec, backend, store, finished, flags, out):
     """The sweep, each new chunk stored as it arrives; a failure of the machinery is exit 1."""
-    from mecanum.studies.sweep import run_sweep
+    from mecanum.sweeps import run_sweep
 
     out.mkdir(exist_ok=True)
     store.write_manifest()

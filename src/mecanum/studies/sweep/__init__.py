@@ -1,4 +1,4 @@
-"""Parameter sweeps: one analysis per point of a grid or of a seeded random sample.
+"""Parameter sweeps specified: one analysis per point of a grid or of a seeded random sample.
 
 A sweep (:class:`SweepSpec`) takes a base robot, a list of parameters in the robot
 file's vocabulary (``roller_angle_deg``, ``l1_m``, ``body.mass_kg``, ``motor``, …,
@@ -9,26 +9,19 @@ run (:data:`OBJECTIVES`). The run list is a pure function of the spec
 last parameter varying fastest; a random sample draws ``samples`` values per parameter
 from ``numpy.random.default_rng(seed)``, parameter after parameter in the order given.
 
-Runs are cut into chunks of ``chunk_size`` consecutive runs; :func:`run_chunk` — a pure
-function of the spec and the chunk number, the only function any backend executes —
-evaluates one chunk. The same chunk therefore gives bit-identical numbers in this
-process (:class:`InlineBackend`), in local worker processes (:class:`ProcessBackend`)
-and on a Dask cluster (:class:`DaskBackend`). A run that fails (an invalid robot drawn
-at random, a singular layout, a diverging simulation) is recorded in its row — NaN
-objectives and the error message — and the sweep goes on.
-
-:func:`run_sweep` drives a backend over the chunks not finished yet and hands each
-finished chunk to a callback as it arrives, so that the caller can store it (the
-command line writes it atomically to ``OUT_DIR/chunks/``: an interrupted sweep resumes
-where it stopped). This package computes only: it reads and writes no file.
+Runs are cut into chunks of ``chunk_size`` consecutive runs (:func:`chunk_bounds`); a run
+that fails is recorded in its row (NaN objectives and the error message) and the sweep goes
+on. A chunk's results are a :class:`ChunkResult`, the sweep's table a :class:`SweepResult`
+(:func:`assemble`). This package specifies and tabulates only: it runs nothing, reads and
+writes no file. Running a sweep — each point a job of :mod:`mecanum.jobs`, the chunks on
+a backend — is :mod:`mecanum.sweeps` (``run_sweep``, ``run_chunk``, ``evaluate_run``,
+``InlineBackend``, ``ProcessBackend``, ``DaskBackend``), a layer above the jobs.
 
 Modules: :mod:`~mecanum.studies.sweep.vocabulary` (analyses, objectives, parameter
 names), :mod:`~mecanum.studies.sweep.spec` (the specs), :mod:`~mecanum.studies.sweep.runs`
 (the run list and the chunks), :mod:`~mecanum.studies.sweep.parameters` (one run's robot),
 :mod:`~mecanum.studies.sweep.objectives` (an objective's value),
-:mod:`~mecanum.studies.sweep.evaluate` (one run, one chunk),
-:mod:`~mecanum.studies.sweep.results` (the chunk and sweep results),
-:mod:`~mecanum.studies.sweep.backends` (where chunks run, and :func:`run_sweep`).
+:mod:`~mecanum.studies.sweep.results` (the chunk and sweep results).
 
 Examples
 --------
@@ -40,14 +33,12 @@ Examples
 ...                             t_end=1.0, dt=0.5),),
 ...     objectives=("peak_wheel_rate_rad_s",),
 ... )
->>> run_sweep(spec).objectives[:, 0].round(9).tolist()  # forward at v: φ̇ = v/R, any δ
-[10.0, 10.0]
+>>> run_list(spec), spec.n_chunks
+([(30.0,), (45.0,)], 2)
 """
 
 from __future__ import annotations
 
-from mecanum.studies.sweep.backends import DaskBackend, InlineBackend, ProcessBackend, run_sweep
-from mecanum.studies.sweep.evaluate import evaluate_run, run_chunk
 from mecanum.studies.sweep.parameters import apply_parameter, apply_parameters
 from mecanum.studies.sweep.results import ChunkResult, SweepResult, assemble
 from mecanum.studies.sweep.runs import chunk_bounds, run_list, run_rows
@@ -68,10 +59,7 @@ __all__ = [
     "OBJECTIVES",
     "PARAMETER_HELP",
     "ChunkResult",
-    "DaskBackend",
-    "InlineBackend",
     "ParameterSpec",
-    "ProcessBackend",
     "ScenarioSpec",
     "SweepResult",
     "SweepSpec",
@@ -83,9 +71,6 @@ __all__ = [
     "check_parameter_name",
     "chunk_bounds",
     "default_chunk_size",
-    "evaluate_run",
-    "run_chunk",
     "run_list",
     "run_rows",
-    "run_sweep",
 ]

@@ -1,4 +1,11 @@
-"""One run of a sweep, and one chunk of runs: the analysis of each run and its objectives.
+"""One point of a sweep as a job, one run, and one chunk of runs with their objectives.
+
+Each run applies its parameter values to the base robot
+(:func:`~mecanum.studies.sweep.apply_parameters`), builds the job of its scenario's
+analysis (:func:`point_job`: an :class:`~mecanum.jobs.AllocateJob`,
+:class:`~mecanum.jobs.SimulateJob` or :class:`~mecanum.jobs.InverseJob`, the same job the
+command of that name builds), runs it, and reads the objectives from the library's result
+(:func:`~mecanum.studies.sweep.objectives.objective_value`).
 
 :func:`run_chunk` — a pure function of the spec and the chunk number, the only function
 any backend executes — evaluates one chunk, so the same chunk gives bit-identical numbers
@@ -9,7 +16,6 @@ and the sweep goes on.
 
 from __future__ import annotations
 
-import functools
 import math
 import warnings
 from collections.abc import Sequence
@@ -18,54 +24,53 @@ import numpy as np
 
 from mecanum.errors import MecanumError
 from mecanum.geometry import RobotSpec
+from mecanum.jobs import Job, job_for
 from mecanum.studies.sweep.objectives import objective_value
 from mecanum.studies.sweep.parameters import apply_parameters
 from mecanum.studies.sweep.results import ChunkResult
 from mecanum.studies.sweep.runs import chunk_bounds, run_rows
 from mecanum.studies.sweep.spec import ScenarioSpec, SweepSpec
 
-__all__ = ["evaluate_run", "run_chunk"]
+__all__ = ["evaluate_run", "point_job", "run_chunk"]
 
 
-@functools.lru_cache(maxsize=32)
-def _trajectory(x: str, y: str, psi: str):
-    from mecanum.trajectory import ExpressionTrajectory
+def point_job(robot: RobotSpec, scenario: ScenarioSpec) -> Job:
+    """The job of one sweep point: ``scenario``'s analysis of ``robot``.
 
-    return ExpressionTrajectory.from_strings(x, y, psi, names=("x", "y", "psi"))
+    Parameters
+    ----------
+    robot : RobotSpec
+        The run's robot (the base robot with the run's parameters applied).
+    scenario : ScenarioSpec
+        The run's scenario: ``allocate`` (the allocation without limits, as the thesis'),
+        ``inverse`` or ``simulate``, on the grid t_start, t_start + dt, …, t_end [s].
 
+    Returns
+    -------
+    mecanum.jobs.Job
+        The job of kind ``scenario.analysis``, its fields the scenario's.
 
-@functools.lru_cache(maxsize=32)
-def _functions(texts: tuple[str, ...], what: str):
-    from mecanum.expressions import parse_expression
-
-    return tuple(
-        parse_expression(text, name=f"{what}[{i}]") for i, text in enumerate(texts, start=1)
-    )
-
-
-def _analyse(robot: RobotSpec, s: ScenarioSpec):
-    """The result object of the scenario's analysis for ``robot``."""
-    from mecanum.simulate import output_times
-
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> s = ScenarioSpec(name="s", analysis="inverse", x="0.1*t", y="0", t_end=1.0, dt=0.5)
+    >>> job = point_job(preset("thesis"), s)
+    >>> job.kind, job.x, job.problems()
+    ('inverse', '0.1*t', [])
+    >>> job.run().value.wheel_rates[-1].round(9).tolist()  # φ̇ = v/R
+    [10.0, 10.0, 10.0, 10.0]
+    """
+    s = scenario
+    fields = {"robot": robot, "t_start": s.t_start, "t_end": s.t_end, "dt": s.dt}
     if s.analysis == "allocate":
-        from mecanum.allocation import allocate
-
-        t = output_times(s.t_start, s.t_end, s.dt)
-        return allocate(robot, _trajectory(s.x, s.y, s.psi), t, objective=s.objective)
-    if s.analysis == "inverse":
-        from mecanum.simulate import inverse_trajectory
-
-        return inverse_trajectory(robot, _trajectory(s.x, s.y, s.psi), t_start=s.t_start,
-                                  t_end=s.t_end, dt=s.dt, rtol=s.rtol)  # fmt: skip
-    from mecanum.simulate import simulate_dynamics
-
-    drive = "torques" if s.torques is not None else "voltages"
-    funcs = _functions(s.torques if s.torques is not None else s.voltages, drive)
-    return simulate_dynamics(
-        robot, **{drive: funcs}, t_start=s.t_start, t_end=s.t_end, dt=s.dt,
-        initial_pose=s.initial_pose, initial_velocity_world=s.initial_velocity_world,
-        rtol=s.rtol,
-    )  # fmt: skip
+        fields.update(x=s.x, y=s.y, psi=s.psi, objective=s.objective, limits=False)
+    elif s.analysis == "inverse":
+        fields.update(x=s.x, y=s.y, psi=s.psi, rtol=s.rtol)
+    else:
+        (x0, y0, psi0), (xdot0, ydot0, psidot0) = s.initial_pose, s.initial_velocity_world
+        fields.update(torques=s.torques, voltages=s.voltages, rtol=s.rtol)
+        fields.update(x0=x0, y0=y0, psi0=psi0, xdot0=xdot0, ydot0=ydot0, psidot0=psidot0)
+    return job_for(s.analysis, **fields)
 
 
 #: What a failed run may raise and still be recorded in its row: mecanum's own errors and
@@ -94,7 +99,7 @@ def evaluate_run(spec: SweepSpec, values: Sequence[float | str]) -> tuple[tuple[
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             robot, scenario = apply_parameters(spec, values)
-            result = _analyse(robot, scenario)
+            result = point_job(robot, scenario).run().value
             out = tuple(objective_value(name, result, scenario) for name in spec.objectives)
         return out, ""
     except _RUN_FAILURES as exc:

@@ -1,6 +1,6 @@
 """Where a sweep's chunks run — this process, local processes, a Dask cluster — and the driver.
 
-Every backend executes :func:`~mecanum.studies.sweep.evaluate.run_chunk` and nothing else,
+Every backend executes :func:`~mecanum.sweeps.points.run_chunk` and nothing else,
 so a chunk's numbers do not depend on where it ran. :func:`run_sweep` drives a backend over
 the chunks not finished yet and hands each finished chunk to a callback as it arrives, so
 that the caller can store it (the command line writes it atomically to ``OUT_DIR/chunks/``:
@@ -14,9 +14,9 @@ import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
 
 from mecanum.errors import InputError
-from mecanum.studies.sweep.evaluate import run_chunk
 from mecanum.studies.sweep.results import ChunkResult, SweepResult, assemble
 from mecanum.studies.sweep.spec import SweepSpec
+from mecanum.sweeps.points import run_chunk
 
 __all__ = ["DaskBackend", "InlineBackend", "ProcessBackend", "run_sweep"]
 
