@@ -10,16 +10,19 @@ trajectory of expressions in ``t`` and a time grid::
      "t_end_s": 10, "dt_s": 0.05}
 
 It is checked by the same code as the command line's (the robot through
-:func:`~mecanum.io.robot_file.robot_from_dict`, the expressions through
-:func:`~mecanum.expressions.parse_expression`), so a request gets the same messages as a
-robot file or a flag would; the problems are raised together as one
-:class:`RequestError`. Nothing in a request is ever executed as code, and nothing in it
-names a file on the server.
+:func:`~mecanum.io.robot_file.robot_from_dict`, the rest by the job it becomes), so a
+request gets the same messages as a robot file or a flag would; the problems are raised
+together as one :class:`RequestError`. Nothing in a request is ever executed as code,
+and nothing in it names a file on the server.
 
-The cost of a request is bounded before any work is done: at most ``max_samples`` time
-samples and ``max_t_end_s`` simulated seconds (:class:`Limits`); the computation then
-runs in chunks of samples and stops with a :class:`RequestError` if it passes
-``max_seconds`` of wall time.
+A request becomes one job (:mod:`mecanum.jobs`): the energy-optimal torques of
+``mecanum allocate`` without limits (:class:`~mecanum.jobs.AllocateJob`) for a robot with
+a ``[body]``, the wheel rates of ``mecanum inverse`` (:class:`~mecanum.jobs.InverseJob`)
+for one without; the job's problems are rendered with the request's keys
+(``trajectory.x``, ``t_end_s``). The cost of a request is bounded before any work is
+done: at most ``max_samples`` time samples and ``max_t_end_s`` simulated seconds
+(:class:`Limits`); an answer that took more than ``max_seconds`` of wall time is refused
+with a :class:`RequestError`.
 """
 
 from __future__ import annotations
@@ -38,8 +41,15 @@ __all__ = ["DEFAULT_LIMITS", "Limits", "RequestError", "explore", "preset_robot"
 #: Keys a request may have.
 _REQUEST_KEYS = ("robot", "trajectory", "t_end_s", "dt_s")
 _TRAJECTORY_KEYS = ("x", "y", "psi")
-#: Samples per chunk of the computation: the wall-time limit is checked between chunks.
-_CHUNK = 500
+#: The request's words for the fields of its job.
+_NAMES = {
+    "robot": "robot",
+    "x": "trajectory.x",
+    "y": "trajectory.y",
+    "psi": "trajectory.psi",
+    "t_end": "t_end_s",
+    "dt": "dt_s",
+}
 
 
 @dataclass(frozen=True)
@@ -53,7 +63,8 @@ class Limits:
     max_t_end_s : float
         Simulated time [s].
     max_seconds : float
-        Wall time of one computation [s]; a request that takes longer is refused.
+        Wall time of one computation [s]; a request that takes longer is refused (checked
+        before the job runs and when it returns).
     max_expression_chars : int
         Length of each trajectory expression.
     max_body_bytes : int
@@ -117,10 +128,12 @@ def _show(value: Any) -> str:
 
 
 def _parse(request: Any, limits: Limits):
-    """(robot, trajectory, times) of a request, or RequestError with every problem."""
+    """The job of a request, or RequestError with every problem.
+
+    The request's form (keys, types, lengths, the limits) is checked here; the rest by the
+    job (:meth:`~mecanum.jobs.Job.problems`), rendered with the request's keys.
+    """
     from mecanum.io.robot_file import robot_from_dict
-    from mecanum.simulate._integrate import output_times
-    from mecanum.trajectory import ExpressionTrajectory
 
     if not isinstance(request, dict):
         raise RequestError([f"the request must be a JSON object, got {type(request).__name__}"])
@@ -136,6 +149,7 @@ def _parse(request: Any, limits: Limits):
     if problems:
         raise RequestError(problems)
 
+    failed: set[str] = set()  # fields whose problem is said already
     robot = None
     if not isinstance(request["robot"], dict):
         problems.append(
@@ -146,41 +160,36 @@ def _parse(request: Any, limits: Limits):
             robot = robot_from_dict(request["robot"], source="robot")
         except InputError as exc:
             problems.extend(getattr(exc, "problems", None) or [str(exc)])
+    if robot is None:
+        failed.add("robot")
 
-    trajectory = None
+    texts = {}
     traj = request["trajectory"]
     if not isinstance(traj, dict):
         problems.append(f"trajectory must be an object with x, y, psi, got {_show(traj)}")
+        failed.update(_TRAJECTORY_KEYS)
     else:
         bad = sorted(set(traj) - set(_TRAJECTORY_KEYS))
         if bad:
             problems.append(f"trajectory: unknown key(s) {', '.join(bad)}; it has x, y, psi")
-        texts, usable = [], True
         for key in _TRAJECTORY_KEYS:
             text = traj.get(key, "0")
             if not isinstance(text, str):
                 problems.append(
                     f"trajectory.{key} must be a text (an expression in t), got {_show(text)}"
                 )
-                usable = False
+                failed.add(key)
             elif len(text) > limits.max_expression_chars:
                 problems.append(
                     f"trajectory.{key} has {len(text)} characters; at most "
                     f"{limits.max_expression_chars}"
                 )
-                usable = False
-            texts.append(text)
-        if usable:
-            try:
-                trajectory = ExpressionTrajectory.from_strings(
-                    *texts, names=tuple(f"trajectory.{k}" for k in _TRAJECTORY_KEYS)
-                )
-            except InputError as exc:
-                problems.extend(getattr(exc, "problems", None) or str(exc).splitlines())
+                failed.add(key)
+            else:
+                texts[key] = text
 
     t_end = _number(request["t_end_s"], "t_end_s", problems)
     dt = _number(request["dt_s"], "dt_s", problems)
-    times = None
     if t_end is not None and dt is not None:
         if not 0 < t_end <= limits.max_t_end_s:
             problems.append(f"t_end_s must be in (0, {limits.max_t_end_s:g}] s, got {t_end:g}")
@@ -192,13 +201,27 @@ def _parse(request: Any, limits: Limits):
                 f"{limits.max_samples} (raise dt_s)"
             )
         else:
-            try:
-                times = output_times(0.0, t_end, dt)
-            except InputError as exc:
-                problems.append(str(exc))
-    if problems:
-        raise RequestError(problems)
-    return robot, trajectory, times
+            job = _job(robot, texts, t_end, dt, failed)
+            problems += [p.render(_NAMES) for p in job.problems() if not failed & set(p.fields)]
+            if not problems:
+                return job
+    raise RequestError(problems)
+
+
+def _job(robot, texts: dict[str, str], t_end: float, dt: float, failed: set[str]):
+    """The request's job: the allocation without limits with a [body], else the inverse."""
+    from mecanum.jobs import AllocateJob, InverseJob
+
+    fields = {
+        "robot": robot,
+        "robot_source": "robot",
+        **{key: texts.get(key, "0") for key in _TRAJECTORY_KEYS},
+        "t_end": t_end,
+        "dt": dt,
+    }
+    if robot is not None and robot.body is not None:
+        return AllocateJob(**fields, objective="torque", limits=False)
+    return InverseJob(**fields)
 
 
 def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
@@ -206,8 +229,9 @@ def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
 
     Wheel rates are the exact inverse kinematics of the trajectory (K5); the torques are
     the minimum-Σ M² allocation of the rigid-body dynamics (A1)–(A4), with the voltages and
-    currents of the robot's motors when it has them. A robot without ``[body]`` gets the
-    kinematics only, with a note saying why.
+    currents of the robot's motors when it has them — the job of ``mecanum allocate
+    --no-limits``. A robot without ``[body]`` gets the kinematics only (the job of
+    ``mecanum inverse``), with a note saying why.
 
     Parameters
     ----------
@@ -236,96 +260,60 @@ def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
     """
     from mecanum.errors import ComputationError
     from mecanum.io.robot_file import robot_to_dict
-    from mecanum.kinematics import KinematicModel
+    from mecanum.jobs import Naming
 
     started = time.monotonic()
-    robot, trajectory, t = _parse(request, limits)
-    model = KinematicModel.of(robot)
-    dynamics = robot.body is not None
+    job = _parse(request, limits)
+    robot = job.robot
     notes: list[str] = []
-    allocation = None
-    if dynamics:
-        from mecanum.allocation import AllocationModel
-
-        try:
-            allocation = AllocationModel(robot)
-        except InputError as exc:
-            notes.append(f"no torques: {exc}")
-        except ComputationError as exc:
-            raise RequestError([f"robot: {exc}"]) from None
-    else:
+    if job.kind != "allocate":
         notes.append("no torques: the robot has no [body] (mass and inertia)")
-    has_motors = allocation is not None and all(
-        robot.motor_of(i) is not None for i in range(len(robot.wheels))
-    )
-
-    pose_parts, rate_parts, torque_parts, volt_parts, curr_parts = [], [], [], [], []
+    _check_time(started, limits)
     try:
-        for start in range(0, t.size, _CHUNK):
-            if time.monotonic() - started > limits.max_seconds:
-                raise RequestError(
-                    [
-                        f"the computation took longer than {limits.max_seconds:g} s; "
-                        "shorten t_end_s or raise dt_s"
-                    ]
-                )
-            tc = t[start : start + _CHUNK]
-            pose = np.asarray(trajectory.pose(tc), dtype=float)
-            vel = np.asarray(trajectory.velocity(tc), dtype=float)
-            rates = model.inverse_world(vel, pose[:, 2])
-            bad = ~np.all(np.isfinite(rates), axis=1) | ~np.all(np.isfinite(pose), axis=1)
-            if bad.any():
-                k = int(np.argmax(bad))
-                raise RequestError([f"the trajectory is not finite at t = {tc[k]:.6g} s"])
-            pose_parts.append(pose)
-            rate_parts.append(rates)
-            if allocation is not None:
-                res = allocation.inverse_dynamics(trajectory, tc)
-                torque_parts.append(res.torques)
-                if has_motors:
-                    volts = allocation.voltages(res.torques, res.wheel_rates)
-                    volt_parts.append(volts)
-                    curr_parts.append(allocation.currents(volts, res.wheel_rates))
+        value = job.run(naming=Naming(_NAMES)).value
     except ComputationError as exc:
         raise RequestError([str(exc)]) from None
     except InputError as exc:
-        if isinstance(exc, RequestError):
-            raise
         raise RequestError(getattr(exc, "problems", None) or [str(exc)]) from None
+    _check_time(started, limits)
+    # The library refuses a trajectory that is not finite at a sample (naming it and t).
+    pose, rates = value.pose, value.wheel_rates
+    torques = getattr(value, "torques", None)
+    voltages = getattr(value, "voltages", None)
+    currents = getattr(value, "currents", None)
 
-    pose = np.concatenate(pose_parts)
-    rates = np.concatenate(rate_parts)
+    def per_wheel(a):
+        return None if a is None else [a[:, i].tolist() for i in range(a.shape[1])]
 
-    def per_wheel(parts):
-        if not parts:
-            return None
-        a = np.concatenate(parts)
-        return [a[:, i].tolist() for i in range(a.shape[1])]
-
-    torques = per_wheel(torque_parts)
-    voltages = per_wheel(volt_parts)
     summary = {"peak_wheel_rate_rad_s": float(np.abs(rates).max())}
     if torques is not None:
-        summary["peak_torque_Nm"] = float(np.abs(np.concatenate(torque_parts)).max())
+        summary["peak_torque_Nm"] = float(np.abs(torques).max())
     if voltages is not None:
-        summary["peak_voltage_V"] = float(np.abs(np.concatenate(volt_parts)).max())
+        summary["peak_voltage_V"] = float(np.abs(voltages).max())
         nominal = [robot.motor_of(i).nominal_voltage for i in range(len(robot.wheels))]
-        over = [
-            i + 1
-            for i in range(len(nominal))
-            if np.abs(np.concatenate(volt_parts)[:, i]).max() > nominal[i]
-        ]
+        over = [i + 1 for i in range(len(nominal)) if np.abs(voltages[:, i]).max() > nominal[i]]
         if over:
             notes.append("above the nominal voltage: wheel(s) " + ", ".join(map(str, over)))
     return {
-        "t": t.tolist(),
+        "t": value.t.tolist(),
         "pose": {"x": pose[:, 0].tolist(), "y": pose[:, 1].tolist(), "psi": pose[:, 2].tolist()},
-        "wheel_rates": [rates[:, i].tolist() for i in range(rates.shape[1])],
-        "torques": torques,
-        "voltages": voltages,
-        "currents": per_wheel(curr_parts),
+        "wheel_rates": per_wheel(rates),
+        "torques": per_wheel(torques),
+        "voltages": per_wheel(voltages),
+        "currents": per_wheel(currents),
         "robot": robot_to_dict(robot),
         "notes": notes,
         "summary": summary,
         "elapsed_s": time.monotonic() - started,
     }
+
+
+def _check_time(started: float, limits: Limits) -> None:
+    """Refuse the request once it has taken more than ``limits.max_seconds`` [s]."""
+    if time.monotonic() - started > limits.max_seconds:
+        raise RequestError(
+            [
+                f"the computation took longer than {limits.max_seconds:g} s; "
+                "shorten t_end_s or raise dt_s"
+            ]
+        )
