@@ -1,18 +1,24 @@
 """The dynamics commands: ``simulate`` and ``equations`` (``docs/cli.md``).
 
-sympy (about a second to import) is loaded by ``equations`` only; numba only by the
-compiled RK4 of ``simulate --method rk4``.
+Each handler translates its command line into a job (:class:`~mecanum.jobs.SimulateJob`,
+:class:`~mecanum.jobs.EquationsJob`), runs it and writes what it returns. sympy (about a
+second to import) is loaded by ``equations`` only; numba only by the compiled RK4 of
+``simulate --method rk4``.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
-from typing import Any
 
 from mecanum.cli._common import (
     EXIT_OK,
+    GRID,
+    POSE,
+    SOLVER,
+    VELOCITY,
     Commands,
+    Translation,
     UsageError,
     add_force,
     add_initial_pose,
@@ -21,18 +27,9 @@ from mecanum.cli._common import (
     add_robot,
     add_solver,
     add_times,
-    expression,
-    fmt,
-    friction,
-    initial_pose,
-    initial_velocity,
-    load_robot,
-    mass_properties,
-    out_path,
-    solver,
-    times,
-    wheels_without_motor,
-    write_run,
+    flags,
+    write_csv,
+    wrote,
 )
 
 __all__ = ["add_parser", "run_equations", "run_simulate"]
@@ -89,166 +86,45 @@ def add_parser(commands: Commands) -> None:
     f.parser.set_defaults(handler=run_equations)
 
 
-def _drive(args: argparse.Namespace, robot, problems: list[str]):
-    """(drive, parsed expressions) of --torques / --voltages, checked against the robot."""
-    flags = (("--torques", args.torques), ("--voltages", args.voltages))
-    given = [(flag, texts) for flag, texts in flags if texts]
-    if len(given) != 1:
-        problems.append(
-            "give either --torques E... (N·m) or --voltages E... (V), one expression per wheel"
-            + (", not both" if given else "")
-        )
-        return None
-    ((flag, texts),) = given
-    exprs = [expression(text, f"{flag}[{i}]", problems) for i, text in enumerate(texts, 1)]
-    drive = "torque" if flag == "--torques" else "voltage"
-    if robot is not None:
-        if len(texts) != robot.n_wheels:
-            problems.append(
-                f"{flag} gives {len(texts)} expression(s) but robot {robot.name!r} has "
-                f"{robot.n_wheels} wheels; give one per wheel, in the order 1..{robot.n_wheels}"
-            )
-        if drive == "voltage":
-            missing = wheels_without_motor(robot)
-            if missing:
-                problems.append(
-                    f"--voltages: robot {robot.name!r} has no motor for wheel(s) "
-                    f"{', '.join(missing)}: add [motor] (or [wheels.motor]) to the robot file "
-                    "(docs/formats.md), or drive with --torques"
-                )
-    return drive, exprs
-
-
-def _slip_warnings(robot, report, run) -> list[str]:
-    """One line per slipping wheel: from when, and how far beyond the friction limit."""
-    import numpy as np
-
-    lines = []
-    for i, wheel in enumerate(robot.wheels):
-        slipping = report.slipping[:, i]
-        if not slipping.any():
-            continue
-        first = int(np.argmax(slipping))
-        peak = float(np.max(report.utilisation[:, i]))
-        limit = report.friction_coefficient * float(report.normal_loads[i])
-        lines.append(
-            f"wheel {i + 1} ({wheel.name}) slips from t = {fmt(run.t[first])} s: "
-            f"|λ| reaches {peak:.3g} μN ({np.max(np.abs(run.traction[:, i])):.3g} N > "
-            f"μN = {limit:.3g} N)"
-        )
-    return lines
-
-
-def _traction_summary(robot, report, run, source: str) -> dict[str, Any]:
-    """The sidecar's ``traction`` entry: μ, loads, first slip, per-wheel peaks."""
-    import numpy as np
-
-    wheels = []
-    for i, wheel in enumerate(robot.wheels):
-        slipping = report.slipping[:, i]
-        wheels.append(
-            {
-                "wheel": i + 1,
-                "name": wheel.name,
-                "normal_load_N": float(report.normal_loads[i]),
-                "peak_traction_N": float(np.max(np.abs(run.traction[:, i]))),
-                "peak_utilisation": float(np.max(report.utilisation[:, i])),
-                "first_slip_time_s": float(run.t[np.argmax(slipping)]) if slipping.any() else None,
-                "slip_fraction": float(np.mean(slipping)),
-            }
-        )
-    return {
-        "friction_coefficient": report.friction_coefficient,
-        "friction_source": source,
-        "normal_loads_N": [float(v) for v in report.normal_loads],
-        "first_slip_time_s": report.first_slip_time,
-        "wheels": wheels,
-    }
+#: The flag of each field of the jobs.
+_SIMULATE = {**flags("robot", "torques", "voltages", "mu"), **GRID, **SOLVER, **POSE, **VELOCITY}
 
 
 def run_simulate(args: argparse.Namespace) -> int:
     """``mecanum simulate``: integrate the dynamics under wheel torques or motor voltages."""
-    problems: list[str] = []
-    args.times = times(args, problems)
-    options = solver(args, args.times[2] if args.times else None, problems)
-    pose0 = initial_pose(args, problems)
-    vel0 = initial_velocity(args, problems)
-    out = out_path(args.out, "--out", problems, force=args.force)
-    robot = load_robot(args.robot, problems)
-    drive = _drive(args, robot, problems)
-    if robot is not None:
-        mass_properties(robot, problems, args.robot)
-    mu = friction(args, robot, problems)
-    if problems:
-        raise UsageError(problems=problems)
-    kind, exprs = drive
+    from mecanum.jobs import SimulateJob
 
-    from mecanum.simulate import simulate_dynamics
-
-    t_start, t_end, dt = args.times
-    run = simulate_dynamics(
-        robot,
-        **{"torques" if kind == "torque" else "voltages": exprs},
-        t_end=t_end,
-        dt=dt,
-        t_start=t_start,
-        initial_pose=tuple(pose0),
-        initial_velocity_world=tuple(vel0),
-        **options,
+    cli = Translation(args, _SIMULATE)
+    fields = {**cli.integration(), **{k: cli.number(k) for k in (*POSE, *VELOCITY)}}
+    mu = cli.number("mu")
+    out = cli.out()
+    robot = cli.robot()
+    result = cli.run(
+        lambda: SimulateJob(
+            robot=robot,
+            robot_source=args.robot,
+            torques=None if args.torques is None else tuple(args.torques),
+            voltages=None if args.voltages is None else tuple(args.voltages),
+            mu=mu,
+            **fields,
+        )
     )
-    columns = run.columns()
-    traction = None
-    warnings: list[str] = []
-    if mu is not None:
-        from mecanum.dynamics.traction import check_traction
-
-        coefficient, source = mu
-        report = check_traction(robot, run.t, run.traction, friction_coefficient=coefficient)
-        for i in range(robot.n_wheels):
-            columns[f"slip{i + 1}"] = report.slipping[:, i]
-        traction = _traction_summary(robot, report, run, source)
-        warnings = _slip_warnings(robot, report, run)
-    inputs = {
-        "drive": kind,
-        "torques" if kind == "torque" else "voltages": [e.text for e in exprs],
-        "initial_pose": {"x_m": pose0[0], "y_m": pose0[1], "psi_rad": pose0[2]},
-        "initial_velocity_world": {
-            "xdot_m_s": vel0[0],
-            "ydot_m_s": vel0[1],
-            "psidot_rad_s": vel0[2],
-        },
-    }
-    extra = {"checks": run.checks, "traction": traction}
-    write_run(run, out, args, inputs, columns=columns, extra=extra)
-    x, y, psi = run.pose[-1]
-    print(
-        f"wrote {out} ({run.t.size} rows, {len(columns)} columns); final pose "
-        f"x={fmt(x)} m, y={fmt(y)} m, psi={fmt(psi)} rad; power balance error "
-        f"{run.checks['power_balance_error']:.2g}"
-        + ("" if mu is None else f"; slip check with μ = {fmt(mu[0])}")
-    )
-    for line in warnings:
+    write_csv(out, result, args)
+    print(f"{wrote(out, result)}; {result.summary[0]}")
+    for line in result.warnings:
         print(f"mecanum: warning: {line}", file=sys.stderr)
     return EXIT_OK
 
 
 def run_equations(args: argparse.Namespace) -> int:
     """``mecanum equations``: print or write the symbolically derived equations of motion."""
-    problems: list[str] = []
-    out = (
-        out_path(args.out, "--out", problems, force=args.force, sidecar=False) if args.out else None
-    )
-    robot = load_robot(args.robot, problems)
-    if robot is not None:
-        mass_properties(robot, problems, args.robot)
-    if problems:
-        raise UsageError(problems=problems)
-    # sympy (~1 s to import) is loaded here only.
-    from mecanum.dynamics.symbolic import derive_equations, format_equations
+    from mecanum.jobs import EquationsJob
 
-    text = format_equations(derive_equations(robot), style=args.format)
-    if not text.endswith("\n"):
-        text += "\n"
+    cli = Translation(args, flags("robot", "format"))
+    out = cli.out(sidecar=False)
+    robot = cli.robot()
+    result = cli.run(lambda: EquationsJob(robot=robot, robot_source=args.robot, format=args.format))
+    text = result.value
     if out is None:
         sys.stdout.write(text)
         return EXIT_OK

@@ -8,12 +8,11 @@ import json
 from mecanum.cli._common import (
     EXIT_OK,
     Commands,
-    UsageError,
+    Translation,
     add_bag_flags,
     add_robot,
+    flags,
     load_log,
-    load_robot,
-    positive,
 )
 
 __all__ = ["add_parser", "run_mounting"]
@@ -48,24 +47,21 @@ def add_parser(commands: Commands) -> None:
 
 def run_mounting(args: argparse.Namespace) -> int:
     """``mecanum mounting``: run the mounting check on a log and print what it found."""
-    problems: list[str] = []
-    robot = load_robot(args.robot, problems)
-    window = positive(args.window, "--window", problems, "s") if args.window else None
-    run = load_log(args, robot, problems)
-    if problems:
-        raise UsageError(problems=problems)
+    from mecanum.jobs import MountingJob
 
-    from mecanum.verify.mounting import DEFAULT_WINDOW, check_mounting
-
-    report = check_mounting(robot, run, window=DEFAULT_WINDOW if window is None else window)
-    if args.json:
-        print(json.dumps(report.to_dict(), indent=2, allow_nan=False))
-        return EXIT_OK
-    truth = "against the ground-truth pose" if report.ground_truth else "without ground truth"
-    print(
-        f"mounting check of {args.log} ({report.windows} windows, {truth}), robot "
-        f"{robot.name!r}: {report.verdict}"
+    cli = Translation(args, flags("robot", "log", "window"))
+    robot = cli.robot()
+    window = cli.number("window", " [s]") if args.window else None
+    log = load_log(args, robot, cli.problems)
+    cli.fatal |= log is None
+    result = cli.run(
+        lambda: MountingJob(
+            robot=robot, robot_source=args.robot, log=log, log_source=args.log, window=window
+        )
     )
-    for line in report.findings:
-        print(f"  - {line}")
+    if args.json:
+        print(json.dumps(result.value.to_dict(), indent=2, allow_nan=False))
+        return EXIT_OK
+    for line in result.summary:
+        print(line)
     return EXIT_OK

@@ -7,14 +7,11 @@ import argparse
 from mecanum.cli._common import (
     EXIT_OK,
     Commands,
+    Translation,
     UsageError,
     add_out,
     add_robot,
-    base_sidecar,
-    keep_result,
-    load_robot,
-    number,
-    out_path,
+    flags,
     write_csv,
 )
 
@@ -38,32 +35,18 @@ def add_parser(commands: Commands) -> None:
 
 def run_roller_study(args: argparse.Namespace) -> int:
     """``mecanum roller-study``: print the table; write it as CSV and as a figure if asked."""
-    problems: list[str] = []
-    robot = load_robot(args.robot, problems)
-    deltas = None
-    if args.deltas_deg is not None:
-        deltas = [number(d, "--deltas-deg", problems, " [deg]") for d in args.deltas_deg]
-        for text, delta in zip(args.deltas_deg, deltas, strict=True):
-            if delta is not None and not 0 < delta < 90:  # the study's own range, named here
-                problems.append(
-                    f"--deltas-deg {text}: roller angles must lie strictly between 0 and 90 deg "
-                    "(0 cannot drive, 90 cannot move sideways with rollers (δ, −δ, −δ, δ))"
-                )
-    out = out_path(args.out, "--out", problems, force=args.force) if args.out else None
-    figure = (
-        out_path(args.figure, "--figure", problems, force=args.force, sidecar=False)
-        if args.figure
-        else None
-    )
+    from mecanum.jobs import RollerStudyJob
+
+    cli = Translation(args, flags("robot", "deltas_deg"))
+    robot = cli.robot()
+    deltas = cli.numbers("deltas_deg", " [deg]")
+    out = cli.out()
+    figure = cli.out(flag="--figure", sidecar=False)
     if figure is not None and figure.suffix.lower() not in (".png", ".svg", ".pdf"):
-        problems.append(f"--figure {figure}: give a .png, .svg or .pdf file")
-    if problems:
-        raise UsageError(problems=problems)
-
-    from mecanum.studies.roller_angle import format_table, roller_study
-
-    result = roller_study(robot, **({} if deltas is None else {"deltas_deg": deltas}))
-    keep_result(args, result)
+        cli.problems.append(f"--figure {figure}: give a .png, .svg or .pdf file")
+    result = cli.run(
+        lambda: RollerStudyJob(robot=robot, robot_source=args.robot, deltas_deg=deltas)
+    )
     image = None
     if figure is not None:  # rendered before any file is written
         import io
@@ -72,7 +55,7 @@ def run_roller_study(args: argparse.Namespace) -> int:
 
         from mecanum.plotting import plot_roller_study
 
-        fig = plot_roller_study(result)[0].figure
+        fig = plot_roller_study(result.value)[0].figure
         buffer = io.BytesIO()
         kind = figure.suffix.lower().lstrip(".")
         # No creation date and fixed SVG ids: the same study gives the same bytes.
@@ -82,12 +65,7 @@ def run_roller_study(args: argparse.Namespace) -> int:
         image = buffer.getvalue()
     written = []
     if out is not None:
-        sidecar = {
-            **base_sidecar(args, robot),
-            "rollers": "(delta, -delta, -delta, delta)",
-            "deltas_deg": list(result.rates.delta_deg),
-        }
-        write_csv(out, result.columns(), sidecar)
+        write_csv(out, result, args)
         written.append(str(out))
     if image is not None:
         from mecanum.io.atomic import atomic_write_bytes
@@ -97,7 +75,7 @@ def run_roller_study(args: argparse.Namespace) -> int:
         except OSError as exc:
             raise UsageError(f"--figure {figure}: cannot write: {exc.strerror or exc}") from exc
         written.append(str(figure))
-    print(format_table(result))
+    print(result.summary[0])
     if written:
         print(f"wrote {', '.join(written)}")
     return EXIT_OK

@@ -11,18 +11,13 @@ import argparse
 
 from mecanum.cli._common import (
     EXIT_OK,
+    POSE,
     Commands,
-    UsageError,
+    Translation,
     add_force,
     add_initial_pose,
     add_robot,
-    base_sidecar,
-    expression,
-    fmt,
-    initial_pose,
-    load_robot,
-    number,
-    out_path,
+    flags,
     write_csv,
 )
 
@@ -62,81 +57,36 @@ def add_parser(commands: Commands) -> None:
 
 def run_testbed(args: argparse.Namespace) -> int:
     """``mecanum testbed``: run the testbed and write the measured run."""
-    problems: list[str] = []
-    out = out_path(args.out, "--out", problems, force=args.force)
-    xml_out = None
-    if args.mjcf:
-        xml_out = out_path(args.mjcf, "--mjcf", problems, force=args.force, sidecar=False)
-    robot = load_robot(args.robot, problems)
-    if (args.rates is None) == (args.torques is None):
-        problems.append("give either --rates or --torques (one expression per wheel)")
-    flag, texts = ("--rates", args.rates) if args.rates is not None else ("--torques", args.torques)
-    commands = []
-    if texts is not None:
-        if robot is not None and len(texts) != robot.n_wheels:
-            problems.append(
-                f"{flag} needs {robot.n_wheels} expressions, one per wheel, got {len(texts)}"
-            )
-        commands = [expression(text, f"{flag} #{i + 1}", problems) for i, text in enumerate(texts)]
-    rollers = number(args.rollers, "--rollers", problems)
-    if rollers is not None and not (rollers == int(rollers) and rollers >= 1):
-        problems.append(f"--rollers must be a whole number >= 1, got {args.rollers}")
-    mu = number(args.mu, "--mu", problems)
-    if mu is not None and not mu > 0:
-        problems.append(f"--mu must be > 0, got {args.mu}")
-    t_end = number(args.t_end, "--t-end", problems, " [s]")
-    dt = number(args.dt, "--dt", problems, " [s]")
-    if t_end is not None and not t_end > 0:
-        problems.append(f"--t-end must be > 0, got {args.t_end}")
-    if dt is not None and not dt > 0:
-        problems.append(f"--dt must be > 0, got {args.dt}")
-    pose0 = initial_pose(args, problems)
-    if problems:
-        raise UsageError(problems=problems)
+    from mecanum.jobs import TestbedJob
 
-    from mecanum.errors import InputError
-    from mecanum.verify.testbed import Testbed, TestbedSettings
-
-    try:
-        settings = TestbedSettings(friction=mu)
-        bed = Testbed(
-            robot,
-            rollers=int(rollers),
-            drive="rate" if flag == "--rates" else "torque",
-            settings=settings,
-        )
-    except ImportError as exc:
-        raise UsageError(f"testbed: {exc}") from None
-    except InputError as exc:
-        raise UsageError(problems=[f"testbed: {line}" for line in str(exc).splitlines()]) from None
-    run = bed.run(commands, t_end=t_end, dt=dt, pose0=pose0)
-
-    columns = run.columns()
-    torque = run.meta.get("torque_Nm")
-    if torque is not None:
-        for i in range(run.n_wheels):
-            columns[f"M{i + 1}_Nm"] = torque[:, i]
-    sidecar = {
-        **base_sidecar(args, robot),
-        "kind": "measured run",
-        "source": run.source,
-        "n_wheels": run.n_wheels,
-        "testbed": {
-            "rollers": int(rollers),
-            "drive": bed.drive,
-            flag.removeprefix("--"): list(texts),
-            "initial_pose": pose0,
-            "settings": {k: v for k, v in run.meta.items() if k != "torque_Nm"},
-        },
-    }
-    if xml_out is not None:
-        from mecanum.io.atomic import atomic_write_text
-
-        atomic_write_text(xml_out, bed.xml)
-    write_csv(out, columns, sidecar)
-    end = run.pose[-1]
-    print(
-        f"wrote {out}: {run.t.size} samples, {run.source}; final pose x = {fmt(end[0])} m, "
-        f"y = {fmt(end[1])} m, psi = {fmt(end[2])} rad"
+    cli = Translation(
+        args, {**flags("robot", "rates", "torques", "rollers", "mu", "t_end", "dt"), **POSE}
     )
+    out = cli.out()
+    xml_out = cli.out(flag="--mjcf", sidecar=False) if args.mjcf else None
+    robot = cli.robot()
+    rollers = cli.number("rollers")
+    mu = cli.number("mu")
+    t_end = cli.number("t_end", " [s]")
+    dt = cli.number("dt", " [s]")
+    pose = {k: cli.number(k) for k in POSE}
+    result = cli.run(
+        lambda: TestbedJob(
+            robot=robot,
+            robot_source=args.robot,
+            rates=None if args.rates is None else tuple(args.rates),
+            torques=None if args.torques is None else tuple(args.torques),
+            rollers=rollers,
+            mu=mu,
+            t_end=t_end,
+            dt=dt,
+            **pose,
+        )
+    )
+    if xml_out is not None:
+        from mecanum.io.atomic import atomic_write_bytes
+
+        atomic_write_bytes(xml_out, result.files["model.xml"])
+    write_csv(out, result, args)
+    print(f"wrote {out}: {result.summary[0]}")
     return EXIT_OK

@@ -22,7 +22,9 @@ from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
 from mecanum.jobs.output import write_result
+from mecanum.jobs.studies import RollerStudyJob
 from mecanum.jobs.trailer import TowingJob, TrailerAnalysisJob, TrailerJob
+from mecanum.jobs.verify import MountingJob, TestbedJob, Verification, VerifyJob
 
 __all__ = [
     "JOBS",
@@ -34,12 +36,17 @@ __all__ = [
     "JobInputError",
     "JobResult",
     "LayoutJob",
+    "MountingJob",
     "Naming",
     "Problem",
+    "RollerStudyJob",
     "SimulateJob",
+    "TestbedJob",
     "TowingJob",
     "TrailerAnalysisJob",
     "TrailerJob",
+    "Verification",
+    "VerifyJob",
     "job_for",
     "write_result",
 ]
@@ -57,6 +64,10 @@ JOBS: dict[str, type[Job]] = {
         TrailerJob,
         TrailerAnalysisJob,
         TowingJob,
+        RollerStudyJob,
+        VerifyJob,
+        MountingJob,
+        TestbedJob,
     )
 }
 

@@ -20,9 +20,9 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MIN_RTOL",
+    "Integrated",
     "RobotJob",
     "Timed",
-    "Integrated",
     "expression_problems",
     "friction_problems",
     "known_wheel_problems",
@@ -63,7 +63,9 @@ def nonfinite_problems(job: Job) -> list[Problem]:
         where = f" [{unit}]" if unit else ""
         if isinstance(value, float) and not math.isfinite(value):
             found.append(
-                Problem.about(f"{{{f.name}}} must be a finite number{where}, got '{{{f.name}!v}}'", job)
+                Problem.about(
+                    f"{{{f.name}}} must be a finite number{where}, got '{{{f.name}!v}}'", job
+                )
             )
         elif isinstance(value, tuple):
             found += [
@@ -208,8 +210,7 @@ class Integrated(Timed):
             if step is None:
                 found.append(
                     Problem.about(
-                        "{method} rk4 needs {step} S, the fixed integration step [s], "
-                        "0 < S <= {dt}"
+                        "{method} rk4 needs {step} S, the fixed integration step [s], 0 < S <= {dt}"
                     )
                 )
             elif finite(step):
@@ -220,7 +221,9 @@ class Integrated(Timed):
                         Problem.about("{step} ({step!v} s) must be <= {dt} ({dt!v} s)", self)
                     )
             if rtol is not None:
-                found.append(Problem.about("{rtol} applies to {method} adaptive only; rk4 takes {step}"))
+                found.append(
+                    Problem.about("{rtol} applies to {method} adaptive only; rk4 takes {step}")
+                )
             span = self.t_end - self.t_start if finite(self.t_end, self.t_start) else math.nan
             if finite(step) and step > 0 and math.isfinite(span) and span > 0:
                 if span / step > MAX_RK4_STEPS:

@@ -133,13 +133,19 @@ class AllocateJob(Timed, RobotJob):
             value = getattr(self, name)
             if value is not None and value == value and abs(value) != float("inf"):
                 if not value > 0:
-                    found.append(Problem.about(f"{{{name}}} must be > 0 {unit}, got {{{name}!v}}", self))
+                    found.append(
+                        Problem.about(f"{{{name}}} must be > 0 {unit}, got {{{name}!v}}", self)
+                    )
         if not self.limits:
-            clash = [f"{{{name}}}" for _, name, _, _ in LIMIT_FIELDS if getattr(self, name) is not None]
+            clash = [
+                f"{{{name}}}" for _, name, _, _ in LIMIT_FIELDS if getattr(self, name) is not None
+            ]
             clash += ["{mu}"] if self.mu is not None else []
             clash += ["{scale_to_limits}"] if self.scale_to_limits else []
             if clash:
-                found.append(Problem.about(f"{{limits}} cannot be combined with {', '.join(clash)}"))
+                found.append(
+                    Problem.about(f"{{limits}} cannot be combined with {', '.join(clash)}")
+                )
             return found, None
         friction, mu = friction_problems(self, self.robot, self.mu)
         found += friction

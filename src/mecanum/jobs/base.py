@@ -10,8 +10,9 @@ lines.
 A :class:`Problem` names the job fields it is about as ``{field}`` placeholders, so that
 the command line says ``--t-end``, a scenario ``[analysis] t_end_s`` and the explorer its
 form field, from one text. ``{field!v}`` is the field's value as the user wrote it (the
-front end's text, else the job's value spelled as Python would: ``repr`` of a float);
-literal braces are doubled, as in :meth:`str.format`.
+front end's text, else the job's value spelled as Python would: ``repr`` of a float), and
+``{field[i]!v}`` the i-th (0-based) of a field of several values; literal braces are
+doubled, as in :meth:`str.format`.
 
 This module imports the standard library and :mod:`mecanum.errors` only: front ends import
 the job layer at start-up.
@@ -36,7 +37,7 @@ __all__ = [
     "spell",
 ]
 
-_PLACEHOLDER = re.compile(r"\{\{|\}\}|\{(\w+)(!v)?\}")
+_PLACEHOLDER = re.compile(r"\{\{|\}\}|\{(\w+)(?:\[(\d+)\])?(!v)?\}")
 
 
 def literal(text: str) -> str:
@@ -76,12 +77,13 @@ class Problem:
     ----------
     text : str
         The message. ``{field}`` stands for the front end's name of a job field,
-        ``{field!v}`` for its value as written; ``{{`` and ``}}`` are literal braces.
+        ``{field!v}`` for its value as written, ``{field[i]!v}`` for the i-th of its values;
+        ``{{`` and ``}}`` are literal braces.
     fields : tuple of str
         The job fields the problem is about, in the order the text names them.
     values : tuple of (str, str)
-        The job's own spelling (:func:`spell`) of each ``{field!v}``, used when the front
-        end gives no text for the field.
+        The job's own spelling (:func:`spell`) of each ``{field!v}`` (key ``field``) and
+        ``{field[i]!v}`` (key ``field[i]``), used when the front end gives no text for it.
 
     Examples
     --------
@@ -109,9 +111,10 @@ class Problem:
         names : mapping of str to str, optional
             The front end's name of each field (``{"t_end": "--t-end"}``); a field not in
             it is called by its own name.
-        texts : mapping of str to str, optional
-            The value of each field as the user wrote it (``{"t_end": "1"}``); a field not
-            in it is spelled from the job's value.
+        texts : mapping of str to str or sequence of str, optional
+            The value of each field as the user wrote it (``{"t_end": "1"}``, several values
+            as a sequence: ``{"known": ("1", "2", "3")}``); a field not in it is spelled
+            from the job's value.
 
         Returns
         -------
@@ -126,10 +129,17 @@ class Problem:
             token = m.group(0)
             if token in ("{{", "}}"):
                 return token[0]
-            name = m.group(1)
-            if m.group(2):
-                return texts.get(name, values.get(name, ""))
-            return names.get(name, name)
+            name, index, value = m.groups()
+            if not value:
+                return names.get(name, name)
+            text = texts.get(name)
+            if index is not None:
+                if isinstance(text, list | tuple) and int(index) < len(text):
+                    return str(text[int(index)])
+                return values.get(f"{name}[{index}]", "")
+            if text is None:
+                return values.get(name, "")
+            return text if isinstance(text, str) else " ".join(map(str, text))
 
         return _PLACEHOLDER.sub(sub, self.text)
 
@@ -151,14 +161,21 @@ class Problem:
         named: list[str] = []
         spelled: dict[str, str] = {}
         for m in _PLACEHOLDER.finditer(text):
-            name = m.group(1)
+            name, index, value = m.groups()
             if name is None:
                 continue
             if name not in named:
                 named.append(name)
-            if m.group(2) and name not in spelled:
-                value = values[name] if name in values else getattr(job, name, None)
-                spelled[name] = spell(value)
+            key = name if index is None else f"{name}[{index}]"
+            if value and key not in spelled:
+                v = values[name] if name in values else getattr(job, name, None)
+                if index is not None:
+                    v = (
+                        v[int(index)]
+                        if isinstance(v, list | tuple) and int(index) < len(v)
+                        else None
+                    )
+                spelled[key] = spell(v)
         return cls(text, tuple(named), tuple(spelled.items()))
 
 
@@ -172,7 +189,7 @@ class Naming:
     """
 
     names: Mapping[str, str] = field(default_factory=dict)
-    texts: Mapping[str, str] = field(default_factory=dict)
+    texts: Mapping[str, Any] = field(default_factory=dict)
 
     def __call__(self, text: str, job: Job | None = None, **values: Any) -> str:
         """``text`` (a :class:`Problem` text) rendered in these words."""

@@ -26,7 +26,9 @@ __all__ = ["EquationsJob", "SimulateJob", "drive_problems"]
 def drive_problems(robot, torques, voltages, whose: str = "wheel") -> list[Problem]:
     """The problems of a torque or voltage drive: exactly one, one expression per wheel,
     a motor on every wheel for voltages (``{torques}``, ``{voltages}``)."""
-    given = [(name, texts) for name, texts in (("torques", torques), ("voltages", voltages)) if texts]
+    given = [
+        (name, texts) for name, texts in (("torques", torques), ("voltages", voltages)) if texts
+    ]
     if len(given) != 1:
         return [
             Problem.about(

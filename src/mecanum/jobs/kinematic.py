@@ -268,4 +268,3 @@ def layout_data(result: JobResult) -> dict[str, Any]:
         "compatibility": [[float(c) for c in row] for row in report.compatibility],
         "description": report.describe(),
     }
-

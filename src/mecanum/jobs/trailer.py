@@ -379,7 +379,9 @@ class TowingJob(_TrailerInputs, Integrated, RobotJob):
                     + ", ".join(missing)
                 )
             )
-        velocity = [f"{{{n}}}" for n in ("xdot0", "ydot0", "psidot0") if getattr(self, n) is not None]
+        velocity = [
+            f"{{{n}}}" for n in ("xdot0", "ydot0", "psidot0") if getattr(self, n) is not None
+        ]
         if velocity:
             found.append(
                 Problem.about(

@@ -1,0 +1,167 @@
+"""The command line's parser: sub-commands, option kinds, values that begin with a minus sign.
+
+Options are added through :class:`Flags`, which remembers how many values each option takes
+so that :func:`join_values` can attach values that begin with a minus sign to their flag.
+Errors of the parser are :class:`UsageError` exceptions, printed as one line by ``main``.
+"""
+
+from __future__ import annotations
+
+import argparse
+from collections.abc import Sequence
+from typing import Any
+
+from mecanum.errors import InputError
+
+__all__ = [
+    "EXIT_COMPUTATION",
+    "EXIT_INPUT",
+    "EXIT_OK",
+    "MANY",
+    "ONE",
+    "SWITCH",
+    "Commands",
+    "Flags",
+    "Parser",
+    "UsageError",
+    "join_values",
+    "lines",
+]
+
+EXIT_OK = 0
+EXIT_COMPUTATION = 1
+EXIT_INPUT = 2
+
+# Kinds of options, for join_values.
+ONE = "one"  # takes exactly one value
+MANY = "many"  # takes one or more values
+SWITCH = "switch"  # takes none
+
+
+class UsageError(InputError):
+    """Invalid command-line input; ``problems`` holds one line per problem."""
+
+    def __init__(self, message: str | None = None, *, problems: Sequence[str] = ()):
+        self.problems = tuple(problems) if problems else (message or "",)
+        super().__init__("\n".join(self.problems))
+
+
+class Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors are exceptions, printed as one line by ``main``."""
+
+    def error(self, message: str):  # type: ignore[override]
+        command = self.prog.removeprefix("mecanum").strip()
+        where = f"{command}: " if command else ""
+        hint = f"mecanum {command} --help" if command else "mecanum --help"
+        raise UsageError(f"{where}{message} (see '{hint}')")
+
+    def parse_args(self, args=None, namespace=None):  # type: ignore[override]
+        # argparse reports unknown arguments from the top-level parser, without the
+        # command they were given to: name it, and point to that command's --help.
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(parsed, "command", None)
+            where = f"{command}: " if command else ""
+            hint = f"mecanum {command} --help" if command else "mecanum --help"
+            raise UsageError(f"{where}unrecognized arguments: {' '.join(extras)} (see '{hint}')")
+        return parsed
+
+
+class Flags:
+    """Adds options to a parser and remembers how many values each takes."""
+
+    def __init__(self, parser: argparse.ArgumentParser, kinds: dict[str, str]):
+        self.parser = parser
+        self.kinds = kinds
+        kinds.update({"-h": SWITCH, "--help": SWITCH, "--debug": SWITCH})
+
+    def one(self, flag: str, **kw: Any) -> None:
+        self.parser.add_argument(flag, **kw)
+        self.kinds[flag] = ONE
+
+    def many(self, flag: str, **kw: Any) -> None:
+        self.parser.add_argument(flag, nargs="+", action="extend", **kw)
+        self.kinds[flag] = MANY
+
+    def switch(self, flag: str, **kw: Any) -> None:
+        self.parser.add_argument(flag, action="store_true", **kw)
+        self.kinds[flag] = SWITCH
+
+
+class Commands:
+    """The sub-commands of the parser and, per command, the kind of each of its options."""
+
+    def __init__(self, subparsers: Any, kinds: dict[str, dict[str, str]]):
+        self.subparsers = subparsers
+        self.kinds = kinds
+        self.common = argparse.ArgumentParser(add_help=False)
+        self.common.add_argument(
+            "--debug",
+            action="store_true",
+            default=argparse.SUPPRESS,
+            help="show tracebacks of errors",
+        )
+
+    def add(self, name: str, help: str, description: str) -> Flags:
+        """A new command ``name``; its options are added through the returned :class:`Flags`."""
+        p = self.subparsers.add_parser(
+            name, help=help, description=description, parents=[self.common], allow_abbrev=False
+        )
+        self.kinds[name] = {}
+        return Flags(p, self.kinds[name])
+
+
+def join_values(argv: Sequence[str], kinds: dict[str, dict[str, str]]) -> list[str]:
+    """argv with every option value attached to its flag (``--x0=-0.5``).
+
+    argparse takes a token that starts with ``-`` for an option unless it looks
+    like a plain negative number, so ``--rates -0.02+0.01*t`` or ``--x -t`` would
+    fail. Here every token after a flag that takes values is a value, up to the
+    next flag the command knows (or ``--``); each becomes ``--flag=value``, which
+    argparse never misreads. A flag without a value is left alone for argparse
+    to report.
+    """
+    out: list[str] = []
+    known = kinds[""]
+    in_command = False
+    i = 0
+    while i < len(argv):
+        token = argv[i]
+        if token == "--":
+            out.extend(argv[i:])
+            break
+        if not in_command and not token.startswith("-") and token in kinds:
+            known = kinds[token]
+            in_command = True
+            out.append(token)
+            i += 1
+            continue
+        kind = known.get(token)
+        if kind == ONE and i + 1 < len(argv) and not _is_flag(argv[i + 1], known):
+            out.append(f"{token}={argv[i + 1]}")
+            i += 2
+            continue
+        if kind == MANY:
+            j = i + 1
+            while j < len(argv) and not _is_flag(argv[j], known):
+                out.append(f"{token}={argv[j]}")
+                j += 1
+            if j > i + 1:
+                i = j
+                continue
+        out.append(token)
+        i += 1
+    return out
+
+
+def _is_flag(token: str, known: dict[str, str]) -> bool:
+    """Whether ``token`` is ``--`` or an option of the command (``--out`` or ``--out=F``)."""
+    return token == "--" or token in known or token.split("=", 1)[0] in known
+
+
+def lines(exc: BaseException) -> list[str]:
+    """The problems of an exception, one line each."""
+    problems = getattr(exc, "problems", None)
+    if problems:
+        return [str(p) for p in problems]
+    return str(exc).splitlines() or [type(exc).__name__]
