@@ -149,7 +149,7 @@ def _parse(request: Any, limits: Limits):
     if problems:
         raise RequestError(problems)
 
-    failed: set[str] = set()  # fields whose problem is said already
+    failed: set[str] = {"t_end", "dt"}  # fields whose problem is said already (or unread)
     robot = None
     if not isinstance(request["robot"], dict):
         problems.append(
@@ -201,14 +201,16 @@ def _parse(request: Any, limits: Limits):
                 f"{limits.max_samples} (raise dt_s)"
             )
         else:
-            job = _job(robot, texts, t_end, dt, failed)
-            problems += [p.render(_NAMES) for p in job.problems() if not failed & set(p.fields)]
-            if not problems:
-                return job
-    raise RequestError(problems)
+            failed.difference_update(("t_end", "dt"))
+    # The job's own checks of what was readable: a number not read is NaN to it.
+    job = _job(robot, texts, math.nan if t_end is None else t_end, math.nan if dt is None else dt)
+    problems += [p.render(_NAMES) for p in job.problems() if not failed & set(p.fields)]
+    if problems:
+        raise RequestError(problems)
+    return job
 
 
-def _job(robot, texts: dict[str, str], t_end: float, dt: float, failed: set[str]):
+def _job(robot, texts: dict[str, str], t_end: float, dt: float):
     """The request's job: the allocation without limits with a [body], else the inverse."""
     from mecanum.jobs import AllocateJob, InverseJob
 
