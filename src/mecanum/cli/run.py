@@ -33,8 +33,10 @@ from mecanum.cli._common import (
     Commands,
     UsageError,
     add_force,
+    flags,
     lines,
     out_dir,
+    wrote,
 )
 from mecanum.errors import ComputationError, ConfigError, InputError, SingularConfigurationError
 
@@ -110,12 +112,8 @@ _SUMMARY_NAMES = {"limits": "--no-limits"}
 
 #: The command of each job kind for the equivalent command, with the switches it implies.
 _COMMANDS = {"towing": ("trailer", "--dynamics")}
-#: Job switches: field → (flag, the value that gives the flag).
-_SWITCHES = {
-    "limits": ("--no-limits", False),
-    "scale_to_limits": ("--scale-to-limits", True),
-    "closed_loop": ("--closed-loop", True),
-}
+#: Job switches: field → the value that gives the command's flag (``limits`` false: --no-limits).
+_SWITCHES = {"limits": False, "scale_to_limits": True, "closed_loop": True}
 
 
 def add_parser(commands: Commands) -> None:
@@ -231,15 +229,13 @@ def equivalent_command(scenario, job, csv: str | Path) -> list[str] | None:
         argv += ["--trailer", scenario.trailer_source]
     given = [_ANALYSIS_FIELDS[k] for k, _ in scenario.analysis.settings if k in _ANALYSIS_FIELDS]
     given += [f for g, f in _INPUT_FIELDS.values() if getattr(scenario.inputs, g) is not None]
+    names = flags(*given, limits="--no-limits")  # the command's flag of each field
     for field in given:
         value = getattr(job, field)
-        if field in _SWITCHES:
-            flag, gives = _SWITCHES[field]
-            if value == gives:
-                argv.append(flag)
-        else:
-            # the command's flag of a field: argparse's dest rule backwards (t_end: --t-end)
-            argv += ["--" + field.replace("_", "-"), *_text(value)]
+        if field not in _SWITCHES:
+            argv += [names[field], *_text(value)]
+        elif value == _SWITCHES[field]:
+            argv.append(names[field])
     return [*argv, "--out", str(csv)]
 
 
@@ -362,10 +358,9 @@ def _details(result, csv: Path) -> list[str]:
     """The lines the analysis' own command prints, naming the CSV ``csv``."""
     if result.job.kind == "roller-study":
         return [*"\n".join(result.summary).splitlines(), f"wrote {csv}"]
-    wrote = f"wrote {csv} ({result.rows} rows, {len(result.columns)} columns)"
     if result.job.kind == "allocate":
-        return [*result.summary, wrote]
-    return ["; ".join((wrote, *result.summary))]
+        return [*result.summary, wrote(csv, result)]
+    return ["; ".join((wrote(csv, result), *result.summary))]
 
 
 def _outputs(scenario, done: dict[str, Any], stage: Path, out: Path, args) -> dict[str, bytes]:
