@@ -43,6 +43,7 @@ from mecanum.errors import ComputationError, ConfigError, InputError, SingularCo
 __all__ = [
     "STOP_MARGIN_S",
     "add_parser",
+    "command_line",
     "equivalent_command",
     "run_scenario",
     "scenario_job",
@@ -56,33 +57,15 @@ STOP_MARGIN_S = 1e-6
 
 #: ``[analysis]`` key → the job field it sets (``stop_at_singular`` is the run's own).
 _ANALYSIS_FIELDS = {
-    "t_start_s": "t_start",
-    "t_end_s": "t_end",
-    "dt_s": "dt",
-    "method": "method",
-    "step_s": "step",
-    "rtol": "rtol",
-    "known": "known",
-    "x0_m": "x0",
-    "y0_m": "y0",
-    "psi0_rad": "psi0",
-    "xdot0_m_s": "xdot0",
-    "ydot0_m_s": "ydot0",
-    "psidot0_rad_s": "psidot0",
-    "beta0_rad": "beta0",
-    "theta0_rad": "theta0",
-    "mu": "mu",
-    "objective": "objective",
-    "max_voltage_V": "max_voltage",
-    "max_current_A": "max_current",
-    "max_wheel_speed_rad_s": "max_wheel_speed",
-    "limits": "limits",
-    "scale_to_limits": "scale_to_limits",
-    "closed_loop": "closed_loop",
-    "scenario": "scenario",
-    "bearing_friction_N_m_s_rad": "bearing_friction",
-    "deltas_deg": "deltas_deg",
-}
+    "t_start_s": "t_start", "t_end_s": "t_end", "dt_s": "dt", "method": "method",
+    "step_s": "step", "rtol": "rtol", "known": "known", "x0_m": "x0", "y0_m": "y0",
+    "psi0_rad": "psi0", "xdot0_m_s": "xdot0", "ydot0_m_s": "ydot0",
+    "psidot0_rad_s": "psidot0", "beta0_rad": "beta0", "theta0_rad": "theta0", "mu": "mu",
+    "objective": "objective", "max_voltage_V": "max_voltage", "max_current_A": "max_current",
+    "max_wheel_speed_rad_s": "max_wheel_speed", "limits": "limits",
+    "scale_to_limits": "scale_to_limits", "closed_loop": "closed_loop", "scenario": "scenario",
+    "bearing_friction_N_m_s_rad": "bearing_friction", "deltas_deg": "deltas_deg",
+}  # fmt: skip
 #: ``[inputs]`` key → (InputsSpec field, job field).
 _INPUT_FIELDS = {
     "wheel_rates_rad_s": ("wheel_rates", "rates"),
@@ -205,28 +188,47 @@ def scenario_names() -> dict[str, str]:
     return dict(_NAMES)
 
 
-def equivalent_command(scenario, job, csv: str | Path) -> list[str] | None:
-    """The plain command that writes the same CSV as ``job``, from the job's fields.
+def command_line(scenario, *, robot: str, trailer: str | None, out: str, job=None) -> list[str]:
+    """The arguments of the command that writes the scenario's CSV (after the program name).
 
-    The flags of the settings and inputs the scenario gives, in its order, with the job's
-    values; None when the robot or the trailer is given inline (no file to name).
+    Built from the fields of the scenario's job (:func:`scenario_job`), never parsed back:
+    the flags of the settings and inputs the scenario gives, in its order, with the job's
+    values.
 
     Parameters
     ----------
     scenario : ScenarioSpec
-    job : mecanum.jobs.Job
-        The scenario's job (:func:`scenario_job`), perhaps with another ``t_end``.
-    csv : path
+    robot, trailer : str
+        The ``--robot`` and ``--trailer`` values (a preset, or a file).
+    out : str
         The ``--out`` value.
+    job : mecanum.jobs.Job, optional
+        The scenario's job, perhaps with another ``t_end``; default :func:`scenario_job`.
+
+    Examples
+    --------
+    >>> from mecanum.io.scenario import parse_scenario_toml
+    >>> s = parse_scenario_toml('''
+    ... schema_version = 1
+    ... [analysis]
+    ... kind = "forward"
+    ... known = [1, 2, 3]
+    ... t_end_s = 10
+    ... dt_s = 0.1
+    ... x0_m = -0.5
+    ... [inputs]
+    ... wheel_rates_rad_s = ["0", "t", "-t"]
+    ... ''', source="s.toml")
+    >>> " ".join(command_line(s, robot="thesis", trailer=None, out="s.csv"))[:58]
+    'forward --robot thesis --known 1 2 3 --t-end 10.0 --dt 0.1'
+    >>> command_line(s, robot="thesis", trailer=None, out="s.csv")[-7:]
+    ['-0.5', '--rates', '0', 't', '-t', '--out', 's.csv']
     """
-    if scenario.robot_source is None or (
-        scenario.trailer is not None and scenario.trailer_source is None
-    ):
-        return None
+    job = scenario_job(scenario) if job is None else job
     kind = scenario.analysis.kind
-    argv = ["mecanum", *_COMMANDS.get(kind, (kind,)), "--robot", scenario.robot_source]
-    if scenario.trailer is not None:
-        argv += ["--trailer", scenario.trailer_source]
+    argv = [*_COMMANDS.get(kind, (kind,)), "--robot", robot]
+    if trailer is not None:
+        argv += ["--trailer", trailer]
     given = [_ANALYSIS_FIELDS[k] for k, _ in scenario.analysis.settings if k in _ANALYSIS_FIELDS]
     given += [f for g, f in _INPUT_FIELDS.values() if getattr(scenario.inputs, g) is not None]
     names = flags(*given, limits="--no-limits")  # the command's flag of each field
@@ -236,7 +238,23 @@ def equivalent_command(scenario, job, csv: str | Path) -> list[str] | None:
             argv += [names[field], *_text(value)]
         elif value == _SWITCHES[field]:
             argv.append(names[field])
-    return [*argv, "--out", str(csv)]
+    return [*argv, "--out", out]
+
+
+def equivalent_command(scenario, job, csv: str | Path) -> list[str] | None:
+    """``mecanum`` and the :func:`command_line` of ``job`` writing ``csv``, for the sidecar.
+
+    None when the robot or the trailer is given inline (no file to name).
+    """
+    if scenario.robot_source is None or (
+        scenario.trailer is not None and scenario.trailer_source is None
+    ):
+        return None
+    trailer = scenario.trailer_source if scenario.trailer is not None else None
+    argv = command_line(
+        scenario, robot=scenario.robot_source, trailer=trailer, out=str(csv), job=job
+    )
+    return ["mecanum", *argv]
 
 
 # -- messages ------------------------------------------------------------------------------
