@@ -266,12 +266,22 @@ def _in_scenario(problems: list[str], scenario) -> list[str]:
 
 
 def _singular_time(exc: SingularConfigurationError) -> float | None:
-    """t* of the failure: its ``t``, else read from a "t = ... s: ..." message.
+    """t* of the failure as its message states it (9 significant digits), or None.
 
-    The message is read only while the library raises the error without its time.
+    The error's ``t``, rounded as the message prints it: the rows end
+    :data:`STOP_MARGIN_S` before the time the user reads (the rounding, < 1e-8 t*, is far
+    inside the margin). While the library raises the error without its time, the time is
+    read from the message's "t = ... s" instead.
+
+    Examples
+    --------
+    >>> _singular_time(SingularConfigurationError("the motion is singular", t=9.7841391912))
+    9.78413919
+    >>> _singular_time(SingularConfigurationError("t = 2.5 s: singular"))
+    2.5
     """
     if exc.t is not None:
-        return exc.t
+        return float(f"{exc.t:.9g}")
     found = re.match(r"t = (\S+) s", str(exc))
     try:
         return float(found.group(1)) if found else None
