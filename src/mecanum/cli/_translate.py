@@ -186,9 +186,9 @@ class Translation:
     names : mapping of str to str
         The flag of each job field the command sets (``{"t_end": "--t-end"}``).
 
-    A number that cannot be read is recorded as a problem and given to the job as NaN;
-    the job's own problems about such a field are left out (the reader's message says
-    what is wrong with it).
+    A number that cannot be read is recorded as a problem and given to the job as NaN, a
+    robot, trailer or log that cannot be read as None; the job's own problems about such a
+    field are left out (the reader's message says what is wrong with it).
     """
 
     def __init__(self, args: argparse.Namespace, names: Mapping[str, str]):
@@ -196,7 +196,6 @@ class Translation:
         self.names = dict(names)
         self.problems: list[str] = []
         self.failed: set[str] = set()
-        self.fatal = False
 
     def given(self) -> set[str]:
         """The options written on the command line (``--flag`` or ``--flag=value``)."""
@@ -276,16 +275,18 @@ class Translation:
         return out_path(text, flag, self.problems, force=self.args.force, sidecar=sidecar)
 
     def robot(self):
-        """The robot of ``--robot``; None (fatal for the job) if it cannot be loaded."""
+        """The robot of ``--robot``; None (recorded) if it cannot be loaded."""
         robot = load_robot(self.args.robot, self.problems)
-        self.fatal |= robot is None
-        return robot
+        return self.unreadable("robot") if robot is None else robot
 
     def trailer(self):
-        """The trailer of ``--trailer``; None (fatal for the job) if it cannot be loaded."""
+        """The trailer of ``--trailer``; None (recorded) if it cannot be loaded."""
         trailer = load_trailer(self.args.trailer, self.problems)
-        self.fatal |= trailer is None
-        return trailer
+        return self.unreadable("trailer") if trailer is None else trailer
+
+    def unreadable(self, name: str) -> None:
+        """Record that field ``name`` could not be read (its problem is recorded already)."""
+        self.failed.add(name)
 
     def check(self, build: Callable[[], Any]):
         """The job ``build()`` returns, if neither the command line nor the job has a problem.
@@ -295,16 +296,13 @@ class Translation:
         UsageError
             With the command line's problems, then the job's in the command's words.
         """
-        found: list[str] = list(self.problems)
-        job = None
-        if not self.fatal:
-            job = build()
-            texts = self.texts()
-            found += [
-                p.render(self.names, texts=texts)
-                for p in job.problems()
-                if not self.failed & set(p.fields)
-            ]
+        job = build()
+        texts = self.texts()
+        found = self.problems + [
+            p.render(self.names, texts=texts)
+            for p in job.problems()
+            if not self.failed & set(p.fields)
+        ]
         if found:
             raise UsageError(problems=found)
         return job

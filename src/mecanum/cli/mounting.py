@@ -53,7 +53,8 @@ def run_mounting(args: argparse.Namespace) -> int:
     robot = cli.robot()
     window = cli.number("window", " [s]") if args.window else None
     log = load_log(args, robot, cli.problems)
-    cli.fatal |= log is None
+    if log is None:
+        cli.unreadable("log")
     result = cli.run(
         lambda: MountingJob(
             robot=robot, robot_source=args.robot, log=log, log_source=args.log, window=window

@@ -199,14 +199,17 @@ def _scenario(cli: Translation) -> int | None:
     if text.strip() in ("1", "2", "3", "4"):
         return int(text.strip())
     cli.problems.append(f"--scenario must be 1, 2, 3 or 4, got {text!r}")
-    cli.fatal = True  # the user meant another trailer: its checks would only add noise
     return None
 
 
 def _trailer(cli: Translation) -> dict:
     """The trailer fields: the trailer, its file, the scenario it must be."""
+    scenario = _scenario(cli)
     trailer = cli.trailer()
-    return {"trailer": trailer, "trailer_source": cli.args.trailer, "scenario": _scenario(cli)}
+    if cli.args.scenario is not None and scenario is None:
+        # The user meant another trailer: checks against this one would only add noise.
+        trailer = cli.unreadable("trailer")
+    return {"trailer": trailer, "trailer_source": cli.args.trailer, "scenario": scenario}
 
 
 def _integration(cli: Translation) -> dict:

@@ -97,7 +97,8 @@ def run_verify(args: argparse.Namespace) -> int:
     out = out_dir(args.out, "--out", cli.problems, force=args.force, names=names)
     robot = cli.robot()
     log = load_log(args, robot, cli.problems)
-    cli.fatal |= log is None
+    if log is None:
+        cli.unreadable("log")
     result = cli.run(
         lambda: VerifyJob(
             robot=robot,

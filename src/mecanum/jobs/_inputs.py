@@ -95,15 +95,23 @@ class RobotJob(Job):
 
     Parameters
     ----------
-    robot : RobotSpec
-        The robot, loaded (:func:`mecanum.io.robot_file.load_robot`).
+    robot : RobotSpec or None
+        The robot, loaded (:func:`mecanum.io.robot_file.load_robot`). None when it could
+        not be (the front end says why): :meth:`problems` then reports what does not
+        depend on it, and that it is missing.
     robot_source : str, default ""
         Where it came from (a preset name or a file), for messages and the sidecar's
         ``robot_source``.
     """
 
-    robot: RobotSpec
+    robot: RobotSpec | None
     robot_source: str = ""
+
+    def robot_problems(self) -> list[Problem]:
+        """That there is no robot, if there is none."""
+        if self.robot is None:
+            return [Problem.about("{robot}: no robot (it could not be loaded)")]
+        return []
 
     def start_sidecar(self, robot=None) -> dict[str, Any]:
         """The sidecar entries every run records first: command, robot source and robot."""
@@ -292,7 +300,7 @@ def motor_problem(robot, lead: str, remedy: str, *, reason: str = "") -> Problem
     ``lead`` says what needs the motors (``"{voltages}"``), ``reason`` why (optional),
     ``remedy`` the other choice (``"drive with {torques}"``); all three are Problem texts.
     """
-    missing = missing_motors(robot)
+    missing = [] if robot is None else missing_motors(robot)
     if not missing:
         return None
     return Problem.about(
@@ -304,7 +312,7 @@ def motor_problem(robot, lead: str, remedy: str, *, reason: str = "") -> Problem
 
 def wheel_count_problem(robot, flag: str, n: int, whose: str = "wheel") -> Problem | None:
     """One expression per wheel: ``{flag} gives n expression(s) but robot ... has N wheels``."""
-    if n == robot.n_wheels:
+    if robot is None or n == robot.n_wheels:
         return None
     return Problem.about(
         f"{{{flag}}} gives {n} expression(s) but robot {literal(repr(robot.name))} has "
@@ -316,6 +324,8 @@ def mass_problems(robot, robot_source: str | None) -> list[Problem]:
     """That dynamics cannot run without [body], in the library's words, after the robot."""
     from mecanum.dynamics.reduced import MassProperties
 
+    if robot is None:
+        return []
     try:
         MassProperties.of(robot)
     except InputError as exc:
@@ -335,6 +345,8 @@ def friction_problems(job: Job, robot, mu: float | None) -> tuple[list[Problem],
         return [], None
     if mu is not None and not mu > 0:
         return [Problem.about("{mu} must be > 0 (the friction coefficient), got {mu!v}", job)], None
+    if robot is None:
+        return [], None
     if mu is not None:
         chosen = (mu, "--mu")
     elif robot.friction_coefficient is not None:
@@ -352,9 +364,10 @@ def friction_problems(job: Job, robot, mu: float | None) -> tuple[list[Problem],
 
 
 def known_wheel_problems(robot, known: tuple[int, ...], n_rates: int) -> list[Problem]:
-    """The problems of 1-based known wheels against the robot and the number of rates."""
+    """The problems of 1-based known wheels against the robot (None: not checked) and the
+    number of rates."""
     found = []
-    for w in known:
+    for w in known if robot is not None else ():
         if not 1 <= w <= robot.n_wheels:
             found.append(
                 Problem.about(

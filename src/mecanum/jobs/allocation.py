@@ -102,7 +102,7 @@ class AllocateJob(Timed, RobotJob):
 
     def problems(self) -> list[Problem]:
         """Grid, expressions, what the objective needs of the robot, the limits."""
-        found = nonfinite_problems(self) + self.grid_problems()
+        found = self.robot_problems() + nonfinite_problems(self) + self.grid_problems()
         for name in ("x", "y", "psi"):
             found += expression_problems(getattr(self, name), f"{{{name}}}")
         found += mass_problems(self.robot, self.robot_source)
@@ -149,6 +149,8 @@ class AllocateJob(Timed, RobotJob):
             return found, None
         friction, mu = friction_problems(self, self.robot, self.mu)
         found += friction
+        if self.robot is None:
+            return found, None
         missing = missing_motors(self.robot)
         options: dict[str, Any] = {}
         sources: dict[str, str | None] = {}

@@ -98,7 +98,7 @@ class SimulateJob(Integrated, RobotJob):
 
     def problems(self) -> list[Problem]:
         """Grid, integrator, the drive, the robot's [body], the friction coefficient."""
-        found = nonfinite_problems(self) + self.integration_problems()
+        found = self.robot_problems() + nonfinite_problems(self) + self.integration_problems()
         found += drive_problems(self.robot, self.torques, self.voltages)
         found += mass_problems(self.robot, self.robot_source)
         found += friction_problems(self, self.robot, self.mu)[0]
@@ -230,7 +230,7 @@ class EquationsJob(RobotJob):
 
     def problems(self) -> list[Problem]:
         """The format, and the robot's [body]."""
-        found = []
+        found = self.robot_problems()
         if self.format not in ("markdown", "latex"):
             found.append(
                 Problem.about("{format} must be 'markdown' or 'latex', got {format!v}", self)

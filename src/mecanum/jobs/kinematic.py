@@ -73,12 +73,12 @@ class ForwardJob(Integrated, RobotJob):
     def problems(self) -> list[Problem]:
         """Grid, integrator, rate expressions, known wheels; then whether they determine the
         motion (a known set that cannot is bad input, decided before integrating)."""
-        found = nonfinite_problems(self) + self.integration_problems()
+        found = self.robot_problems() + nonfinite_problems(self) + self.integration_problems()
         for i, text in enumerate(self.rates, 1):
             found += expression_problems(text, f"{{rates}}[{i}]")
         robot = self.robot
         if self.known is None:
-            if len(self.rates) > robot.n_wheels:
+            if robot is not None and len(self.rates) > robot.n_wheels:
                 found.append(
                     Problem.about(
                         f"{{rates}} gives {len(self.rates)} expressions but robot "
@@ -148,7 +148,7 @@ class InverseJob(Integrated, RobotJob):
 
     def problems(self) -> list[Problem]:
         """Grid, integrator, and every bad expression (not just the first)."""
-        found = nonfinite_problems(self) + self.integration_problems()
+        found = self.robot_problems() + nonfinite_problems(self) + self.integration_problems()
         for name in ("x", "y", "psi"):
             found += expression_problems(getattr(self, name), f"{{{name}}}")
         return found
@@ -240,8 +240,8 @@ class LayoutJob(RobotJob):
     command = "layout"
 
     def problems(self) -> list[Problem]:
-        """None: every loaded robot has a layout."""
-        return []
+        """Only that the robot is missing: every robot has a layout."""
+        return self.robot_problems()
 
     def _run(self, naming: Naming) -> JobResult:
         from mecanum.kinematics import KinematicModel

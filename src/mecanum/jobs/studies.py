@@ -34,7 +34,7 @@ class RollerStudyJob(RobotJob):
 
     def problems(self) -> list[Problem]:
         """Every roller angle outside (0, 90) deg."""
-        found = nonfinite_problems(self)
+        found = self.robot_problems() + nonfinite_problems(self)
         for i, delta in enumerate(self.deltas_deg or ()):
             if finite(delta) and not 0 < delta < 90:  # the study's own range, named here
                 found.append(

@@ -41,8 +41,10 @@ class _TrailerInputs(Job):
 
     Parameters
     ----------
-    trailer : TrailerSpec
-        The trailer, loaded (:func:`mecanum.io.trailer_file.load_trailer`).
+    trailer : TrailerSpec or None
+        The trailer, loaded (:func:`mecanum.io.trailer_file.load_trailer`); None when it
+        could not be (the front end says why; then only what does not depend on it is
+        checked).
     trailer_source : str, default ""
         Where it came from (a file), for messages and the sidecar.
     scenario : int, optional
@@ -50,18 +52,22 @@ class _TrailerInputs(Job):
         agree with the trailer when given.
     """
 
-    trailer: TrailerSpec
+    trailer: TrailerSpec | None
     trailer_source: str = ""
     scenario: int | None = None
 
     def scenario_problems(self) -> list[Problem]:
-        """Whether ``scenario`` is one and agrees with the trailer's wheels and joint."""
+        """That the robot or the trailer is missing; whether ``scenario`` is one and agrees
+        with the trailer's wheels and joint."""
         from mecanum.articulated import scenario_of
         from mecanum.io.trailer_file import _SCENARIO_WORDS as words
 
+        found = self.robot_problems()  # type: ignore[attr-defined]
+        if self.trailer is None:
+            found.append(Problem.about("{trailer}: no trailer (it could not be loaded)"))
         s = self.scenario
-        if s is None:
-            return []
+        if found or s is None:
+            return found
         if isinstance(s, bool) or not isinstance(s, int) or s not in words:
             return [Problem.about("{scenario} must be 1, 2, 3 or 4, got {scenario!v}", self)]
         actual = scenario_of(self.trailer)
@@ -77,9 +83,11 @@ class _TrailerInputs(Job):
         ]
 
     def model(self):
-        """The ArticulatedModel of robot and trailer."""
+        """The ArticulatedModel of robot and trailer (None without both)."""
         from mecanum.articulated import ArticulatedModel
 
+        if self.robot is None or self.trailer is None:  # type: ignore[attr-defined]
+            return None
         return ArticulatedModel.of(self.robot, self.trailer)  # type: ignore[attr-defined]
 
     def known_problems(self, model, known: tuple[int, ...], n_rates: int | None) -> list[Problem]:
@@ -409,7 +417,7 @@ class TowingJob(_TrailerInputs, Integrated, RobotJob):
         found += scenario
         found += self._drive_problems()
         model = None
-        if not scenario:
+        if not scenario:  # (robot and trailer are there)
             from mecanum.errors import InputError
             from mecanum.trailer_dynamics import TowingModel
 

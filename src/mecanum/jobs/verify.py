@@ -82,10 +82,12 @@ class VerifyJob(RobotJob):
 
     def problems(self) -> list[Problem]:
         """The window, the parameters, the ground truth of the log."""
-        found = nonfinite_problems(self) + _window_problems(self)
+        found = self.robot_problems() + nonfinite_problems(self) + _window_problems(self)
         if self.parameters and not self.calibrate:
             found.append(Problem.about("{parameters} needs {calibrate}"))
-        if self.log.pose is None:
+        if self.log is None:
+            found.append(Problem.about("{log}: no measured run (it could not be read)"))
+        elif self.log.pose is None:
             found.append(
                 Problem.about(
                     f"{{log}} {literal(self.log_source)}: has no ground-truth pose (columns "
@@ -236,8 +238,11 @@ class MountingJob(RobotJob):
     window: float | None = field(default=None, metadata=_SECONDS)
 
     def problems(self) -> list[Problem]:
-        """The window."""
-        return nonfinite_problems(self) + _window_problems(self)
+        """The window (and that the robot or the log is missing)."""
+        found = self.robot_problems() + nonfinite_problems(self) + _window_problems(self)
+        if self.log is None:
+            found.append(Problem.about("{log}: no measured run (it could not be read)"))
+        return found
 
     def _run(self, naming: Naming) -> JobResult:
         from mecanum.verify.mounting import DEFAULT_WINDOW, check_mounting
@@ -303,7 +308,7 @@ class TestbedJob(RobotJob):
 
     def problems(self) -> list[Problem]:
         """The drive, the rollers, μ, the duration and the interval."""
-        found = nonfinite_problems(self)
+        found = self.robot_problems() + nonfinite_problems(self)
         if (self.rates is None) == (self.torques is None):
             found.append(
                 Problem.about("give either {rates} or {torques} (one expression per wheel)")
@@ -311,8 +316,8 @@ class TestbedJob(RobotJob):
         name = self.drive_field
         texts = getattr(self, name)
         if texts is not None:
-            n = self.robot.n_wheels
-            if len(texts) != n:
+            n = None if self.robot is None else self.robot.n_wheels
+            if n is not None and len(texts) != n:
                 found.append(
                     Problem.about(
                         f"{{{name}}} needs {n} expressions, one per wheel, got {len(texts)}"
