@@ -1,7 +1,8 @@
 """The ``mecanum`` command line (``docs/cli.md``).
 
-The command line only parses, checks, calls the library and writes files; the
-physics lives in the library. Exit codes:
+The command line only translates: each command parses its text (numbers, files, flag
+names) into a job of :mod:`mecanum.jobs`, which checks its inputs and calls the library,
+and writes what the job returns (CSV, sidecar, summary lines). Exit codes:
 
 * 0 — success;
 * 2 — invalid input: one ``mecanum: error: ...`` line per problem on stderr;
@@ -18,12 +19,15 @@ next flag this command knows (:func:`mecanum.cli._common.join_values`).
 
 This package assembles the parser from one module per group of commands —
 :mod:`~mecanum.cli.kinematics` (forward, inverse, layout), :mod:`~mecanum.cli.dynamics`
-(simulate, equations), :mod:`~mecanum.cli.allocate`, :mod:`~mecanum.cli.studies`
-(roller-study), :mod:`~mecanum.cli.demo` — each with ``add_parser(commands)`` and its
-handlers; what they share is in :mod:`mecanum.cli._common`.
+(simulate, equations), :mod:`~mecanum.cli.allocate`, :mod:`~mecanum.cli.trailer`,
+:mod:`~mecanum.cli.studies` (roller-study), :mod:`~mecanum.cli.verify`, ... — each with
+``add_parser(commands)`` and its handlers; what they share is in
+:mod:`mecanum.cli._parser` (the parser), :mod:`mecanum.cli._options` (the shared options)
+and :mod:`mecanum.cli._translate` (text to jobs and back), all importable from
+:mod:`mecanum.cli._common`.
 
-Start-up stays light: these modules import the standard library and
-:mod:`mecanum.errors` only; each command imports what it needs when it runs:
+Start-up stays light: these modules import the standard library, :mod:`mecanum.errors`
+and the job classes (which import nothing more) only; each command imports what it needs when it runs:
 ``forward``, ``inverse`` and ``simulate`` never import matplotlib or sympy (sympy is
 for ``equations`` only), and numba is loaded only by the compiled RK4 of
 ``simulate --method rk4``.

@@ -12,8 +12,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mecanum.jobs._inputs import (
-    RobotJob,
-    Timed,
     expression_problems,
     friction_problems,
     mass_problems,
@@ -32,6 +30,7 @@ from mecanum.jobs._sidecar_allocation import (
     summary_lines,
 )
 from mecanum.jobs.base import JobResult, Naming, Problem
+from mecanum.jobs.bases import RobotJob, Timed
 from mecanum.jobs.kinematic import trajectory
 
 __all__ = ["LIMIT_FIELDS", "OBJECTIVES", "AllocateJob"]
@@ -54,14 +53,14 @@ class AllocateJob(Timed, RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`); it needs [body], and motors
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`); it needs [body], and motors
         for the voltage and power objectives and for voltage and current limits.
     x, y : str
         x(t), y(t) of the centre of mass [m], world frame, expressions in t.
     psi : str, default "0"
         The heading ψ(t) [rad], an expression in t.
     t_end, dt, t_start : float
-        The grid [s] (:class:`~mecanum.jobs._inputs.Timed`).
+        The grid [s] (:class:`~mecanum.jobs.bases.Timed`).
     objective : {"torque", "voltage", "power"}, default "torque"
         Minimise Σ M² (the thesis'), Σ U², or the electrical power Σ U I.
     max_voltage : float, optional
@@ -115,10 +114,10 @@ class AllocateJob(Timed, RobotJob):
             )
         elif self.objective != "torque":
             motors = motor_problem(
-                self.robot, "{objective} {objective!v}", "use {objective} torque"
+                self.robot, "{objective} {objective!v}", "use {objective} torque", job=self
             )
             if motors is not None:
-                found.append(Problem.about(motors.text, self))
+                found.append(motors)
         found += self._limit_options()[0]
         return found
 

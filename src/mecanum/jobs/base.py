@@ -25,7 +25,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
 
-from mecanum.errors import InputError, MecanumError
+from mecanum.errors import InputError
 
 __all__ = [
     "Job",
@@ -209,6 +209,7 @@ class JobInputError(InputError):
 
     def __init__(self, problems: Sequence[Problem], naming: Naming | None = None, **kw: Any):
         naming = naming or Naming()
+        kw.setdefault("kind", "input")
         self.structured: tuple[Problem, ...] = tuple(problems)
         self.problems: tuple[str, ...] = tuple(naming.render(self.structured))
         super().__init__("\n".join(self.problems), **kw)
@@ -274,7 +275,7 @@ class Job:
         return tuple(f.name for f in fields(self))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class JobResult:
     """What a job computed, ready for any front end to show or write.
 
@@ -314,12 +315,3 @@ class JobResult:
     def rows(self) -> int:
         """Number of CSV rows (0 without columns)."""
         return len(next(iter(self.columns.values()))) if self.columns else 0
-
-
-def input_error(exc: MecanumError, problems: Sequence[str]) -> InputError:
-    """An :class:`InputError` of ``problems`` that keeps ``exc``'s structured fields."""
-    from mecanum.errors import ConfigError
-
-    return ConfigError(
-        problems=list(problems), t=exc.t, state=exc.state, wheel=exc.wheel, kind=exc.kind
-    )

@@ -6,8 +6,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from mecanum.jobs._inputs import (
-    Integrated,
-    RobotJob,
     expression_problems,
     friction_problems,
     mass_problems,
@@ -17,6 +15,7 @@ from mecanum.jobs._inputs import (
     wheel_count_problem,
 )
 from mecanum.jobs.base import JobResult, Naming, Problem
+from mecanum.jobs.bases import Integrated, RobotJob
 from mecanum.jobs.kinematic import final_pose, run_result
 from mecanum.jobs.summary import fmt
 
@@ -57,7 +56,7 @@ class SimulateJob(Integrated, RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`); it needs [body], and a motor
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`); it needs [body], and a motor
         on every wheel for a voltage drive.
     torques : tuple of str, optional
         The torque [N·m] on each wheel 1..n, expressions in t.
@@ -215,7 +214,7 @@ class EquationsJob(RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`); it needs [body].
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`); it needs [body].
     format : {"markdown", "latex"}, default "markdown"
         Markdown (headings and $$...$$ maths) or LaTeX (a document body).
 

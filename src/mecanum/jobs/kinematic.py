@@ -7,14 +7,13 @@ from dataclasses import dataclass
 from typing import Any
 
 from mecanum.jobs._inputs import (
-    Integrated,
-    RobotJob,
     expression_problems,
     known_wheel_problems,
     nonfinite_problems,
     parse,
 )
 from mecanum.jobs.base import JobResult, Naming, Problem, literal
+from mecanum.jobs.bases import Integrated, RobotJob
 from mecanum.jobs.summary import fmt
 
 __all__ = ["ForwardJob", "InverseJob", "LayoutJob", "layout_data"]
@@ -32,16 +31,16 @@ class ForwardJob(Integrated, RobotJob):
     ----------
     robot : RobotSpec
     robot_source : str, default ""
-        The robot and where it came from (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot and where it came from (:class:`~mecanum.jobs.bases.RobotJob`).
     rates : tuple of str
         The rate [rad/s] of each known wheel, an expression in t.
     known : tuple of int, optional
         The 1-based numbers of the known wheels, one per rate; default the first
         ``len(rates)`` wheels.
     t_end, dt, t_start : float
-        The output grid [s] (:class:`~mecanum.jobs._inputs.Timed`).
+        The output grid [s] (:class:`~mecanum.jobs.bases.Timed`).
     method, step, rtol
-        The integrator (:class:`~mecanum.jobs._inputs.Integrated`).
+        The integrator (:class:`~mecanum.jobs.bases.Integrated`).
     x0, y0 : float, default 0
         Initial position of G [m], world frame.
     psi0 : float, default 0
@@ -130,7 +129,7 @@ class InverseJob(Integrated, RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`).
     x, y : str
         x(t), y(t) of the centre of mass [m], world frame, expressions in t.
     psi : str, default "0"
@@ -230,7 +229,7 @@ class LayoutJob(RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`).
 
     The result's value is the :class:`~mecanum.kinematics.KinematicReport`; its summary the
     description in words; :func:`layout_data` gives it as JSON-ready data.

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from mecanum.jobs._inputs import RobotJob, finite, nonfinite_problems
+from mecanum.jobs._inputs import finite, nonfinite_problems
 from mecanum.jobs.base import JobResult, Naming, Problem
+from mecanum.jobs.bases import RobotJob
 
 __all__ = ["RollerStudyJob"]
 
@@ -17,7 +18,7 @@ class RollerStudyJob(RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`) whose wheels get rollers
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`) whose wheels get rollers
         (δ, −δ, −δ, δ).
     deltas_deg : tuple of float, optional
         The roller angles to study [deg], each strictly between 0 and 90; default the

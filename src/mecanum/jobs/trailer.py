@@ -12,8 +12,6 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from mecanum.jobs._inputs import (
-    Integrated,
-    RobotJob,
     expression_problems,
     finite,
     lines,
@@ -22,7 +20,8 @@ from mecanum.jobs._inputs import (
     rate_count_problem,
     repeat_problems,
 )
-from mecanum.jobs.base import Job, JobResult, Naming, Problem, literal
+from mecanum.jobs.base import JobResult, Naming, Problem, literal
+from mecanum.jobs.bases import Integrated, RobotJob
 from mecanum.jobs.dynamic import drive_problems
 from mecanum.jobs.kinematic import final_pose, run_result, trajectory
 from mecanum.jobs.summary import fmt
@@ -36,7 +35,7 @@ _RAD = {"unit": "rad"}
 
 
 @dataclass(frozen=True, kw_only=True)
-class _TrailerInputs(Job):
+class _TrailerInputs(RobotJob):
     """The trailer of a robot–trailer job.
 
     Parameters
@@ -62,7 +61,7 @@ class _TrailerInputs(Job):
         from mecanum.articulated import scenario_of
         from mecanum.io.trailer_file import _SCENARIO_WORDS as words
 
-        found = self.robot_problems()  # type: ignore[attr-defined]
+        found = self.robot_problems()
         if self.trailer is None:
             found.append(Problem.about("{trailer}: no trailer (it could not be loaded)"))
         s = self.scenario
@@ -86,9 +85,9 @@ class _TrailerInputs(Job):
         """The ArticulatedModel of robot and trailer (None without both)."""
         from mecanum.articulated import ArticulatedModel
 
-        if self.robot is None or self.trailer is None:  # type: ignore[attr-defined]
+        if self.robot is None or self.trailer is None:
             return None
-        return ArticulatedModel.of(self.robot, self.trailer)  # type: ignore[attr-defined]
+        return ArticulatedModel.of(self.robot, self.trailer)
 
     def known_problems(self, model, known: tuple[int, ...], n_rates: int | None) -> list[Problem]:
         """1-based known wheels against the model (None: only repeats and the rate count),
@@ -144,13 +143,13 @@ class _TrailerInputs(Job):
 
 
 @dataclass(frozen=True, kw_only=True)
-class TrailerAnalysisJob(_TrailerInputs, RobotJob):
+class TrailerAnalysisJob(_TrailerInputs):
     """The robot–trailer scenario in words (``mecanum trailer --analyze``).
 
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`).
     trailer, trailer_source, scenario
         The trailer (see :class:`TrailerJob`).
     known : tuple of int, optional
@@ -181,13 +180,13 @@ class TrailerAnalysisJob(_TrailerInputs, RobotJob):
 
 
 @dataclass(frozen=True, kw_only=True)
-class TrailerJob(_TrailerInputs, Integrated, RobotJob):
+class TrailerJob(_TrailerInputs, Integrated):
     """Drive robot and trailer with the rates of known wheels (``mecanum trailer``).
 
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`).
     trailer : TrailerSpec
     trailer_source : str, default ""
     scenario : int, optional
@@ -207,6 +206,12 @@ class TrailerJob(_TrailerInputs, Integrated, RobotJob):
     theta0 : float, optional
         Initial trailer heading θ [rad]; default beta0. With a fixed joint (β = θ) give
         this one.
+
+    Notes
+    -----
+    A wrong number of known wheels points to the analysis: its problem names ``{analyze}``
+    (:class:`TrailerAnalysisJob`, ``--analyze`` on the command line); a front end names it
+    in its :class:`~mecanum.jobs.Naming` like a field.
     """
 
     kind = "trailer"
@@ -298,7 +303,7 @@ def _summary(run, *, fixed: bool) -> str:
 
 
 @dataclass(frozen=True, kw_only=True)
-class TowingJob(_TrailerInputs, Integrated, RobotJob):
+class TowingJob(_TrailerInputs, Integrated):
     """The dynamics of robot and trailer (``mecanum trailer --dynamics``).
 
     Driven by exactly one of: torques on the robot wheels, voltages of their motors, or a
@@ -307,7 +312,7 @@ class TowingJob(_TrailerInputs, Integrated, RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`); it needs [body] (and motors
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`); it needs [body] (and motors
         for voltages).
     trailer, trailer_source, scenario
         The trailer (see :class:`TrailerJob`); it needs mass_kg and inertia_kg_m2.
@@ -330,6 +335,11 @@ class TowingJob(_TrailerInputs, Integrated, RobotJob):
         Initial rod direction and trailer heading [rad] (see :class:`TrailerJob`).
     bearing_friction : float, default 0
         Viscous friction of the trailer wheel bearings [N·m·s/rad], >= 0.
+
+    Notes
+    -----
+    The problem of a missing or double drive names the job itself as ``{dynamics}``
+    (``--dynamics`` on the command line, ``kind = "towing"`` in a scenario).
     """
 
     kind = "towing"

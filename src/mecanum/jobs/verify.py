@@ -12,7 +12,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mecanum.jobs._inputs import (
-    RobotJob,
     expression_problems,
     finite,
     lines,
@@ -20,6 +19,7 @@ from mecanum.jobs._inputs import (
     parse,
 )
 from mecanum.jobs.base import JobInputError, JobResult, Naming, Problem, literal
+from mecanum.jobs.bases import RobotJob
 from mecanum.jobs.summary import fmt
 
 __all__ = ["MountingJob", "TestbedJob", "Verification", "VerifyJob"]
@@ -54,7 +54,7 @@ class VerifyJob(RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The nominal robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The nominal robot (:class:`~mecanum.jobs.bases.RobotJob`).
     log : MeasuredRun
         The measured run, read (:func:`mecanum.io.measured.load_measured_run`); it needs a
         ground-truth pose.
@@ -217,7 +217,7 @@ class MountingJob(RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot as the robot file describes it (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot as the robot file describes it (:class:`~mecanum.jobs.bases.RobotJob`).
     log : MeasuredRun
         The measured run, read (:func:`mecanum.io.measured.load_measured_run`).
     log_source : str, default ""
@@ -265,7 +265,7 @@ class TestbedJob(RobotJob):
     Parameters
     ----------
     robot, robot_source
-        The robot (:class:`~mecanum.jobs._inputs.RobotJob`).
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`).
     rates : tuple of str, optional
         Wheel-rate commands [rad/s], one expression in t per wheel.
     torques : tuple of str, optional
