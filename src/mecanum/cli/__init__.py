@@ -27,7 +27,8 @@ and :mod:`mecanum.cli._translate` (text to jobs and back), all importable from
 :mod:`mecanum.cli._common`.
 
 Start-up stays light: these modules import the standard library, :mod:`mecanum.errors`
-and the job classes (which import nothing more) only; each command imports what it needs when it runs:
+and the job classes (which import nothing more) only; each command imports what it needs
+when it runs:
 ``forward``, ``inverse`` and ``simulate`` never import matplotlib or sympy (sympy is
 for ``equations`` only), and numba is loaded only by the compiled RK4 of
 ``simulate --method rk4``.
