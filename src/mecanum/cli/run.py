@@ -68,25 +68,19 @@ _ANALYSIS_FIELDS = {
 }  # fmt: skip
 #: ``[inputs]`` key → (InputsSpec field, job field).
 _INPUT_FIELDS = {
-    "wheel_rates_rad_s": ("wheel_rates", "rates"),
-    "torques_Nm": ("torques", "torques"),
-    "voltages_V": ("voltages", "voltages"),
-    "x_m": ("x", "x"),
-    "y_m": ("y", "y"),
+    "wheel_rates_rad_s": ("wheel_rates", "rates"), "torques_Nm": ("torques", "torques"),
+    "voltages_V": ("voltages", "voltages"), "x_m": ("x", "x"), "y_m": ("y", "y"),
     "psi_rad": ("psi", "psi"),
-}
-#: How the scenario names the job fields that are no key of its own.
-_OTHER_NAMES = {
-    "robot": "[robot]",
-    "trailer": "[trailer]",
-    "analyze": "[analysis]",
-    "dynamics": '[analysis] kind = "towing"',
-}
+}  # fmt: skip
 #: The scenario's words for every job field, for the job's problems.
 _NAMES = {
     **{field: f"[analysis] {key}" for key, field in _ANALYSIS_FIELDS.items()},
     **{field: f"[inputs] {key}" for key, (_, field) in _INPUT_FIELDS.items()},
-    **_OTHER_NAMES,
+    # the job fields that are no key of the scenario's own
+    "robot": "[robot]",
+    "trailer": "[trailer]",
+    "analyze": "[analysis]",
+    "dynamics": '[analysis] kind = "towing"',
 }
 
 #: The run's words for the fields its result's summary names: the summary holds the lines
