@@ -21,15 +21,8 @@ import time
 
 from mecanum.benchmarks import Result, Row, benchmark
 from mecanum.geometry import preset
-from mecanum.studies.sweep import (
-    DaskBackend,
-    InlineBackend,
-    ParameterSpec,
-    ProcessBackend,
-    ScenarioSpec,
-    SweepSpec,
-    run_sweep,
-)
+from mecanum.studies.sweep import ParameterSpec, ScenarioSpec, SweepSpec
+from mecanum.sweeps import DaskBackend, InlineBackend, ProcessBackend, run_sweep
 
 N_RUNS = 2000
 N_RUNS_QUICK = 400

@@ -85,7 +85,8 @@ def plot_objective(
     Examples
     --------
     >>> from mecanum.geometry import preset
-    >>> from mecanum.studies.sweep import ParameterSpec, ScenarioSpec, SweepSpec, run_sweep
+    >>> from mecanum.studies.sweep import ParameterSpec, ScenarioSpec, SweepSpec
+    >>> from mecanum.sweeps import run_sweep
     >>> spec = SweepSpec(robot=preset("thesis"), objectives=("peak_wheel_rate_rad_s",),
     ...     parameters=(ParameterSpec(name="radius_m", values=(0.01, 0.02)),),
     ...     scenarios=(ScenarioSpec(name="s", analysis="inverse", x="0.1*t", y="0",
@@ -152,7 +153,8 @@ def objective_figure(result: SweepResult, objective: str) -> Figure:
     Examples
     --------
     >>> from mecanum.geometry import preset
-    >>> from mecanum.studies.sweep import ParameterSpec, ScenarioSpec, SweepSpec, run_sweep
+    >>> from mecanum.studies.sweep import ParameterSpec, ScenarioSpec, SweepSpec
+    >>> from mecanum.sweeps import run_sweep
     >>> spec = SweepSpec(robot=preset("thesis"), objectives=("peak_wheel_rate_rad_s",),
     ...     parameters=(ParameterSpec(name="l_m", values=(0.1, 0.2)),
     ...                 ParameterSpec(name="d_m", values=(0.05, 0.1))),
