@@ -2,7 +2,8 @@
 
 The thesis' symmetric robot in closed form (thesis §2.5 corrected, docs/theory/allocation.md
 (A18), ERRATA S4–S6), the uniform diagonal that needs no torque (ERRATA S12), the 6 V
-feasibility case with its time scaling ((A14); tests/allocation/test_allocation.py), the sidecar against
+feasibility case with its time scaling ((A14); tests/allocation/test_allocation.py), the
+sidecar against
 the CSV, and every kind of bad input with its exit code and message, leaving no file behind.
 """
 
@@ -61,8 +62,8 @@ def wheels_toml(x: float, y: float, radius: float, extra: str = "") -> str:
     )
 
 
-#: "Robot A" of tests/allocation/test_allocation.py: nexus100 masses (3 kg chassis, four 0.3 kg wheels of
-#: 100 mm), the DCX 16 S without gearbox.
+#: "Robot A" of tests/allocation/test_allocation.py: nexus100 masses (3 kg chassis, four
+#: 0.3 kg wheels of 100 mm), the DCX 16 S without gearbox.
 ROBOT_A = (
     'schema_version = 1\nname = "nexus100-dcx16s"\n[body]\nmass_kg = 3.0\ninertia_kg_m2 = 0.05\n'
     + wheels_toml(

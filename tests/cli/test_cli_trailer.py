@@ -1,7 +1,8 @@
 """``mecanum trailer``, called as main([...]): closed forms, singular stops, --analyze, bad input.
 
 The towed trailer of docs/theory/trailers.md (T13) (ERRATA TR4), the run that folds the rod
-onto the trailer axle at t = 9.784 s (ERRATA TR3, tests/trailers/test_articulated.py), the degrees of
+onto the trailer axle at t = 9.784 s (ERRATA TR3, tests/trailers/test_articulated.py), the
+degrees of
 freedom of the four scenarios (thesis §2.6), and every kind of bad input with its exit code
 and message, leaving no file behind. The trailer files are tests/data/trailer_*.toml
 (l = 0.3 m, p = 0.1 m, R_t = 0.0645 m, rollers ±45°: docs/theory/trailers.md, ERRATA TR11).

@@ -1,7 +1,8 @@
 """The sweep's parameter names are the robot file's keys: one vocabulary, not two.
 
-Independent facts: the robot file's own key table (``mecanum.io.robot_keys``, read by the
-robot-file reader) and the specs' fields themselves (``dataclasses.fields``).
+The sweep reads the robot file's own key table (:mod:`mecanum.robot_keys`, which
+``tests/io/test_robot_keys.py`` checks against what the reader and writer really do); here
+the independent fact is the specs' fields themselves (``dataclasses.fields``).
 """
 
 from __future__ import annotations
@@ -9,21 +10,9 @@ from __future__ import annotations
 import dataclasses
 import inspect
 
-import pytest
-
 from mecanum.geometry import BodySpec, WheelSpec
 from mecanum.motor import MotorSpec
 from mecanum.studies.sweep import vocabulary
-
-
-def test_the_sweeps_robot_keys_are_the_robot_files_table():
-    robot_keys = pytest.importorskip("mecanum.io.robot_keys")
-    for section in ("body", "wheels", "motor"):
-        table = robot_keys.robot_file_keys(section, kind="number")
-        assert vocabulary.robot_file_fields(section) == {k: v.field for k, v in table.items()}
-        for group in {v.group for v in table.values()}:
-            expected = {k: v.field for k, v in table.items() if v.group == group}
-            assert vocabulary.robot_file_fields(section, group) == expected
 
 
 def test_every_key_sets_a_field_of_its_spec():

@@ -6,7 +6,8 @@ The independent derivation (``derived``) works from point positions in sympy: G,
 the hitch H = G + R(ψ) r_H, the rod's midpoint H − (l/2) e1(β), the joint J = H − l e1(β) and
 T = J − c e1(θ); velocities as Jacobians in q; T as the sum of ½ m |v|², ½ J ȧ² and the spins; M its
 Hessian in q̇; h = Σ_j ∂²T/∂q̇∂q_j q̇_j − ∂T/∂q (Lagrange's left side at q̈ = 0); the rows of A from
-the contact-point velocity v_Q = v_O + ω × (−R e_z) as in ``tests/trailers/test_articulated.py``, and
+the contact-point velocity v_Q = v_O + ω × (−R e_z) as in
+``tests/trailers/test_articulated.py``, and
 Ȧq̇ = ∂(A q̇)/∂q · q̇. The model builds all of them from point-velocity matrices, without sympy.
 
 Trailer values (illustrative, the thesis gives none): l = 0.3 m, p = 0.1 m, R_t = 64.5 mm (ERRATA

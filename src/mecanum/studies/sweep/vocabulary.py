@@ -14,6 +14,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from mecanum.geometry import RobotSpec
+from mecanum.robot_keys import robot_file_keys
 
 if TYPE_CHECKING:
     from mecanum.studies.sweep.spec import ScenarioSpec
@@ -71,36 +72,6 @@ DISTRIBUTIONS = {
 }
 
 
-#: The number keys of the robot file, (table, key, spec field, group) in file order: a copy
-#: of ``mecanum.io.robot_keys.ROBOT_KEYS`` (section, key, field, group), which this layer may
-#: not import (``mecanum.io`` sits above ``mecanum.studies``). Read only through
-#: :func:`robot_file_fields`; ``tests/studies/test_sweep_vocabulary.py`` checks that it
-#: equals the robot file's own table.
-_ROBOT_FILE_NUMBERS = (
-    ("body", "mass_kg", "mass", "required"),
-    ("body", "inertia_kg_m2", "inertia", "required"),
-    ("wheels", "x_m", "x", "required"),
-    ("wheels", "y_m", "y", "required"),
-    ("wheels", "radius_m", "radius", "required"),
-    ("wheels", "roller_angle_deg", "roller_angle", "required"),
-    ("wheels", "heading_deg", "heading", "optional"),
-    ("wheels", "mass_kg", "mass", "optional"),
-    ("wheels", "inertia_axle_kg_m2", "inertia_axle", "optional"),
-    ("wheels", "inertia_vertical_kg_m2", "inertia_vertical", "optional"),
-    ("motor", "nominal_voltage_V", "nominal_voltage", "voltage"),
-    ("motor", "nominal_torque_Nm", "nominal_torque", "datasheet"),
-    ("motor", "nominal_speed_rad_s", "nominal_speed", "datasheet"),
-    ("motor", "stall_torque_Nm", "stall_torque", "datasheet"),
-    ("motor", "resistance_ohm", "resistance", "electrical"),
-    ("motor", "torque_constant_Nm_A", "torque_constant", "electrical"),
-    ("motor", "back_emf_constant_V_s_rad", "back_emf_constant", "electrical_optional"),
-    ("motor", "gear_ratio", "gear_ratio", "optional"),
-    ("motor", "efficiency", "efficiency", "optional"),
-    ("motor", "max_current_A", "max_current", "optional"),
-    ("motor", "max_speed_rad_s", "max_speed", "optional"),
-)
-
-
 def robot_file_fields(section: str, *groups: str) -> dict[str, str]:
     """The number keys of one table of a robot file: key → the spec field it sets, file order.
 
@@ -117,10 +88,8 @@ def robot_file_fields(section: str, *groups: str) -> dict[str, str]:
 
     Notes
     -----
-    The robot file's table (``mecanum.io.robot_keys.robot_file_keys(section, *groups,
-    kind="number")``, its ``field`` per key) read from the one place this layer may:
-    a copy, checked against the table by the tests, until the table sits below
-    ``mecanum.studies`` in the layers.
+    The robot file's own table (:func:`mecanum.robot_keys.robot_file_keys` with
+    ``kind="number"``, its ``field`` per key): the vocabulary the robot-file reader reads.
 
     Examples
     --------
@@ -129,11 +98,8 @@ def robot_file_fields(section: str, *groups: str) -> dict[str, str]:
     >>> list(robot_file_fields("motor", "datasheet"))
     ['nominal_torque_Nm', 'nominal_speed_rad_s', 'stall_torque_Nm']
     """
-    return {
-        key: field
-        for table, key, field, group in _ROBOT_FILE_NUMBERS
-        if table == section and (not groups or group in groups)
-    }
+    table = robot_file_keys(section, *groups, kind="number")
+    return {key: entry.field for key, entry in table.items()}
 
 
 #: The motor's limits are kept as they are: a sweep does not vary them.
