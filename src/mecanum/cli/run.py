@@ -83,10 +83,6 @@ _NAMES = {
     "dynamics": '[analysis] kind = "towing"',
 }
 
-#: The run's words for the fields its result's summary names: the summary holds the lines
-#: the analysis' own command prints (``no limits checked (--no-limits)``), in its words.
-_SUMMARY_NAMES = {"limits": "--no-limits"}
-
 #: The command of each job kind for the equivalent command, with the switches it implies.
 _COMMANDS = {"towing": ("trailer", "--dynamics")}
 #: Job switches: field → the value that gives the command's flag (``limits`` false: --no-limits).
@@ -364,7 +360,7 @@ def _run_job(job, scenario):
     from mecanum.jobs import Naming
 
     try:
-        return job.run(naming=Naming({**_NAMES, **_SUMMARY_NAMES}))
+        return job.run(naming=Naming(_NAMES))
     except InputError as exc:
         raise ConfigError(problems=_in_scenario(lines(exc), scenario)) from exc
     except SingularConfigurationError:

@@ -144,7 +144,7 @@ def energy_entry(result, saved) -> dict[str, Any]:
         "copper_J": last(result.copper_energy),
         "input_work_J": last(result.input_work),
         "torque_cost_N2m2s": result.torque_cost,
-        "saving_vs_proportional": saved,
+        "saving_vs_proportional": saved,  # None when the job made no comparison
     }
 
 
@@ -179,6 +179,19 @@ def closed_loop_entry(loop) -> dict[str, Any] | None:
     }
 
 
+def _saving_line(saved) -> str:
+    """``against the proportional split (...): saving ...``, the comparison in a line."""
+    what = "electrical energy" if saved["measure"] == "electrical_energy_J" else "Σ∫M² dt"
+    unit = saved["unit"]
+    if saved["saved"] == 0.0:
+        verdict = "the same (the proportional split is the minimum-norm one)"
+    else:
+        verdict = f"saving {fmt(saved['saved'])} {unit}"
+        if saved["fraction"] is not None:
+            verdict += f" ({100 * saved['fraction']:.3g} %)"
+    return f"against the proportional split ({what} {fmt(saved['proportional'])} {unit}): {verdict}"
+
+
 def _peak(symbol: str, values, unit: str) -> str:
     """``|U| 6.86 V (wheel 1)``: the largest magnitude over time and wheels."""
     import numpy as np
@@ -209,22 +222,14 @@ def summary_lines(result, scaling, saved, loop, naming: Naming) -> list[str]:
         energy = f"; electrical energy {fmt(result.electrical_energy[-1])} J"
     lines.append(f"{result.objective} objective: peak " + ", ".join(peaks) + energy)
     if result.feasibility is None:
-        lines.append(f"no limits checked ({naming('{limits}')})")
+        # The command's own words: a scenario's summary repeats the command's lines.
+        lines.append("no limits checked (--no-limits)")
     else:
         head, *violations = result.feasibility.describe().splitlines()
         lines.append(head)
         lines += at_most(violations, SHOWN_VIOLATIONS)
-    what = "electrical energy" if saved["measure"] == "electrical_energy_J" else "Σ∫M² dt"
-    unit = saved["unit"]
-    if saved["saved"] == 0.0:
-        verdict = "the same (the proportional split is the minimum-norm one)"
-    else:
-        verdict = f"saving {fmt(saved['saved'])} {unit}"
-        if saved["fraction"] is not None:
-            verdict += f" ({100 * saved['fraction']:.3g} %)"
-    lines.append(
-        f"against the proportional split ({what} {fmt(saved['proportional'])} {unit}): {verdict}"
-    )
+    if saved is not None:
+        lines.append(_saving_line(saved))
     if loop is not None:
         lines.append(f"closed loop, {loop.describe()}")
     return lines

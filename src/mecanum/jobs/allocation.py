@@ -82,6 +82,12 @@ class AllocateJob(Timed, RobotJob):
     closed_loop : bool, default False
         Feed the allocated inputs back through the forward dynamics; report the tracking
         error.
+    compare : bool, default True
+        Compare with the other splits of the same forces (proportional, preload, idle
+        wheel: the sidecar's ``comparison`` and the saving line). A sweep point or an
+        explorer request needs only the allocation and sets it False (the comparison
+        costs about ten allocations); ``comparison`` and ``saving_vs_proportional`` are
+        then None and the saving line is left out.
     """
 
     kind = "allocate"
@@ -98,6 +104,7 @@ class AllocateJob(Timed, RobotJob):
     limits: bool = True
     scale_to_limits: bool = False
     closed_loop: bool = False
+    compare: bool = True
 
     def problems(self) -> list[Problem]:
         """Grid, expressions, what the objective needs of the robot, the limits."""
@@ -196,13 +203,17 @@ class AllocateJob(Timed, RobotJob):
             scaling, result = scale_to_limits(
                 robot, path, result, self.dt, limits, self.objective, naming
             )
-        comparison = allocation.compare_allocations(robot, result.trajectory, result.t)
+        comparison = (
+            allocation.compare_allocations(robot, result.trajectory, result.t)
+            if self.compare
+            else None
+        )
         loop = allocation.closed_loop(robot, result) if self.closed_loop else None
 
         columns = result.columns()
         if result.feasibility is not None:
             columns["feasible"] = result.feasibility.feasible
-        saved = saving(result, comparison)
+        saved = None if comparison is None else saving(result, comparison)
         sidecar = {
             **self.start_sidecar(),
             "trajectory": {"x": self.x, "y": self.y, "psi": self.psi},
@@ -216,7 +227,7 @@ class AllocateJob(Timed, RobotJob):
             "checks": result.checks,
             "peaks": peaks_entry(result),
             "energy": energy_entry(result, saved),
-            "comparison": comparison_entry(comparison),
+            "comparison": None if comparison is None else comparison_entry(comparison),
             "closed_loop": closed_loop_entry(loop),
         }
         return JobResult(

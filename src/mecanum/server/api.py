@@ -222,7 +222,7 @@ def _job(robot, texts: dict[str, str], t_end: float, dt: float):
         "dt": dt,
     }
     if robot is not None and robot.body is not None:
-        return AllocateJob(**fields, objective="torque", limits=False)
+        return AllocateJob(**fields, objective="torque", limits=False, compare=False)
     return InverseJob(**fields)
 
 

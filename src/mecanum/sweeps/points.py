@@ -63,7 +63,7 @@ def point_job(robot: RobotSpec, scenario: ScenarioSpec) -> Job:
     s = scenario
     fields = {"robot": robot, "t_start": s.t_start, "t_end": s.t_end, "dt": s.dt}
     if s.analysis == "allocate":
-        fields.update(x=s.x, y=s.y, psi=s.psi, objective=s.objective, limits=False)
+        fields.update(x=s.x, y=s.y, psi=s.psi, objective=s.objective, limits=False, compare=False)
     elif s.analysis == "inverse":
         fields.update(x=s.x, y=s.y, psi=s.psi, rtol=s.rtol)
     else:
