@@ -48,6 +48,7 @@ from mecanum.io._toml import toml_value as _toml_value
 from mecanum.io._toml import unknown_keys as _unknown_keys
 
 __all__ = [
+    "SCENARIO_WORDS",
     "SCHEMA_VERSION",
     "check_scenario",
     "load_trailer",
@@ -343,14 +344,15 @@ def check_scenario(trailer: TrailerSpec, scenario: int | None, *, source: str = 
         raise ConfigError(f"--scenario must be 1, 2, 3 or 4, got {scenario!r}")
     if scenario != actual:
         raise ConfigError(
-            f"--scenario {scenario} ({_SCENARIO_WORDS[scenario]}) disagrees with {source}: "
+            f"--scenario {scenario} ({SCENARIO_WORDS[scenario]}) disagrees with {source}: "
             f'wheel_type = "{trailer.wheel_type}", joint = "{trailer.joint}" is scenario '
-            f"{actual} ({_SCENARIO_WORDS[actual]})"
+            f"{actual} ({SCENARIO_WORDS[actual]})"
         )
     return actual
 
 
-_SCENARIO_WORDS = {
+#: The four scenarios of thesis §2.6 in words, by number (``--scenario N``).
+SCENARIO_WORDS = {
     1: "conventional wheels, free joint",
     2: "conventional wheels, fixed joint",
     3: "Mecanum wheels, free joint",

@@ -59,7 +59,7 @@ class _TrailerInputs(RobotJob):
         """That the robot or the trailer is missing; whether ``scenario`` is one and agrees
         with the trailer's wheels and joint."""
         from mecanum.articulated import scenario_of
-        from mecanum.io.trailer_file import _SCENARIO_WORDS as words
+        from mecanum.io.trailer_file import SCENARIO_WORDS as words
 
         found = self.robot_problems()
         if self.trailer is None:
