@@ -299,3 +299,21 @@ def test_constraint_drift_at_rest_is_nothing():
     check_constraint_drift(
         np.array([0.0, 1e-20]), np.array([0.0, 0.0]), T_EVENT[:2], np.zeros((2, 1))
     )
+
+
+@pytest.mark.parametrize("solver", SOLVERS, ids=["rk4", "adaptive"])
+def test_going_on_from_a_start_that_is_no_output(solver):
+    """From t_start = 0.25 (an event's time, say): only the output rows, on the closed form."""
+    y0 = oscillator_exact(0.25)
+    sol = solve(oscillator, y0, T_OUT[3:], solver=solver, t_start=0.25)
+    np.testing.assert_array_equal(sol.t, T_OUT[3:])
+    np.testing.assert_allclose(sol.y, oscillator_exact(T_OUT[3:]), **RK4_TOL)
+
+
+def test_rk4_from_a_start_equals_the_grid_with_it():
+    """RK4 from t_start through t_out is the run over [t_start, *t_out], less its first row."""
+    t = np.array([0.25, 0.3, 0.5, 1.0])
+    whole = solve(oscillator, np.array([1.0, 0.0]), t, solver=RK4(0.01))
+    sol = solve(oscillator, np.array([1.0, 0.0]), t[1:], solver=RK4(0.01), t_start=0.25)
+    np.testing.assert_array_equal(sol.y, whole.y[1:])
+    assert sol.info == whole.info

@@ -406,6 +406,7 @@ def solve(
     events: Sequence[Event] = (),
     guards: Sequence[Guard] = (),
     args: tuple = (),
+    t_start: float | None = None,
 ) -> Solution:
     """Integrate y' = rhs(t, y, *args) from ``t_out[0]`` through the output times ``t_out``.
 
@@ -413,9 +414,9 @@ def solve(
     ----------
     rhs : callable (t, y, *args) -> ndarray (m,)
     y0 : ndarray (m,)
-        The state at ``t_out[0]``.
+        The state at the start, ``t_out[0]`` (or ``t_start``).
     t_out : ndarray (N,)
-        Increasing output times [s]; the first is the start.
+        Increasing output times [s]; the first is the start (unless ``t_start``).
     solver : RK4 or Adaptive
     events : sequence of Event
         Terminal events; the first to reach zero stops the run (:attr:`Solution.hit`).
@@ -426,6 +427,10 @@ def solve(
         and ``kind``, applied in their order around each evaluation.
     args : tuple
         Extra arguments of ``rhs``.
+    t_start : float, optional
+        A start before ``t_out[0]`` that is not an output time (a run going on from an
+        event): ``y0`` is then not a row of the solution. (The adaptive method interpolates
+        no row at the start: a first step that holds no output needs no dense output.)
 
     Returns
     -------
@@ -438,13 +443,18 @@ def solve(
     """
     t_out = np.asarray(t_out, dtype=float)
     y0 = np.asarray(y0)
-    t0, t_end = float(t_out[0]), float(t_out[-1])
+    t0 = float(t_out[0]) if t_start is None else float(t_start)
+    t_end = float(t_out[-1])
     armed = [g.arm(t0, t_end) for g in guards]
     fun = _guarded(rhs, args, armed, t0, y0)
     if isinstance(solver, Adaptive):
-        sol = _adaptive(fun, y0, t_out, solver, events)
+        sol = _adaptive(fun, y0, t0, t_out, solver, events)
     elif isinstance(solver, RK4):
-        sol = _rk4(fun, y0, t_out, solver, events)
+        if t_start is None:
+            sol = _rk4(fun, y0, t_out, solver, events)
+        else:
+            sol = _rk4(fun, y0, np.concatenate([[t0], t_out]), solver, events)
+            sol = Solution(sol.t[1:], sol.y[1:], sol.hit, sol.info)
     else:
         raise ConfigError(f"solver must be RK4 or Adaptive, got {type(solver).__name__}")
     for g in armed:
@@ -492,7 +502,7 @@ def _guarded(rhs, args, armed, t0, y0):
     return fun
 
 
-def _adaptive(fun, y0, t_out, solver: Adaptive, events) -> Solution:
+def _adaptive(fun, y0, t0, t_out, solver: Adaptive, events) -> Solution:
     from scipy.integrate import solve_ivp  # ~0.2 s to import: only when needed
 
     funcs = []
@@ -505,7 +515,7 @@ def _adaptive(fun, y0, t_out, solver: Adaptive, events) -> Solution:
         funcs.append(event)
     sol = solve_ivp(
         fun,
-        (t_out[0], t_out[-1]),
+        (t0, t_out[-1]),
         y0,
         method=solver.method,
         t_eval=t_out,
