@@ -25,12 +25,24 @@ no-load speed U_n / k_e = 823.7 rad/s.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from mecanum._validation import check_positive
 from mecanum.errors import ConfigError
 
-__all__ = ["MAXON_DCX16S", "MotorSpec"]
+if TYPE_CHECKING:
+    from mecanum.geometry import RobotSpec
+
+__all__ = ["COULOMB_SMOOTHING", "MAXON_DCX16S", "DriveFriction", "DriveGains", "MotorSpec"]
+
+#: Default smoothing rate ω_s [rad/s] of the Coulomb friction tanh(φ̇/ω_s): the friction
+#: torque reaches 76 % of its value at 1 rad/s, a few encoder counts per second.
+COULOMB_SMOOTHING = 1.0
 
 # The datasheet values that define a motor besides U_n: keyword → robot-file key.
 _DATASHEET_KEYS = {
@@ -362,3 +374,117 @@ MAXON_DCX16S = MotorSpec(
     nominal_speed=506.8,
     stall_torque=10.5e-3,
 )
+
+
+@dataclass(frozen=True, slots=True)
+class DriveFriction:
+    """Friction at each wheel: smoothed Coulomb plus viscous.
+
+    τ_f(φ̇) = τ_c tanh(φ̇ / ω_s) + b φ̇, opposing the wheel's rotation; subtracted from
+    the drive's wheel torque (:meth:`DriveGains.torque`, and the ``friction`` of
+    :func:`mecanum.simulate.simulate_dynamics`; ``docs/theory/calibration.md``).
+
+    Parameters
+    ----------
+    coulomb : float
+        τ_c [N·m], >= 0.
+    viscous : float
+        b [N·m·s/rad], >= 0.
+    smoothing : float
+        ω_s [rad/s], > 0.
+
+    Examples
+    --------
+    >>> DriveFriction(coulomb=0.01, viscous=0.001).torque(np.array([-100.0, 0.0])).round(6)
+    array([-0.11,  0.  ])
+    """
+
+    coulomb: float = 0.0
+    viscous: float = 0.0
+    smoothing: float = COULOMB_SMOOTHING
+
+    def __post_init__(self) -> None:
+        problems = []
+        for key in ("coulomb", "viscous"):
+            v = getattr(self, key)
+            if not (math.isfinite(v) and v >= 0):
+                problems.append(f"friction {key} must be >= 0, got {v}")
+        if not (math.isfinite(self.smoothing) and self.smoothing > 0):
+            problems.append(f"friction smoothing must be > 0 rad/s, got {self.smoothing}")
+        if problems:
+            raise ConfigError(problems=problems)
+
+    def torque(self, rates) -> np.ndarray:
+        """τ_f [N·m] at wheel rates φ̇ [rad/s] (any shape)."""
+        r = np.asarray(rates, dtype=float)
+        return self.coulomb * np.tanh(r / self.smoothing) + self.viscous * r
+
+
+@dataclass(frozen=True, eq=False)
+class DriveGains:
+    """The per-wheel drive law τ = a·U − c·φ̇ (− τ_f(φ̇) with friction), thesis §2.5.
+
+    A wheel driven by its motor through the gearbox gets
+    τ = η N (C_u U − C_v N φ̇) = a U − c φ̇ with a = η N C_u and c = η N² C_v.
+
+    Attributes
+    ----------
+    a : ndarray (n,)
+        Voltage gain per wheel, η N C_u [N·m/V].
+    c : ndarray (n,)
+        Back-EMF damping per wheel, η N² C_v [N·m·s/rad].
+    friction : DriveFriction or None
+        Wheel friction subtracted from the motor torque.
+
+    Examples
+    --------
+    >>> g = DriveGains.of_motors([MAXON_DCX16S] * 4)
+    >>> float(g.torque([6.0] * 4, [506.8] * 4)[0].round(9))      # the nominal point
+    0.00404
+    """
+
+    a: np.ndarray
+    c: np.ndarray
+    friction: DriveFriction | None = None
+
+    @classmethod
+    def of_motors(
+        cls, motors: Sequence[MotorSpec], friction: DriveFriction | None = None
+    ) -> DriveGains:
+        """The gains of these motors, one per wheel in order."""
+        a = np.array([m.efficiency * m.gear_ratio * m.torque_constant_per_volt for m in motors])
+        c = np.array([m.efficiency * m.gear_ratio**2 * m.speed_constant for m in motors])
+        return cls(a, c, friction)
+
+    @classmethod
+    def of(cls, robot: RobotSpec, friction: DriveFriction | None = None) -> DriveGains:
+        """The gains of every wheel's motor (:meth:`RobotSpec.motor_of`).
+
+        Raises
+        ------
+        ConfigError
+            If a wheel has no motor, naming the wheels.
+        """
+        motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
+        missing = [robot.wheels[i].name for i, m in enumerate(motors) if m is None]
+        if missing:
+            raise ConfigError(
+                f"robot {robot.name!r}: the drive law needs a motor for every wheel; wheels "
+                f"{', '.join(missing)} have none"
+            )
+        return cls.of_motors(motors, friction)
+
+    def torque(self, voltages, rates) -> np.ndarray:
+        """Wheel torques τ = a U − c φ̇ − τ_f(φ̇) [N·m], shape (..., n).
+
+        Parameters
+        ----------
+        voltages, rates : array_like (..., n)
+            U [V] and φ̇ [rad/s].
+        """
+        u = np.asarray(voltages, dtype=float)
+        r = np.asarray(rates, dtype=float)
+        tau = self.a * u - self.c * r
+        if self.friction is not None:
+            tau = tau - self.friction.torque(r)
+        return tau

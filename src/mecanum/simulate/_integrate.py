@@ -1,7 +1,7 @@
-"""The time grid of outputs and the two integrators every run uses.
+"""The time grid of outputs, the tolerances of a run, and the thin ``integrate`` of older callers.
 
-``adaptive``: scipy's DOP853 with per-component absolute tolerances; ``rk4``: the
-classical fixed-step Runge–Kutta of order four that the thesis used.
+The integrators themselves (scipy's DOP853 and the thesis' fixed-step RK4), their
+events and their guards live in :mod:`mecanum.simulate.ivp`.
 """
 
 from __future__ import annotations
@@ -10,18 +10,35 @@ import math
 
 import numpy as np
 
-from mecanum.errors import ConfigError, ExpressionError, ShapeError, SimulationError
+from mecanum.errors import ConfigError, ShapeError
+from mecanum.simulate.ivp import (
+    DIVERGENCE_RATE,
+    STALL_EVALUATIONS,
+    STALL_FRACTION,
+    STEP_SLACK,
+    Divergence,
+    FiniteDerivative,
+    InputsAfterStart,
+    Stall,
+    guarded,
+    solve,
+    solver_for,
+)
 
 __all__ = [
+    "ATOL_FRACTION",
     "DEFAULT_RTOL",
     "DIVERGENCE_RATE",
     "MAX_OUTPUT_ROWS",
     "MAX_RK4_STEPS",
     "STALL_EVALUATIONS",
+    "STALL_FRACTION",
+    "STEP_SLACK",
     "guard_inputs",
     "initial_angles",
     "integrate",
     "output_times",
+    "run_guards",
 ]
 
 #: Default relative tolerance of the adaptive integrator. DOP853 at 1e-12 keeps the
@@ -32,67 +49,27 @@ DEFAULT_RTOL = 1e-12
 ATOL_FRACTION = 1e-3
 #: Largest number of output rows a run may ask for.
 MAX_OUTPUT_ROWS = 10_000_000
-#: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
-DIVERGENCE_RATE = 1e5
-#: An output interval up to this much (relative) longer than the RK4 step is one step. Output
-#: times k·dt carry a few ulp of t of rounding, which relative to a 1 ms step at t = 10 s
-#: is ~2e-12: a tighter slack cut hundreds of 1 ms intervals into two half steps.
-STEP_SLACK = 1e-9
 #: Largest number of fixed RK4 steps a run may take ((t_end − t_start)/step): the cost of a
 #: run is bounded like its output (a step of 1e-9 s over 10 s would run for hours).
 MAX_RK4_STEPS = 10_000_000
 
 
-def _state(y) -> str:
-    """A state vector on one line (an error message is one line)."""
-    return np.array2string(np.asarray(y, dtype=float), precision=6, max_line_width=10**6)
-
-
-#: The integrator is stuck when this many derivative evaluations advance the time by less
-#: than :data:`STALL_FRACTION` of the run: a smooth run takes a few thousand evaluations in
-#: all; a non-smooth input (|1 − t|^-0.9) or a stiff system makes the adaptive step
-#: collapse, and the run would grind on for hours instead of stopping within seconds.
-STALL_EVALUATIONS = 50_000
-STALL_FRACTION = 1e-8
+def run_guards(rates=None) -> tuple:
+    """The guards of a simulation run: stalls, inputs after the start, finite y' and rows,
+    and (with ``rates``, the components of y' that are wheel rates) divergence."""
+    guards = (Stall(), InputsAfterStart(), FiniteDerivative())
+    return guards if rates is None else (*guards, Divergence(rates))
 
 
 def guard_inputs(rhs, t0: float, t_end: float | None = None):
-    """``rhs`` with its input failures after ``t0`` and a stalled integration as errors.
+    """``rhs`` with its input failures after ``t0`` and (with ``t_end``) a stall as errors.
 
-    An input expression that is not finite at the start time is invalid input
-    (:class:`~mecanum.errors.ExpressionError`, CLI exit 2). One that becomes non-finite
-    at a time the integrator reaches later (``1/(1 - t)`` through t = 1, between two
-    output times) stops the run: :class:`~mecanum.errors.SimulationError` (exit 1)
-    with the time and the state reached. With ``t_end``, :data:`STALL_EVALUATIONS`
-    evaluations that advance the time by less than :data:`STALL_FRACTION` of the run
-    stop it too, with the time and the state where the step collapsed.
+    The checks of :class:`~mecanum.simulate.ivp.InputsAfterStart` and
+    :class:`~mecanum.simulate.ivp.Stall`, for a driver of its own (the trailer runs').
     """
-    progress = STALL_FRACTION * (t_end - t0) if t_end is not None else None
-    mark = [float(t0), 0]  # time reached, evaluations since it was last passed
-
-    def guarded(tt, y, *args):
-        if progress is not None:
-            if tt > mark[0] + progress:
-                mark[0], mark[1] = float(tt), 0
-            else:
-                mark[1] += 1
-                if mark[1] > STALL_EVALUATIONS:
-                    raise SimulationError(
-                        f"the integrator is stuck at t = {tt:.12g} s: {STALL_EVALUATIONS:,} "
-                        f"evaluations advanced the time by less than {progress:.3g} s (an "
-                        "input or the motion is not smooth there, or the system is stiff; "
-                        f"--method rk4 --step S steps through it) (state {_state(y)})"
-                    )
-        try:
-            return rhs(tt, y, *args)
-        except ExpressionError as exc:
-            if float(tt) == float(t0):
-                raise
-            raise SimulationError(
-                f"{exc}, reached while integrating (state {_state(y)})"
-            ) from None
-
-    return guarded
+    if t_end is None:
+        return guarded(rhs, (InputsAfterStart(),), t0, t0)
+    return guarded(rhs, (Stall(), InputsAfterStart()), t0, t_end)
 
 
 def output_times(t_start: float, t_end: float, dt: float) -> np.ndarray:
@@ -133,80 +110,17 @@ def output_times(t_start: float, t_end: float, dt: float) -> np.ndarray:
 
 def integrate(rhs, y0: np.ndarray, t: np.ndarray, *, method: str, step: float | None,
               rtol: float, atol: np.ndarray, rates=None) -> tuple[np.ndarray, dict]:
-    """Integrate y' = rhs(t, y) and return y at the times t, shape (N, m).
+    """Integrate y' = rhs(t, y) and return y at the times t, shape (N, m), and the record.
 
-    ``rates`` (a slice or index array) names the components of y' that are wheel rates:
-    one above :data:`DIVERGENCE_RATE` stops the run at once as diverging, instead of
-    letting the adaptive integrator shrink its step towards the singularity.
+    :func:`mecanum.simulate.ivp.solve` with the method named by ``method`` and
+    :func:`run_guards`: ``rates`` (a slice or index array) names the components of y'
+    that are wheel rates, one above :data:`DIVERGENCE_RATE` stops the run at once as
+    diverging, instead of letting the adaptive integrator shrink its step towards the
+    singularity.
     """
-    last = [float(t[0]), y0]
-    rhs = guard_inputs(rhs, float(t[0]), float(t[-1]))
-
-    def checked(tt, y):
-        last[0], last[1] = float(tt), y
-        with np.errstate(all="ignore"):  # a non-finite value is reported just below
-            dy = rhs(tt, y)
-        if not np.all(np.isfinite(dy)):
-            raise SimulationError(
-                f"non-finite derivative at t = {tt:.9g} s (state {_state(y)})"
-            )
-        if rates is not None and np.max(np.abs(dy[rates])) > DIVERGENCE_RATE:
-            raise SimulationError(
-                f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s at "
-                f"t = {tt:.9g} s (pose {_state(y[:3])})")
-        return dy
-
-    if method == "adaptive":
-        from scipy.integrate import solve_ivp  # ~0.2 s to import: only when needed
-
-        if not 0 < rtol < 1:
-            raise ConfigError(f"rtol must be in (0, 1), got {rtol}")
-        sol = solve_ivp(checked, (t[0], t[-1]), y0, method="DOP853", t_eval=t,
-                        rtol=rtol, atol=atol)
-        if sol.status != 0:
-            raise SimulationError(f"integrator failed at t = {last[0]:.9g} s: {sol.message} "
-                                  f"(state {_state(last[1])})")
-        return _finite(sol.y.T.copy(), t), {"method": "DOP853", "rtol": rtol,
-                                            "atol": atol.tolist(), "nfev": int(sol.nfev)}
-    if method == "rk4":
-        if step is None or not math.isfinite(step) or not step > 0:
-            raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
-        out = np.empty((t.size, y0.size))
-        out[0] = y = y0.astype(float)
-        nfev = 0
-        for k in range(t.size - 1):
-            span = t[k + 1] - t[k]
-            m = max(1, math.ceil(span / step * (1 - STEP_SLACK)))
-            h = span / m
-            tk = t[k]
-            for j in range(m):
-                tj = tk + j * h
-                with np.errstate(over="ignore", invalid="ignore"):  # reported by checked/_finite
-                    k1 = checked(tj, y)
-                    k2 = checked(tj + h / 2, y + h / 2 * k1)
-                    k3 = checked(tj + h / 2, y + h / 2 * k2)
-                    k4 = checked(tj + h, y + h * k3)
-                    y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            nfev += 4 * m
-            out[k + 1] = y
-        return _finite(out, t), {"method": "rk4", "step_s": step, "nfev": nfev}
-    raise ConfigError(f"method must be 'adaptive' or 'rk4', got {method!r}")
-
-
-def _finite(y: np.ndarray, t: np.ndarray) -> np.ndarray:
-    """``y`` (N, m) if every value is finite; else the first row that is not, as an error.
-
-    Every derivative is checked as it is evaluated, but a finite derivative can still
-    carry the state past float64's range in one step: no such row is ever returned.
-    """
-    bad = ~np.all(np.isfinite(y), axis=1)
-    if np.any(bad):
-        row = int(np.argmax(bad))
-        raise SimulationError(
-            f"the state became non-finite at t = {t[row]:.9g} s (state {_state(y[row])}; "
-            f"last finite state at t = {t[max(row - 1, 0)]:.9g} s: {_state(y[max(row - 1, 0)])})"
-        )
-    return y
+    solver = solver_for(method, step=step, rtol=rtol, atol=atol)
+    sol = solve(rhs, y0, t, solver=solver, guards=run_guards(rates))
+    return sol.y, sol.info
 
 
 def initial_angles(n: int, initial_wheel_angles) -> np.ndarray:

@@ -12,7 +12,6 @@ drift of the integrable relations of (K9), ψ − ψ0 = k·(φ − φ0) and w·(
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -25,15 +24,26 @@ from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, world_to_body
 from mecanum.geometry import RobotSpec
+from mecanum.motor import DriveFriction, DriveGains
 from mecanum.simulate import _plain
+from mecanum.simulate._equations import drive_rhs
 from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
-    DIVERGENCE_RATE,
-    STEP_SLACK,
     initial_angles,
-    integrate,
     output_times,
+)
+from mecanum.simulate.ivp import (
+    DIVERGENCE_RATE,
+    RK4,
+    STEP_SLACK,
+    Divergence,
+    FiniteDerivative,
+    InputsAfterStart,
+    Stall,
+    format_state,
+    solve,
+    solver_for,
 )
 
 __all__ = ["DynamicRun", "simulate_dynamics"]
@@ -60,7 +70,7 @@ class DynamicRun:
     traction : ndarray, shape (N, n)
         λ_i [N], the ground force on wheel i along its roller axis.
     kinetic_energy, input_work : ndarray, shape (N,)
-        T [J] and W = ∫ τ·φ̇ dt [J].
+        T [J] and W = ∫ τ·φ̇ dt [J] (with friction, the drive's work ∫ τ_d·φ̇ dt).
     electrical_energy : ndarray, shape (N,), or None
         ∫ Σ U_i I_i dt [J], where the robot has motors.
     robot : RobotSpec
@@ -69,8 +79,10 @@ class DynamicRun:
     solver : dict
         JSON-ready solver settings.
     checks : dict
-        JSON-ready accuracy figures: ``power_balance_error`` (max |ΔT − W| relative to
+        JSON-ready accuracy figures: ``power_balance_error`` (max |ΔT − W + D| relative to
         max(|ΔT|, |W|, T0-scale)), ``heading_drift_rad``, ``compatibility_drift_rad``.
+    friction_work : ndarray, shape (N,), or None
+        D = ∫ τ_f·φ̇ dt [J] of the wheel friction, where the run has one (T − T0 = W − D).
     """
 
     t: np.ndarray
@@ -90,6 +102,7 @@ class DynamicRun:
     drive: str
     solver: dict
     checks: dict
+    friction_work: np.ndarray | None = None
 
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns of the public contract, in order (``docs/formats.md``)."""
@@ -101,6 +114,8 @@ class DynamicRun:
              ("lambda{}_N", self.traction)])
         cols["kinetic_energy_J"] = self.kinetic_energy
         cols["input_work_J"] = self.input_work
+        if self.friction_work is not None:
+            cols["friction_work_J"] = self.friction_work
         if self.electrical_energy is not None:
             cols["electrical_energy_J"] = self.electrical_energy
         return cols
@@ -136,6 +151,7 @@ def simulate_dynamics(
     step: float | None = None,
     rtol: float = DEFAULT_RTOL,
     compiled: bool = True,
+    friction: DriveFriction | None = None,
 ) -> DynamicRun:
     """Integrate the robot's dynamics under wheel torques or motor voltages, (D7).
 
@@ -162,6 +178,11 @@ def simulate_dynamics(
         wheels: 10 s at 1 kHz of four wheels) runs the kernel's loop on plain Python floats
         instead, with the same results bit for bit, because that ends before numba would
         have loaded; ``solver["engine"]`` says which ran ("compiled" or "python").
+        A run with ``friction`` takes the Python RK4.
+    friction : DriveFriction, optional
+        Wheel friction τ_f(φ̇) = τ_c tanh(φ̇/ω_s) + b φ̇, subtracted from the drive's
+        torques τ_d (given, or the motors'): the wheels get τ = τ_d − τ_f(φ̇). Its work
+        is :attr:`DynamicRun.friction_work`.
 
     Returns
     -------
@@ -193,9 +214,9 @@ def simulate_dynamics(
     if len(funcs) != n:
         raise ConfigError(f"{len(funcs)} {drive} function(s) given for {n} wheels")
     motors = _motors(robot, required=drive == "voltage")
+    gains = DriveGains.of_motors(motors) if motors is not None else None
     if motors is not None:
-        cu = np.array([m.efficiency * m.gear_ratio * m.torque_constant_per_volt for m in motors])
-        cv = np.array([m.efficiency * m.gear_ratio**2 * m.speed_constant for m in motors])
+        cu, cv = gains.a, gains.c
     t = output_times(t_start, t_end, dt)
     pose0 = as_float_array("initial_pose", initial_pose, 3)
     vel0 = as_float_array("initial_velocity_world", initial_velocity_world, 3)
@@ -212,38 +233,13 @@ def simulate_dynamics(
     def wheel_torque(u, rates):
         return u if drive == "torque" else cu * u - cv * rates
 
-    def electrical_power(tau, rates):
-        if motors is None:
-            return 0.0
-        volts = np.array([m.voltage_for(tq, r) for m, tq, r in zip(motors, tau, rates,
-                                                                     strict=True)])
-        amps = np.array([m.current(v, r) for m, v, r in zip(motors, volts, rates, strict=True)])
-        return float(volts @ amps)
+    equations = drive_rhs(model, voltage_drive=drive == "voltage", gains=gains, motors=motors,
+                          friction=friction)
 
     def rhs(tt, y):
-        psi = y[2]
-        vx, vy, w = y[3 + n], y[4 + n], y[5 + n]
-        rates = J @ y[3 + n: 6 + n]
-        if np.max(np.abs(rates)) > DIVERGENCE_RATE:
-            raise SimulationError(
-                f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s at "
-                f"t = {tt:.9g} s (pose {_state(y[:3])})")
-        tau = wheel_torque(inputs(tt), rates)
-        gen = tau @ J
-        c = np.array([-m_tot * w * vy - w * w * by, m_tot * w * vx + w * w * bx,
-                      w * (by * vx - bx * vy)])
-        dy = np.empty_like(y)
-        cp, sp = math.cos(psi), math.sin(psi)
-        dy[0] = cp * vx - sp * vy
-        dy[1] = sp * vx + cp * vy
-        dy[2] = w
-        dy[3:3 + n] = rates
-        dy[3 + n:6 + n] = Minv @ (gen - c)
-        dy[6 + n] = tau @ rates
-        dy[7 + n] = electrical_power(tau, rates)
-        return dy
+        return equations(tt, y, inputs(tt))
 
-    y0 = np.concatenate([pose0, phi0, nu0, [0.0, 0.0]])
+    y0 = np.concatenate([pose0, phi0, nu0, [0.0, 0.0] if friction is None else [0.0] * 3])
     rmin = min(w.radius for w in robot.wheels)
     # Component scales for the absolute tolerances: lengths by the wheel radius, angles
     # by 1 rad, speeds by the speed the wheels reach at 1 rad/s, energies by 1e-6 of the
@@ -251,29 +247,35 @@ def simulate_dynamics(
     vscale = rmin
     escale = max(model.kinetic_energy(np.array([vscale, vscale, 1.0])), 1e-30)
     scale = np.concatenate([[rmin, rmin, 1.0], np.ones(n), [vscale, vscale, 1.0],
-                            [escale, escale]])
-    if method == "rk4" and compiled:
+                            [escale] * (y0.size - 6 - n)])
+    if method == "rk4" and compiled and friction is None:
         y, info = _rk4_compiled(
             y0, t, step, funcs, J, Minv, m_tot, bx, by, drive == "voltage",
             cu if motors is not None else np.zeros(n), cv if motors is not None else np.zeros(n),
             motors)
     else:
-        y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
-                            atol=ATOL_FRACTION * rtol * scale)
+        solver = solver_for(method, step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale)
+        guards = (Stall(), InputsAfterStart(), Divergence(slice(3, 3 + n)), FiniteDerivative())
+        sol = solve(rhs, y0, t, solver=solver, guards=guards)
+        y, info = sol.y, sol.info
 
     nu = y[:, 3 + n:6 + n]
     rates = nu @ J.T
     u = np.array([np.broadcast_to(np.asarray(f(t), dtype=float), t.shape) for f in funcs]).T
-    tau = wheel_torque(u, rates)
+    tau = tau_d = wheel_torque(u, rates)
+    if friction is not None:
+        tau = tau_d - friction.torque(rates)
     nu_dot = (tau @ J - model.bias(nu)) @ Minv.T
     traction = model.traction_forces(nu_dot, tau)
     volts = amps = energy = None
     if motors is not None:
-        volts = np.stack([m.voltage_for(tau[:, i], rates[:, i]) for i, m in enumerate(motors)], 1)
+        volts = np.stack([m.voltage_for(tau_d[:, i], rates[:, i]) for i, m in enumerate(motors)],
+                         1)
         amps = np.stack([m.current(volts[:, i], rates[:, i]) for i, m in enumerate(motors)], 1)
         energy = y[:, 7 + n]
     ke = model.kinetic_energy(nu)
     work = y[:, 6 + n]
+    lost = y[:, 8 + n] if friction is not None else None
     if not (np.all(np.isfinite(y)) and np.all(np.isfinite(traction))):
         row = int(np.argmax(~np.all(np.isfinite(y), axis=1)))
         raise SimulationError(f"non-finite state at t = {t[row]:.9g} s")
@@ -282,7 +284,7 @@ def simulate_dynamics(
         wheel_angles=y[:, 3:3 + n], wheel_rates=rates, torques=tau, voltages=volts,
         currents=amps, traction=traction, kinetic_energy=ke, input_work=work,
         electrical_energy=energy, robot=robot, drive=drive, solver=info,
-        checks=_checks(model, y, ke, work, n),
+        checks=_checks(model, y, ke, work, n, lost), friction_work=lost,
     )
 
 
@@ -323,10 +325,6 @@ def _input_failure(funcs, stop, times, mids, u_start, u_mid) -> str:
     return f"{what} is not finite at t = {when:.9g} (value {values[i]})"
 
 
-def _state(y) -> str:
-    return np.array2string(np.asarray(y, dtype=float), precision=6, max_line_width=10**6)
-
-
 def _substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     """RK4 substep boundaries (S + 1,) for the output times ``t``, and flags (S + 1,) True at
     output rows.
@@ -358,8 +356,7 @@ _PLAIN_RUNS = 0
 
 def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu, cv, motors):
     """Fixed-step RK4 through the compiled kernel; same substeps as the Python RK4."""
-    if step is None or not math.isfinite(step) or not step > 0:
-        raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
+    RK4(step)  # a step > 0 s
     global _PLAIN_RUNS
     times, rec = _substep_grid(t, step)
     short = (times.size - 1) * J.shape[0] <= _plain.PLAIN_MAX_WORK
@@ -407,17 +404,19 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
         what = (f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s"
                 if status == kernel.DIVERGED else "the state became non-finite")
         raise SimulationError(f"{what} at t = {at:.9g} s (last output row t = {when:.9g} s: "
-                              f"pose {_state(state)})")
+                              f"pose {format_state(state)})")
     if stop is not None:
         raise SimulationError(f"{failure}, reached while integrating (state at "
-                              f"t = {times[-1]:.9g} s: {_state(rows[-1])})")
+                              f"t = {times[-1]:.9g} s: {format_state(rows[-1])})")
     return rows, {"method": "rk4", "step_s": step, "nfev": 4 * (times.size - 1),
                   "engine": engine}
 
 
-def _checks(model: DynamicModel, y: np.ndarray, ke: np.ndarray, work: np.ndarray, n: int) -> dict:
+def _checks(model: DynamicModel, y: np.ndarray, ke: np.ndarray, work: np.ndarray, n: int,
+            lost: np.ndarray | None = None) -> dict:
     """Accuracy figures of a run: power balance and the drift of the integrable relations."""
     d_ke = ke - ke[0]
+    spent = d_ke if lost is None else d_ke + lost  # the drive's work: T − T0 + D = W
     # The energy scale includes T itself: a coasting run (ΔT = W = 0) is not measured
     # against round-off.
     scale = max(np.max(np.abs(d_ke)), np.max(np.abs(work)), np.max(np.abs(ke)), 1e-300)
@@ -429,7 +428,7 @@ def _checks(model: DynamicModel, y: np.ndarray, ke: np.ndarray, work: np.ndarray
     heading = np.abs(dpsi - dphi @ P[2])
     compat = np.abs(dphi @ kin.compatibility.T) if kin.compatibility.size else np.zeros(1)
     return {
-        "power_balance_error": float(np.max(np.abs(d_ke - work)) / scale),
+        "power_balance_error": float(np.max(np.abs(spent - work)) / scale),
         "heading_drift_rad": float(np.max(heading)),
         "compatibility_drift_rad": float(np.max(compat)),
     }

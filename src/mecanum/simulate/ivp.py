@@ -46,7 +46,9 @@ __all__ = [
     "Stall",
     "check_constraint_drift",
     "format_state",
+    "guarded",
     "solve",
+    "solver_for",
 ]
 
 #: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
@@ -131,6 +133,24 @@ class Adaptive:
     def __post_init__(self) -> None:
         if not 0 < self.rtol < 1:
             raise ConfigError(f"rtol must be in (0, 1), got {self.rtol}")
+
+
+def solver_for(method: str, *, step: float | None, rtol: float, atol) -> RK4 | Adaptive:
+    """The method of a run by its name: ``"adaptive"`` (DOP853) or ``"rk4"``.
+
+    Raises
+    ------
+    ConfigError
+        For another name, an RK4 step that is not > 0, or an rtol not in (0, 1).
+
+    >>> solver_for("rk4", step=0.01, rtol=1e-9, atol=1e-12)
+    RK4(step=0.01)
+    """
+    if method == "adaptive":
+        return Adaptive(rtol, atol)
+    if method == "rk4":
+        return RK4(step)
+    raise ConfigError(f"method must be 'adaptive' or 'rk4', got {method!r}")
 
 
 # --- events and the result ----------------------------------------------------------------
@@ -445,8 +465,16 @@ def solve(
     y0 = np.asarray(y0)
     t0 = float(t_out[0]) if t_start is None else float(t_start)
     t_end = float(t_out[-1])
-    armed = [g.arm(t0, t_end) for g in guards]
-    fun = _guarded(rhs, args, armed, t0, y0)
+    checked = guarded(rhs, guards, t0, t_end)
+    checked.last[1] = y0
+    if args:
+
+        def fun(tt, y):
+            return checked(tt, y, *args)
+
+        fun.last = checked.last
+    else:
+        fun = checked
     if isinstance(solver, Adaptive):
         sol = _adaptive(fun, y0, t0, t_out, solver, events)
     elif isinstance(solver, RK4):
@@ -457,20 +485,27 @@ def solve(
             sol = Solution(sol.t[1:], sol.y[1:], sol.hit, sol.info)
     else:
         raise ConfigError(f"solver must be RK4 or Adaptive, got {type(solver).__name__}")
-    for g in armed:
+    for g in checked.guards:
         g.rows(sol.t, sol.y)
     return sol
 
 
-def _guarded(rhs, args, armed, t0, y0):
-    """``rhs`` with the guards' checks around each evaluation; records the last (t, y)."""
+def guarded(rhs, guards: Sequence[Guard], t0: float, t_end: float):
+    """``rhs(t, y, *args)`` with the checks of ``guards`` around each evaluation.
+
+    What :func:`solve` integrates; for a driver of its own that needs the same checks.
+    The guards run in their order: their ``before`` hooks, the evaluation (an
+    :class:`InputsAfterStart` turns a later input failure into a SimulationError), then
+    their ``after`` hooks. The callable's ``last`` holds the last (t, y) evaluated.
+    """
+    armed = [g.arm(float(t0), float(t_end)) for g in guards]
     befores = [g for g in armed if type(g).before is not Guard.before]
     afters = [g for g in armed if type(g).after is not Guard.after]
     inputs = next((g.t0 for g in armed if isinstance(g, _InputsArmed)), None)
     quiet = any(isinstance(g, FiniteDerivative) for g in armed)
-    last = [t0, y0]
+    last = [float(t0), None]
 
-    def call(tt, y):
+    def call(tt, y, args):
         for g in befores:
             g.before(tt, y)
         if inputs is None:
@@ -487,18 +522,19 @@ def _guarded(rhs, args, armed, t0, y0):
                 kind="input",
             ) from None
 
-    def fun(tt, y):
+    def fun(tt, y, *args):
         last[0], last[1] = float(tt), y
         if quiet:
             with np.errstate(all="ignore"):  # a non-finite value is reported just below
-                dy = call(tt, y)
+                dy = call(tt, y, args)
         else:
-            dy = call(tt, y)
+            dy = call(tt, y, args)
         for g in afters:
             g.after(tt, y, dy)
         return dy
 
     fun.last = last
+    fun.guards = armed
     return fun
 
 

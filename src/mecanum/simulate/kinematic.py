@@ -1,8 +1,8 @@
 """Motion in time: kinematic runs driven by wheel rates or by a trajectory, and odometry.
 
-The integrators are scipy's adaptive DOP853 (default; the error is controlled per
-component relative to its own scale) and the classical fixed-step Runge–Kutta
-of order four that the thesis used (``method="rk4"``, with ``step``).
+The integrators (:mod:`mecanum.simulate.ivp`) are scipy's adaptive DOP853 (default; the
+error is controlled per component relative to its own scale) and the classical fixed-step
+Runge–Kutta of order four that the thesis used (``method="rk4"``, with ``step``).
 
 Every result is a time-major :class:`KinematicRun` sampled at the output times
 ``t_start, t_start + dt, …, t_end`` (``t_end`` is always the last row).
@@ -26,9 +26,10 @@ from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
     initial_angles,
-    integrate,
     output_times,
+    run_guards,
 )
+from mecanum.simulate.ivp import solve, solver_for
 
 __all__ = [
     "KinematicRun",
@@ -189,8 +190,9 @@ def simulate_forward(
 
     rmin = min(w.radius for w in robot.wheels)
     scale = np.concatenate([[rmin, rmin, 1.0], np.ones(n)])
-    y, info = integrate(rhs, y0, t, method=method, step=step, rtol=rtol,
-                        atol=ATOL_FRACTION * rtol * scale, rates=slice(3, 3 + n))
+    solver = solver_for(method, step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale)
+    sol = solve(rhs, y0, t, solver=solver, guards=run_guards(rates=slice(3, 3 + n)))
+    y, info = sol.y, sol.info
     rates_k = np.array([np.broadcast_to(np.asarray(f(t), dtype=float), t.shape) for f in funcs]).T
     nu = rates_k @ P.T
     if not np.all(np.isfinite(nu)):
@@ -256,9 +258,10 @@ def inverse_trajectory(
         return model.inverse_world(v, p[2])
 
     scale = np.ones(n)
-    phi, info = integrate(rhs, initial_angles(n, initial_wheel_angles), t, method=method,
-                          step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale,
-                          rates=slice(0, n))
+    solver = solver_for(method, step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale)
+    sol = solve(rhs, initial_angles(n, initial_wheel_angles), t, solver=solver,
+                guards=run_guards(rates=slice(0, n)))
+    phi, info = sol.y, sol.info
     return KinematicRun(t=t, pose=pose, velocity_world=vel, wheel_angles=phi, wheel_rates=rates,
                         robot=robot, known=None, solver=info)
 
