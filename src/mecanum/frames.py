@@ -12,7 +12,7 @@ import numpy as np
 
 from mecanum._validation import as_float_array
 
-__all__ = ["body_to_world", "se2_exp", "world_to_body", "wrap_angle"]
+__all__ = ["body_to_world", "se2_exp", "se2_log", "world_to_body", "wrap_angle"]
 
 
 def world_to_body(velocity_world, psi) -> np.ndarray:
@@ -104,6 +104,46 @@ def se2_exp(increment_body) -> np.ndarray:
     out[..., 0] = a * inc[..., 0] - b * inc[..., 1]
     out[..., 1] = b * inc[..., 0] + a * inc[..., 1]
     out[..., 2] = dth
+    return out
+
+
+def se2_log(increment) -> np.ndarray:
+    """The body twist × time that :func:`se2_exp` maps to a pose change: its inverse.
+
+    For a pose change (Δx, Δy, Δθ) in the frame at the start of a step, the
+    body-frame increment (Δx_B, Δy_B, Δθ) that, held constant over the step, produces
+    it ((K11) inverted: the 2×2 block of :func:`se2_exp` solved for (Δx_B, Δy_B)), with
+    Taylor series below |Δθ| = 1e-4.
+
+    Parameters
+    ----------
+    increment : array_like, shape (..., 3)
+        Pose change (Δx [m], Δy [m], Δθ [rad]) in the frame at the start of the step.
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        (Δx_B [m], Δy_B [m], Δθ [rad]) with ``se2_exp(se2_log(p)) == p`` (to round-off).
+
+    Examples
+    --------
+    >>> se2_log(se2_exp([0.3, -0.1, 0.7])).round(12)
+    array([ 0.3, -0.1,  0.7])
+    >>> se2_log([1.0, 1.0, np.pi / 2]).round(12)        # a quarter circle of radius 1
+    array([1.57079633, 0.        , 1.57079633])
+    """
+    p = np.asarray(increment, dtype=float)
+    th = p[..., 2]
+    small = np.abs(th) < 1e-4
+    safe = np.where(small, 1.0, th)
+    th2 = th * th
+    a = np.where(small, 1.0 - th2 / 6.0 + th2 * th2 / 120.0, np.sin(safe) / safe)
+    b = np.where(small, th / 2.0 - th * th2 / 24.0, 2.0 * np.sin(0.5 * safe) ** 2 / safe)
+    det = a * a + b * b
+    out = np.empty_like(p)
+    out[..., 0] = (a * p[..., 0] + b * p[..., 1]) / det
+    out[..., 1] = (-b * p[..., 0] + a * p[..., 1]) / det
+    out[..., 2] = th
     return out
 
 

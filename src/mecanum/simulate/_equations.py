@@ -63,15 +63,16 @@ def drive_rhs(
     def electrical_power(tau, rates):
         if motors is None:
             return 0.0
-        volts = np.array([m.voltage_for(tq, r) for m, tq, r in zip(motors, tau, rates,
-                                                                     strict=True)])
+        volts = np.array(
+            [m.voltage_for(tq, r) for m, tq, r in zip(motors, tau, rates, strict=True)]
+        )
         amps = np.array([m.current(v, r) for m, v, r in zip(motors, volts, rates, strict=True)])
         return float(volts @ amps)
 
     def rhs(tt, y, u):
         psi = y[2]
         vx, vy, w = y[3 + n], y[4 + n], y[5 + n]
-        rates = J @ y[3 + n: 6 + n]
+        rates = J @ y[3 + n : 6 + n]
         tau_d = cu * u - cv * rates if voltage_drive else u
         if friction is None:
             tau = tau_d
@@ -79,15 +80,16 @@ def drive_rhs(
             f_tau = friction.torque(rates)
             tau = tau_d - f_tau
         gen = tau @ J
-        c = np.array([-m_tot * w * vy - w * w * by, m_tot * w * vx + w * w * bx,
-                      w * (by * vx - bx * vy)])
+        c = np.array(
+            [-m_tot * w * vy - w * w * by, m_tot * w * vx + w * w * bx, w * (by * vx - bx * vy)]
+        )
         dy = np.empty_like(y)
         cp, sp = math.cos(psi), math.sin(psi)
         dy[0] = cp * vx - sp * vy
         dy[1] = sp * vx + cp * vy
         dy[2] = w
-        dy[3:3 + n] = rates
-        dy[3 + n:6 + n] = Minv @ (gen - c)
+        dy[3 : 3 + n] = rates
+        dy[3 + n : 6 + n] = Minv @ (gen - c)
         dy[6 + n] = tau_d @ rates
         dy[7 + n] = electrical_power(tau_d, rates)
         if friction is not None:

@@ -15,11 +15,14 @@ started at the ground truth's first pose) and measures it against the ground tru
   four-wheel Mecanum robot). Rigid rolling keeps it at zero; slip, or a model whose
   radii or roller angles are off, does not;
 * where voltages are logged and the robot has a ``[body]`` and motors: the dynamic model
-  driven by the measured voltages (:func:`simulate_voltage_drive`), against the measured
-  wheel rates and the ground-truth pose.
+  driven by the measured voltages (:func:`simulate_voltage_drive`, in
+  :mod:`mecanum.verify.compare_drive`), against the measured wheel rates and the
+  ground-truth pose.
 
 The window increments (:func:`window_increments`) are also the data of the calibration
-(:mod:`mecanum.verify.calibrate`); ``docs/verification.md`` explains every metric.
+(:mod:`mecanum.verify.calibrate`); ``docs/verification.md`` explains every metric. The
+SE(2) logarithm is :func:`mecanum.frames.se2_log`, the wheel friction
+:class:`mecanum.motor.DriveFriction`; both stay importable from here.
 """
 
 from __future__ import annotations
@@ -29,12 +32,18 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mecanum.dynamics.reduced import DynamicModel
-from mecanum.errors import ComputationError, ConfigError, DataFormatError, SimulationError
-from mecanum.frames import wrap_angle
+from mecanum.errors import ComputationError, ConfigError, DataFormatError
+from mecanum.frames import se2_log, wrap_angle
 from mecanum.geometry import RobotSpec
 from mecanum.kinematics import KinematicModel
+from mecanum.motor import COULOMB_SMOOTHING, DriveFriction
 from mecanum.simulate.kinematic import odometry
+from mecanum.verify.compare_drive import (
+    VoltageDriveRun,
+    drive_gains,
+    drive_torques,
+    simulate_voltage_drive,
+)
 from mecanum.verify.measured import MeasuredRun
 
 __all__ = [
@@ -47,6 +56,7 @@ __all__ = [
     "body_steps",
     "classify_windows",
     "compare",
+    "drive_gains",
     "drive_torques",
     "path_length",
     "se2_log",
@@ -67,51 +77,12 @@ DOMINANCE = 0.9
 #: A window whose speed is below this fraction of the run's 95th-percentile speed is
 #: ``still`` (the robot waits between segments).
 STILL_FRACTION = 0.05
-#: Default smoothing rate ω_s [rad/s] of the Coulomb friction tanh(φ̇/ω_s): the friction
-#: torque reaches 76 % of its value at 1 rad/s, a few encoder counts per second.
-COULOMB_SMOOTHING = 1.0
-#: RK4 substeps per sample interval of the voltage drive (see simulate_voltage_drive).
-_SUBSTEPS = 4
 
 SEGMENT_CLASSES = ("forward", "strafe", "rotation", "mixed", "still")
 _COMPONENT = {"forward": 0, "strafe": 1, "rotation": 2}
 
 
 # -- window increments ---------------------------------------------------------------------
-
-
-def se2_log(increment) -> np.ndarray:
-    """The body twist × time that :func:`mecanum.frames.se2_exp` maps to a pose change.
-
-    Parameters
-    ----------
-    increment : array_like, shape (..., 3)
-        Pose change (Δx [m], Δy [m], Δθ [rad]) in the frame at the start of the step.
-
-    Returns
-    -------
-    ndarray, shape (..., 3)
-        (Δx_B [m], Δy_B [m], Δθ [rad]) with ``se2_exp(se2_log(p)) == p``.
-
-    Examples
-    --------
-    >>> from mecanum.frames import se2_exp
-    >>> se2_log(se2_exp([0.3, -0.1, 0.7])).round(12)
-    array([ 0.3, -0.1,  0.7])
-    """
-    p = np.asarray(increment, dtype=float)
-    th = p[..., 2]
-    small = np.abs(th) < 1e-4
-    safe = np.where(small, 1.0, th)
-    th2 = th * th
-    a = np.where(small, 1.0 - th2 / 6.0 + th2 * th2 / 120.0, np.sin(safe) / safe)
-    b = np.where(small, th / 2.0 - th * th2 / 24.0, 2.0 * np.sin(0.5 * safe) ** 2 / safe)
-    det = a * a + b * b
-    out = np.empty_like(p)
-    out[..., 0] = (a * p[..., 0] + b * p[..., 1]) / det
-    out[..., 1] = (-b * p[..., 0] + a * p[..., 1]) / det
-    out[..., 2] = th
-    return out
 
 
 @dataclass(frozen=True, slots=True)
@@ -235,233 +206,6 @@ def window_increments(run: MeasuredRun, window: float = DEFAULT_WINDOW) -> Incre
         duration=t[b] - t[a],
         displacement_body=cum[b] - cum[a],
         wheel_increments=phi[b] - phi[a],
-    )
-
-
-# -- the voltage drive (dynamics with motor and friction) ------------------------------------
-
-
-@dataclass(frozen=True, slots=True)
-class DriveFriction:
-    """Friction at each wheel: smoothed Coulomb plus viscous.
-
-    τ_f(φ̇) = τ_c tanh(φ̇ / ω_s) + b φ̇, opposing the wheel's rotation; subtracted from
-    the motor's wheel torque. The dynamics of :mod:`mecanum.dynamics` have no friction
-    term; this is how the verification adds it (``docs/theory/calibration.md``).
-
-    Parameters
-    ----------
-    coulomb : float
-        τ_c [N·m], >= 0.
-    viscous : float
-        b [N·m·s/rad], >= 0.
-    smoothing : float
-        ω_s [rad/s], > 0.
-
-    Examples
-    --------
-    >>> DriveFriction(coulomb=0.01, viscous=0.001).torque(np.array([-100.0, 0.0])).round(6)
-    array([-0.11,  0.  ])
-    """
-
-    coulomb: float = 0.0
-    viscous: float = 0.0
-    smoothing: float = COULOMB_SMOOTHING
-
-    def __post_init__(self) -> None:
-        problems = []
-        for key in ("coulomb", "viscous"):
-            v = getattr(self, key)
-            if not (math.isfinite(v) and v >= 0):
-                problems.append(f"friction {key} must be >= 0, got {v}")
-        if not (math.isfinite(self.smoothing) and self.smoothing > 0):
-            problems.append(f"friction smoothing must be > 0 rad/s, got {self.smoothing}")
-        if problems:
-            raise ConfigError(problems=problems)
-
-    def torque(self, rates) -> np.ndarray:
-        """τ_f [N·m] at wheel rates φ̇ [rad/s] (any shape)."""
-        r = np.asarray(rates, dtype=float)
-        return self.coulomb * np.tanh(r / self.smoothing) + self.viscous * r
-
-
-def _motor_gains(robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
-    """Per wheel (a, c) of τ = a U − c φ̇: a = η N C_u [N·m/V], c = η N² C_v [N·m·s/rad]."""
-    motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
-    missing = [robot.wheels[i].name for i, m in enumerate(motors) if m is None]
-    if missing:
-        raise ConfigError(
-            f"robot {robot.name!r}: the voltage drive needs a motor for every wheel; "
-            f"wheels {', '.join(missing)} have none (add [motor] to the robot file)"
-        )
-    a = np.array([m.efficiency * m.gear_ratio * m.torque_constant_per_volt for m in motors])
-    c = np.array([m.efficiency * m.gear_ratio**2 * m.speed_constant for m in motors])
-    return a, c
-
-
-def drive_torques(robot: RobotSpec, voltages, rates, friction: DriveFriction | None = None):
-    """Wheel torques [N·m] τ = η N (C_u U − C_v N φ̇) − τ_f(φ̇), shape (..., n).
-
-    Parameters
-    ----------
-    voltages, rates : array_like, shape (..., n)
-        U [V] and φ̇ [rad/s].
-    friction : DriveFriction, optional
-    """
-    a, c = _motor_gains(robot)
-    u = np.asarray(voltages, dtype=float)
-    r = np.asarray(rates, dtype=float)
-    tau = a * u - c * r
-    if friction is not None:
-        tau = tau - friction.torque(r)
-    return tau
-
-
-@dataclass(frozen=True, slots=True)
-class VoltageDriveRun:
-    """The dynamic model driven by sampled voltages (time-major arrays).
-
-    Attributes
-    ----------
-    t : ndarray (N,)
-    pose : ndarray (N, 3)
-        (x [m], y [m], ψ [rad]).
-    twist_body : ndarray (N, 3)
-        (vx [m/s], vy [m/s], ω [rad/s]).
-    wheel_rates, wheel_angles : ndarray (N, n)
-    kinetic_energy : ndarray (N,)
-        ½ νᵀ M_r ν [J].
-    motor_work, friction_work : ndarray (N,)
-        ∫ τ_motor·φ̇ dt and ∫ τ_f·φ̇ dt [J]; T − T0 = motor_work − friction_work.
-    """
-
-    t: np.ndarray
-    pose: np.ndarray
-    twist_body: np.ndarray
-    wheel_rates: np.ndarray
-    wheel_angles: np.ndarray
-    kinetic_energy: np.ndarray
-    motor_work: np.ndarray
-    friction_work: np.ndarray
-
-
-def simulate_voltage_drive(
-    robot: RobotSpec,
-    t,
-    voltages,
-    *,
-    initial_pose=(0.0, 0.0, 0.0),
-    initial_twist_body=(0.0, 0.0, 0.0),
-    friction: DriveFriction | None = None,
-    substeps: int = _SUBSTEPS,
-) -> VoltageDriveRun:
-    """Integrate the reduced dynamics (D7) under sampled motor voltages, with wheel friction.
-
-    M_r ν̇ + c(ν) = J_Bᵀ τ,  τ = η N (C_u U − C_v N φ̇) − τ_c tanh(φ̇/ω_s) − b φ̇,  φ̇ = J_B ν.
-
-    The voltage of sample k is held until sample k + 1 (zero-order hold, as a motor
-    controller applies its command). The right-hand side therefore jumps at every
-    sample, which would make an adaptive integrator restart at each one; the classical
-    RK4 with ``substeps`` equal steps per interval integrates each smooth piece instead
-    (error O(h⁴), checked against :func:`mecanum.simulate.simulate_dynamics` in the tests).
-
-    Parameters
-    ----------
-    robot : RobotSpec
-        Needs ``[body]`` and a motor for every wheel.
-    t : array_like (N,)
-        Sample times [s], increasing.
-    voltages : array_like (N, n)
-        U_i [V] at each sample.
-    initial_pose : 3 floats
-    initial_twist_body : 3 floats
-        ν at t[0] (vx [m/s], vy [m/s], ω [rad/s]).
-    friction : DriveFriction, optional
-    substeps : int
-
-    Returns
-    -------
-    VoltageDriveRun
-
-    Raises
-    ------
-    SimulationError
-        If the state becomes non-finite, with the time reached.
-
-    Examples
-    --------
-    >>> from mecanum.geometry import preset
-    >>> t = np.linspace(0.0, 0.2, 3)
-    >>> run = simulate_voltage_drive(preset("thesis"), t, np.zeros((3, 4)))
-    >>> run.pose[-1].tolist()
-    [0.0, 0.0, 0.0]
-    """
-    model = DynamicModel(robot)
-    J = model.kinematics.jacobian
-    Minv = model.reduced_mass_inv
-    a, c = _motor_gains(robot)
-    tt = np.asarray(t, dtype=float)
-    u = np.asarray(voltages, dtype=float)
-    n = robot.n_wheels
-    if u.shape != (tt.size, n):
-        raise DataFormatError(f"voltages must have shape ({tt.size}, {n}), got {u.shape}")
-    fr = friction
-
-    def accel(nu, volts):
-        rates = J @ nu
-        tau = a * volts - c * rates
-        if fr is not None:
-            tau = tau - fr.torque(rates)
-        return Minv @ (J.T @ tau - model.bias(nu)), rates, tau
-
-    def rhs(y, volts):
-        nu = y[3:6]
-        nud, rates, tau = accel(nu, volts)
-        cp, sp = math.cos(y[2]), math.sin(y[2])
-        f_tau = fr.torque(rates) if fr is not None else np.zeros(n)
-        return np.concatenate(
-            [
-                [cp * nu[0] - sp * nu[1], sp * nu[0] + cp * nu[1], nu[2]],
-                nud,
-                rates,
-                [float((tau + f_tau) @ rates), float(f_tau @ rates)],
-            ]
-        )
-
-    y = np.concatenate(
-        [
-            np.asarray(initial_pose, float),
-            np.asarray(initial_twist_body, float),
-            np.zeros(n),
-            [0.0, 0.0],
-        ]
-    )
-    out = np.empty((tt.size, y.size))
-    out[0] = y
-    for k in range(tt.size - 1):
-        h = (tt[k + 1] - tt[k]) / substeps
-        volts = u[k]
-        for _ in range(substeps):
-            k1 = rhs(y, volts)
-            k2 = rhs(y + 0.5 * h * k1, volts)
-            k3 = rhs(y + 0.5 * h * k2, volts)
-            k4 = rhs(y + h * k3, volts)
-            y = y + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
-        if not np.all(np.isfinite(y)):
-            raise SimulationError(
-                f"the voltage-driven model became non-finite at t = {tt[k + 1]:.9g} s"
-            )
-        out[k + 1] = y
-    nu = out[:, 3:6]
-    return VoltageDriveRun(
-        t=tt,
-        pose=out[:, :3],
-        twist_body=nu,
-        wheel_rates=nu @ J.T,
-        wheel_angles=out[:, 6 : 6 + n],
-        kinetic_energy=model.kinetic_energy(nu),
-        motor_work=out[:, 6 + n],
-        friction_work=out[:, 7 + n],
     )
 
 
