@@ -26,21 +26,35 @@ simulated time, scaled linearly to 10 s (and says so), and every figure has fewe
 
 from __future__ import annotations
 
-import json
 import math
-import os
 import shutil
-import subprocess
-import sys
 import tempfile
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
 from mecanum.benchmarks import Result, Row, benchmark, best_time
+from mecanum.benchmarks.dynamics_setup import (
+    QUICK_NAIVE_T_END,
+    REFERENCE_RTOL,
+    ROBOT,
+    STEP,
+    T_END,
+    TARGET_NAIVE_RATIO,
+    TORQUE,
+    _kernel_arguments,
+    _subprocess_json,
+    final_state,
+    ours,
+    state_difference,
+    torque_expressions,
+    torque_functions,
+)
+from mecanum.benchmarks.dynamics_setup import SUBPROCESS_TIMEOUT as SUBPROCESS_TIMEOUT
+from mecanum.benchmarks.dynamics_setup import TARGET_COMMAND_S as TARGET_COMMAND_S
+from mecanum.benchmarks.dynamics_setup import _groups as _groups
 from mecanum.geometry import RobotSpec, preset
 
 __all__ = [
@@ -55,33 +69,6 @@ __all__ = [
     "torque_expressions",
     "torque_functions",
 ]
-
-ROBOT = "thesis"
-#: Simulated time [s] and fixed RK4 step [s] of the comparison: 10 s at 1 kHz.
-T_END = 10.0
-STEP = 1e-3
-#: Simulated time of the naive baseline in --quick mode [s], scaled linearly to T_END.
-QUICK_NAIVE_T_END = 2.0
-#: Torque amplitude [N·m] of M_i(t) = A (1 + 0.5 sin(t + i)), i = 1..4: unequal and varying,
-#: so the robot turns (ψ̈ ≠ 0) while it drives.
-TORQUE = 1e-4
-TARGET_NAIVE_RATIO = 1000.0
-TARGET_COMMAND_S = 1.0
-#: Relative tolerance of the adaptive reference (DOP853), ten times tighter than the default.
-REFERENCE_RTOL = 1e-13
-#: How long a subprocess benchmark may take before it is abandoned [s].
-SUBPROCESS_TIMEOUT = 300
-
-
-def torque_expressions(n: int = 4) -> tuple[str, ...]:
-    """The wheel torques as ``mecanum`` CLI expressions in t: M_i(t) [N·m], i = 1..n."""
-    return tuple(f"{TORQUE:g}*(1 + 0.5*sin(t + {i}))" for i in range(1, n + 1))
-
-
-def torque_functions(n: int = 4) -> tuple[Callable, ...]:
-    """M_i(t) = 1e-4 (1 + 0.5 sin(t + i)) [N·m], i = 1..n; accept floats and arrays of t."""
-    return tuple(lambda t, i=i: TORQUE * (1.0 + 0.5 * np.sin(t + i)) for i in range(1, n + 1))
-
 
 # -- the naive route ------------------------------------------------------------------------
 @dataclass(frozen=True)
@@ -196,78 +183,6 @@ def naive_rk4(
         k4 = rhs(t + h, y + h * k3)
         y = y + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
     return y
-
-
-def ours(robot: RobotSpec, t_end: float, dt: float, **solver):
-    """Our dynamic run from rest under :func:`torque_functions`."""
-    from mecanum.simulate import simulate_dynamics
-
-    return simulate_dynamics(
-        robot, torques=torque_functions(robot.n_wheels), t_end=t_end, dt=dt, **solver
-    )
-
-
-def final_state(run) -> np.ndarray:
-    """(q, q̇) at the last row of a :class:`~mecanum.simulate.DynamicRun`, world frame."""
-    return np.concatenate(
-        [run.pose[-1], run.wheel_angles[-1], run.velocity_world[-1], run.wheel_rates[-1]]
-    )
-
-
-def _kernel_arguments(robot: RobotSpec, t_end: float, dt: float) -> tuple:
-    """The arguments ``simulate_dynamics`` passes to the compiled kernel, captured once."""
-    from mecanum.simulate import _kernels
-
-    original = _kernels.rk4_dynamics
-    captured: list[tuple] = []
-
-    def capture(*args):
-        captured.append(args)
-        return original(*args)
-
-    _kernels.rk4_dynamics = capture
-    try:
-        ours(robot, t_end, dt, method="rk4", step=STEP)
-    finally:
-        _kernels.rk4_dynamics = original
-    return captured[0]
-
-
-def _groups(n: int) -> dict[str, slice]:
-    s = 3 + n
-    return {
-        "position": slice(0, 2),
-        "heading": slice(2, 3),
-        "wheel angles": slice(3, s),
-        "velocity": slice(s, s + 2),
-        "yaw rate": slice(s + 2, s + 3),
-        "wheel rates": slice(s + 3, 2 * s),
-    }
-
-
-def state_difference(y: np.ndarray, ref: np.ndarray, n: int) -> dict[str, float]:
-    """‖y − ref‖∞ / ‖ref‖∞ per group of the state (q, q̇): position, heading, ...
-
-    Position is measured against the distance from the start (the robot starts at the
-    origin), so the figure is a relative error of the motion, not of the coordinates.
-    """
-    return {
-        name: float(np.max(np.abs(y[sl] - ref[sl])) / np.max(np.abs(ref[sl])))
-        for name, sl in _groups(n).items()
-    }
-
-
-def _subprocess_json(code: str, env: dict[str, str] | None = None) -> dict:
-    """Run ``code`` in a fresh interpreter and parse the JSON of its last line."""
-    out = subprocess.run(
-        [sys.executable, "-c", code],
-        env={**os.environ, **(env or {})},
-        capture_output=True,
-        text=True,
-        timeout=SUBPROCESS_TIMEOUT,
-        check=True,
-    )
-    return json.loads(out.stdout.strip().splitlines()[-1])
 
 
 _COLD = """
@@ -501,244 +416,14 @@ def rk4_vs_naive(quick: bool) -> Result:
     )
 
 
-#: Rollers per wheel of the MuJoCo roller-level model, and its simulated time [s] (full, quick).
-MUJOCO_ROLLERS = 8
-MUJOCO_SIM_SECONDS = {False: 2.0, True: 0.5}
-#: Target: a single simulated run of ours at least this many times faster than MuJoCo's
-#: roller-level model for the same simulated time (ratio of the real-time factors).
-TARGET_MUJOCO_RATIO = 100.0
+# The whole-run benchmarks register after this module's table; their names stay importable here.
+from mecanum.benchmarks import dynamics_command as _command  # noqa: E402
 
-
-def mujoco_realtime_factor(robot: RobotSpec, sim_seconds: float) -> tuple[float | None, str]:
-    """MuJoCo's roller-level model of ``robot``: simulated seconds per wall second, and a note.
-
-    Measured by :func:`mecanum.verify.testbed.realtime_factor` where ``mujoco`` (``pip install
-    mecanum[mujoco]``) and the virtual testbed are installed; (None, why) otherwise. A failure
-    of the testbed is reported in the note, not raised: the other benchmarks still count.
-    """
-    try:
-        import mujoco  # noqa: F401  (the peer itself, before the testbed that wraps it)
-    except ImportError:
-        return None, "MuJoCo is not installed (pip install mecanum[mujoco])"
-    try:
-        from mecanum.verify.testbed import realtime_factor as measure
-    except ImportError as exc:
-        return None, f"the virtual testbed (mecanum.verify.testbed) is missing: {exc}"
-    try:
-        factor = float(measure(robot, rollers=MUJOCO_ROLLERS, sim_seconds=sim_seconds))
-    except Exception as exc:  # a benchmark of a peer: say what failed, keep the run
-        return None, f"the MuJoCo testbed failed: {type(exc).__name__}: {exc}"
-    return factor, (
-        f"MuJoCo roller-level model ({MUJOCO_ROLLERS} rollers per wheel), "
-        f"{sim_seconds:g} s simulated, via mecanum.verify.testbed.realtime_factor"
-    )
-
-
-@benchmark
-def realtime_factor(quick: bool) -> Result:
-    """Simulated seconds per wall second, from the runs of :func:`rk4_vs_naive`, beside MuJoCo."""
-    m = _measure(quick).metrics
-    unit = "sim s / s"
-    mj, why = mujoco_realtime_factor(preset(ROBOT), MUJOCO_SIM_SECONDS[quick])
-    ours_rt = m["ours_realtime_factor"]
-    ratio = None if mj is None else ours_rt / mj
-    rows = [
-        Row("ours: simulate_dynamics(rk4), 10 ms output", ours_rt, unit,
-            "" if ratio is None else f"{ratio:,.0f}× MuJoCo"),
-        Row("ours: simulate_dynamics(rk4), 1 ms output", m["ours_realtime_factor_dt1ms"], unit, ""),
-        Row("ours: the compiled kernel alone", m["kernel_realtime_factor"], unit, ""),
-        Row("naive sympy + KKT RK4", m["naive_realtime_factor"], unit, ""),
-        Row("MuJoCo roller-level model", mj, unit, "" if mj is None else "1×"),
-    ]  # fmt: skip
-    notes = [f"RK4 at {STEP * 1e3:g} ms steps, the runs of the table above. {why}."]
-    if ratio is not None:
-        verdict = "meets" if ratio >= TARGET_MUJOCO_RATIO else "misses"
-        notes.append(
-            f"Ours {verdict} the target of ≥ {TARGET_MUJOCO_RATIO:g}× MuJoCo's real-time "
-            f"factor ({ratio:,.0f}×)."
-        )
-    metrics = {k: m[k] for k in m if "realtime_factor" in k}
-    metrics["mujoco_realtime_factor"] = mj
-    metrics["ours_over_mujoco_realtime"] = ratio
-    return Result("dynamics.realtime_factor", "Real-time factor", rows, metrics, notes)
-
-
-def _mecanum_command() -> list[str]:
-    """The installed console script beside this interpreter, else ``python -m mecanum``."""
-    script = Path(sys.executable).with_name("mecanum")
-    return [str(script)] if script.exists() else [sys.executable, "-m", "mecanum"]
-
-
-def simulate_available() -> bool:
-    """Whether ``mecanum simulate --help`` exits 0."""
-    proc = subprocess.run(
-        [*_mecanum_command(), "simulate", "--help"],
-        capture_output=True,
-        timeout=SUBPROCESS_TIMEOUT,
-        check=False,
-    )
-    return proc.returncode == 0
-
-
-def simulate_argv(out: Path, t_end: float = T_END) -> list[str]:
-    """``mecanum simulate`` of the thesis robot under :func:`torque_expressions`, RK4 1 kHz."""
-    return [
-        *_mecanum_command(),
-        "simulate",
-        "--robot",
-        ROBOT,
-        "--torques",
-        *torque_expressions(),
-        "--t-end",
-        f"{t_end:g}",
-        "--dt",
-        f"{STEP:g}",
-        "--method",
-        "rk4",
-        "--step",
-        f"{STEP:g}",
-        "--out",
-        str(out),
-        "--force",  # every repeat writes the same file
-    ]
-
-
-def _wall(argv: list[str], env: dict[str, str]) -> float:
-    """Wall time [s] of one subprocess, from spawn to exit; it must succeed."""
-    start = time.perf_counter()
-    subprocess.run(argv, env=env, capture_output=True, timeout=SUBPROCESS_TIMEOUT, check=True)
-    return time.perf_counter() - start
-
-
-def _bytecode_envs(pycache: Path) -> tuple[dict[str, str], dict[str, str]]:
-    """Environments of the command's subprocesses: (with a bytecode cache, without).
-
-    With: Python writes and reads bytecode under ``pycache`` (``PYTHONPYCACHEPREFIX``) —
-    the steady state of an installed package, whose bytecode is compiled once — without
-    writing into the source tree. Without: ``PYTHONDONTWRITEBYTECODE=1`` and no prefix, so
-    every module lacking an up-to-date ``__pycache__`` entry is compiled at every start.
-    """
-    base = {k: v for k, v in os.environ.items()
-            if k not in ("PYTHONDONTWRITEBYTECODE", "PYTHONPYCACHEPREFIX")}  # fmt: skip
-    return {**base, "PYTHONPYCACHEPREFIX": str(pycache)}, {**base, "PYTHONDONTWRITEBYTECODE": "1"}
-
-
-def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, float]:
-    """Phases of the command timed in this process (minimum of ``repeat``): the run, writing
-    its CSV, and the plain-float RK4 of the same run for comparison."""
-    from mecanum.io.results import write_timeseries_csv
-    from mecanum.simulate import _kernels, _plain
-
-    run = ours(robot, T_END, STEP, method="rk4", step=STEP)  # kernels loaded
-    args = _kernel_arguments(robot, T_END, STEP)
-    if not np.array_equal(_plain.rk4_dynamics(*args)[0], _kernels.rk4_dynamics(*args)[0]):
-        raise AssertionError("the plain-float RK4 disagrees with the compiled kernel")
-    best = dict.fromkeys(("run_s", "write_s", "plain_s"), math.inf)
-    for _ in range(repeat):
-        start = time.perf_counter()
-        run = ours(robot, T_END, STEP, method="rk4", step=STEP)
-        mid = time.perf_counter()
-        write_timeseries_csv(out, run.columns(), {"command": "bench"})
-        end = time.perf_counter()
-        _plain.rk4_dynamics(*args)
-        last = time.perf_counter()
-        for key, value in (("run_s", mid - start), ("write_s", end - mid),
-                           ("plain_s", last - end)):  # fmt: skip
-            best[key] = min(best[key], value)
-    return best
-
-
-@benchmark
-def simulate_command(quick: bool) -> Result:
-    """``mecanum simulate ... --t-end 10 --dt 0.001 --method rk4``: wall time with start-up."""
-    title = f"The whole command: mecanum simulate, {T_END:g} s at {1 / STEP:g} Hz (subprocess)"
-    if not simulate_available():
-        metrics = {"simulate_command_s": None}
-        notes = ["`mecanum simulate --help` does not exit 0: the command is not there yet."]
-        return Result("dynamics.simulate_command", title, [], metrics, notes)
-    from mecanum.io.results import read_timeseries_csv
-
-    repeat = 3 if quick else 10
-    py = sys.executable
-    robot = preset(ROBOT)
-    with tempfile.TemporaryDirectory(prefix="mecanum-bench-") as tmp:
-        out = Path(tmp) / "run.csv"
-        short = Path(tmp) / "short.csv"
-        variants = {
-            "python_pass_s": [py, "-c", "pass"],
-            "python_import_mecanum_s": [py, "-c", "import mecanum"],
-            "python_import_cli_s": [py, "-c", "import mecanum.cli"],
-            "python_import_kernels_s": [py, "-c", "import mecanum.simulate._kernels"],
-            "simulate_command_short_s": simulate_argv(short, t_end=0.01),
-            "simulate_command_s": simulate_argv(out),
-        }
-        cached, uncached = _bytecode_envs(Path(tmp) / "pycache")
-        # the first run fills the bytecode cache and loads (or fills) the numba cache
-        first = _wall(variants["simulate_command_s"], cached)
-        best: dict[str, float] = {}
-        for _ in range(repeat):
-            for key, argv in variants.items():
-                best[key] = min(best.get(key, math.inf), _wall(argv, cached))
-            key = "simulate_command_no_bytecode_cache_s"
-            sample = _wall(variants["simulate_command_s"], uncached)
-            best[key] = min(best.get(key, math.inf), sample)
-        # the command computes what the library does
-        data = read_timeseries_csv(out)
-        run = ours(robot, T_END, STEP, method="rk4", step=STEP)
-        cols = run.columns()
-        if data["t_s"].shape != run.t.shape:
-            raise AssertionError(f"the command wrote {data['t_s'].size} rows, not {run.t.size}")
-        worst = max(
-            float(np.max(np.abs(data[k] - cols[k])) / max(np.max(np.abs(cols[k])), 1e-300))
-            for k in ("x_m", "y_m", "psi_rad")
-        )
-        rows_written = int(data["t_s"].size)
-        size_mb = out.stat().st_size / 1e6
-        phases = _in_process_phases(robot, Path(tmp) / "inproc.csv", repeat)
-    cold = _measure(quick).metrics
-    m: dict = dict(best)
-    m["simulate_command_first_s"] = first
-    m["simulate_command_vs_library_rel"] = worst
-    m["simulate_run_in_process_s"] = phases["run_s"]
-    m["simulate_csv_write_in_process_s"] = phases["write_s"]
-    m["plain_float_rk4_in_process_s"] = phases["plain_s"]
-    m["numba_cache_load_s"] = (
-        cold["rk4_cold_cached_first_ms"] - cold["rk4_cold_cached_second_ms"]
-    ) / 1e3
-    total = m["simulate_command_s"]
-    table = [
-        ("python -c pass (interpreter start-up)", "python_pass_s"),
-        ('python -c "import mecanum"', "python_import_mecanum_s"),
-        ('python -c "import mecanum.cli"', "python_import_cli_s"),
-        ('python -c "import mecanum.simulate._kernels" (numba)', "python_import_kernels_s"),
-        ("numba: loading the cached kernel (first call − second call, fresh process)",
-         "numba_cache_load_s"),
-        ("mecanum simulate … --t-end 0.01 (fixed cost: start-up, imports, kernel load)",
-         "simulate_command_short_s"),
-        ("in process: simulate_dynamics of the 10 s run (warm)", "simulate_run_in_process_s"),
-        (f"in process: write_timeseries_csv of {rows_written:,} rows ({size_mb:.1f} MB)",
-         "simulate_csv_write_in_process_s"),
-        ("in process: the same RK4 on plain Python floats (a one-shot short run's engine)",
-         "plain_float_rk4_in_process_s"),
-    ]  # fmt: skip
-    rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command") for label, key in table]
-    rows += [
-        Row("mecanum simulate … --t-end 10 (the whole command)", total, "s",
-            f"target ≤ {TARGET_COMMAND_S:g} s"),
-        Row("  its first run in this benchmark (compiling the bytecode)", first, "s", ""),
-        Row("  with PYTHONDONTWRITEBYTECODE=1 and no bytecode cache for edited sources",
-            m["simulate_command_no_bytecode_cache_s"], "s", ""),
-    ]  # fmt: skip
-    verdict = "meets" if total <= TARGET_COMMAND_S else "misses"
-    argv = simulate_argv(Path("TMP.csv"))
-    shown = " ".join([Path(argv[0]).name, *argv[1:]])
-    notes = [
-        f"`{shown}`; wall time from spawn to exit, minimum of {repeat} interleaved repeats "
-        "after a first run that loads the numba cache. Subprocesses keep their bytecode "
-        "under a temporary PYTHONPYCACHEPREFIX (an installed package's steady state). "
-        f"In-process rows: minimum of {repeat}; the numba row comes from the cold runs of "
-        "the RK4 table.",
-        f"The command {verdict} the target of ≤ {TARGET_COMMAND_S:g} s ({total:.2f} s). Its "
-        f"CSV agrees with simulate_dynamics in process to {worst:.1e} relative (x, y, ψ).",
-    ]
-    return Result("dynamics.simulate_command", title, rows, m, notes)
+MUJOCO_ROLLERS = _command.MUJOCO_ROLLERS
+MUJOCO_SIM_SECONDS = _command.MUJOCO_SIM_SECONDS
+TARGET_MUJOCO_RATIO = _command.TARGET_MUJOCO_RATIO
+mujoco_realtime_factor = _command.mujoco_realtime_factor
+realtime_factor = _command.realtime_factor
+simulate_argv = _command.simulate_argv
+simulate_available = _command.simulate_available
+simulate_command = _command.simulate_command

@@ -27,25 +27,46 @@ applied. That is a canonical form (zero is recognised as zero), fast enough for
 the printer (``trigsimp`` took 0.1–0.6 s per matrix entry here, against well under a
 second for a whole four-wheel robot this way).
 
-This module imports sympy at the top; :mod:`mecanum.dynamics` does not import it, so
-only the code that needs symbolic equations pays for sympy.
+The pieces (symbols, exact numbers, wheels, the trigonometric simplification) live in
+:mod:`mecanum.dynamics.symbolic_terms`, the printer in :mod:`mecanum.dynamics.symbolic_printing`
+(:func:`format_equations` stays importable here). This module imports sympy at the top;
+:mod:`mecanum.dynamics` does not import it, so only the code that needs symbolic equations
+pays for sympy.
 """
 
 from __future__ import annotations
 
 import functools
-import math
-import types
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from fractions import Fraction
-from typing import Literal
 
 import numpy as np
 import sympy as sp
 from sympy.physics.vector import dynamicsymbols
 
-from mecanum.dynamics.reduced import MassProperties
+from mecanum.dynamics.symbolic_printing import _Display as _Display  # the tests import it here
+from mecanum.dynamics.symbolic_printing import format_equations
+from mecanum.dynamics.symbolic_terms import (
+    _D1,
+    _D2,
+    _DELTAS,
+    _J22,
+    _J33,
+    _JG,
+    _L1,
+    _L2,
+    _MG,
+    _MW,
+    _RADIUS,
+    _check_four_wheel_layout,
+    _exact,
+    _general_wheels,
+    _numeric_wheels,
+    _reduce_pythagoras,
+    _split_angle,
+    _symbols,
+    _Wheel,
+)
 from mecanum.errors import ConfigError
 from mecanum.geometry import RobotSpec
 
@@ -57,234 +78,6 @@ __all__ = [
     "eliminate_wheels",
     "format_equations",
 ]
-
-#: A robot number is shown as a short fraction (0.12 → 3/25) when a denominator up to this
-#: reproduces the float exactly; otherwise it is kept as the exact rational value of the float.
-_NICE_DENOMINATOR = 10**6
-#: An angle is taken as a whole fraction of a degree (45°, 120°, 22.5°) — so sin 45° stays
-#: √2/2 — when the float it came from is that angle to within this many radians (a few ulps,
-#: relative to max(1, |angle|)).
-_ANGLE_TOLERANCE = 1e-15
-#: Exact rationals with a denominator above this are shown as decimals in the printer.
-_DISPLAY_DENOMINATOR = 10**4
-#: Significant digits of decimals in the printer.
-_DISPLAY_DIGITS = 6
-
-
-# -- symbols ---------------------------------------------------------------------------------
-def _plain(name: str, **assumptions) -> sp.Symbol:
-    return sp.Symbol(name, real=True, **assumptions)
-
-
-@dataclass(frozen=True, slots=True)
-class _Symbols:
-    """The plain symbols of one derivation and their LaTeX names."""
-
-    q: tuple[sp.Symbol, ...]
-    qd: tuple[sp.Symbol, ...]
-    qdd: tuple[sp.Symbol, ...]
-    nu: tuple[sp.Symbol, ...]
-    nud: tuple[sp.Symbol, ...]
-    tau: tuple[sp.Symbol, ...]
-    lam: tuple[sp.Symbol, ...]
-    latex: Mapping[sp.Symbol, str]
-
-
-@functools.cache
-def _symbols(n: int) -> _Symbols:
-    base = [("x", "x"), ("y", "y"), ("psi", r"\psi")]
-    base += [(f"phi_{i}", rf"\varphi_{{{i}}}") for i in range(1, n + 1)]
-    q, qd, qdd, latex = [], [], [], {}
-    for name, tex in base:
-        stem, _, sub = name.partition("_")
-        tstem, _, tsub = tex.partition("_")
-        suffix = f"_{sub}" if sub else ""
-        for store, dots, mark in ((q, "", ""), (qd, "d", r"\dot"), (qdd, "dd", r"\ddot")):
-            sym = _plain(f"{stem}{dots}{suffix}")
-            store.append(sym)
-            latex[sym] = (f"{mark}{{{tstem}}}" if mark else tstem) + (f"_{tsub}" if tsub else "")
-    nu = (_plain("v_x"), _plain("v_y"), _plain("omega"))
-    nud = (_plain("vd_x"), _plain("vd_y"), _plain("omegad"))
-    latex.update(
-        {
-            nu[0]: "v_{x}",
-            nu[1]: "v_{y}",
-            nu[2]: r"\omega",
-            nud[0]: r"\dot{v}_{x}",
-            nud[1]: r"\dot{v}_{y}",
-            nud[2]: r"\dot{\omega}",
-        }
-    )
-    tau = tuple(_plain(f"tau_{i}") for i in range(1, n + 1))
-    lam = tuple(_plain(f"lambda_{i}") for i in range(1, n + 1))
-    return _Symbols(
-        q=tuple(q),
-        qd=tuple(qd),
-        qdd=tuple(qdd),
-        nu=nu,
-        nud=nud,
-        tau=tau,
-        lam=lam,
-        latex=types.MappingProxyType(latex),
-    )
-
-
-#: The symbols of the general four-wheel robot of thesis §2.4 (``symbolic_parameters=True``).
-_L1, _L2, _D1, _D2, _RADIUS = (_plain(n, positive=True) for n in ("l_1", "l_2", "d_1", "d_2", "R"))
-_DELTAS = tuple(_plain(f"delta_{i}") for i in range(1, 5))
-_MG, _MW, _JG, _J22, _J33 = (
-    _plain(n, positive=True) for n in ("m_G", "m_w", "J_Gzz", "J_w22", "J_w33")
-)
-_DL, _DD = _plain("Delta_l"), _plain("Delta_d")
-_PARAMETER_DOC = {
-    "l_1": "distance of the front axle ahead of G [m]",
-    "l_2": "distance of the rear axle behind G [m]",
-    "d_1": "distance of the left wheels from G [m]",
-    "d_2": "distance of the right wheels from G [m]",
-    "R": "wheel radius [m]",
-    "delta_i": "roller angle of wheel i from its axle [rad]",
-    "m_G": "mass of the chassis without wheels [kg]",
-    "m_w": "mass of one wheel [kg]",
-    "J_Gzz": "inertia of the chassis about the vertical through G [kg m$^2$]",
-    "J_w22": "inertia of one wheel about the vertical through its centre [kg m$^2$]",
-    "J_w33": "inertia of one wheel about its axle [kg m$^2$]",
-}
-
-
-# -- exact numbers ---------------------------------------------------------------------------
-def _exact(value: float) -> sp.Expr:
-    """A robot number as an exact sympy rational: short when that is exact, else the float's."""
-    nice = Fraction(value).limit_denominator(_NICE_DENOMINATOR)
-    if float(nice) == value:
-        return sp.Rational(nice.numerator, nice.denominator)
-    return sp.Rational(value)
-
-
-def _exact_angle(value: float) -> sp.Expr:
-    """An angle [rad]: π·p/q for a whole fraction of a degree, else the float's exact value."""
-    degrees = Fraction(math.degrees(value)).limit_denominator(3600)
-    if abs(math.radians(float(degrees)) - value) <= _ANGLE_TOLERANCE * max(1.0, abs(value)):
-        return sp.pi * sp.Rational(degrees.numerator, degrees.denominator) / 180
-    return sp.Rational(value)
-
-
-@dataclass(frozen=True, slots=True)
-class _Wheel:
-    x: sp.Expr
-    y: sp.Expr
-    radius: sp.Expr
-    roller_angle: sp.Expr
-    heading: sp.Expr
-    mass: sp.Expr
-    inertia_axle: sp.Expr
-    inertia_vertical: sp.Expr
-
-
-def _numeric_wheels(robot: RobotSpec) -> tuple[tuple[_Wheel, ...], sp.Expr, sp.Expr]:
-    MassProperties.of(robot)  # the one message for a robot without [body]
-    wheels = tuple(
-        _Wheel(
-            x=_exact(w.x),
-            y=_exact(w.y),
-            radius=_exact(w.radius),
-            roller_angle=_exact_angle(w.roller_angle),
-            heading=_exact_angle(w.heading),
-            mass=_exact(w.mass),
-            inertia_axle=_exact(w.inertia_axle),
-            inertia_vertical=_exact(w.inertia_vertical),
-        )
-        for w in robot.wheels
-    )
-    return wheels, _exact(robot.body.mass), _exact(robot.body.inertia)
-
-
-def _general_wheels() -> tuple[_Wheel, ...]:
-    places = ((_L1, _D1), (_L1, -_D2), (-_L2, _D1), (-_L2, -_D2))
-    return tuple(
-        _Wheel(
-            x=px,
-            y=py,
-            radius=_RADIUS,
-            roller_angle=delta,
-            heading=sp.S.Zero,
-            mass=_MW,
-            inertia_axle=_J33,
-            inertia_vertical=_J22,
-        )
-        for (px, py), delta in zip(places, _DELTAS, strict=True)
-    )
-
-
-def _check_four_wheel_layout(robot: RobotSpec) -> None:
-    """Problems of ``robot`` as the thesis' four-wheel layout (symbolic parameters)."""
-    label = f"robot {robot.name!r}"
-    if robot.n_wheels != 4:
-        raise ConfigError(
-            f"{label}: symbolic_parameters=True derives the four-wheel robot of "
-            f"thesis §2.4; this robot has {robot.n_wheels} wheels"
-        )
-    w = robot.wheels
-    l1, d1, d2, l2 = w[0].x, w[0].y, -w[1].y, -w[2].x
-    problems = []
-    for i, (wheel, (ex, ey)) in enumerate(
-        zip(w, ((l1, d1), (l1, -d2), (-l2, d1), (-l2, -d2)), strict=True)
-    ):
-        if not (
-            math.isclose(wheel.x, ex, rel_tol=1e-12, abs_tol=1e-15)
-            and math.isclose(wheel.y, ey, rel_tol=1e-12, abs_tol=1e-15)
-        ):
-            problems.append(
-                f"{label}: wheels[{i}] ({wheel.name}) is at ({wheel.x:g}, "
-                f"{wheel.y:g}) m, not at ({ex:g}, {ey:g}) m of the layout "
-                "(l1, d1), (l1, -d2), (-l2, d1), (-l2, -d2)"
-            )
-        if wheel.heading != 0.0:
-            problems.append(
-                f"{label}: wheels[{i}] ({wheel.name}): heading_deg must be 0 in "
-                f"the four-wheel layout, got {math.degrees(wheel.heading):g}"
-            )
-    if not (l1 > 0 and l2 > 0 and d1 > 0 and d2 > 0):
-        problems.append(
-            f"{label}: the four-wheel layout needs l1, l2, d1, d2 > 0, got "
-            f"{l1:g}, {l2:g}, {d1:g}, {d2:g} m"
-        )
-    if problems:
-        raise ConfigError(problems=problems)
-
-
-# -- exact, cheap simplification -------------------------------------------------------------
-def _split_angle(expr: sp.Expr, psi: sp.Symbol) -> sp.Expr:
-    """Write sin(ψ + a), cos(ψ + a) as sums of products of sin ψ, cos ψ, sin a, cos a."""
-
-    def is_target(e):
-        return isinstance(e, (sp.sin, sp.cos)) and e.args[0].has(psi) and e.args[0] != psi
-
-    def split(e):
-        rest, dep = e.args[0].as_independent(psi, as_Add=True)
-        if dep == psi:
-            s, c = sp.sin(psi), sp.cos(psi)
-        elif dep == -psi:
-            s, c = -sp.sin(psi), sp.cos(psi)
-        else:
-            return sp.expand_trig(e)
-        if isinstance(e, sp.sin):
-            return s * sp.cos(rest) + c * sp.sin(rest)
-        return c * sp.cos(rest) - s * sp.sin(rest)
-
-    return expr.replace(is_target, split)
-
-
-def _reduce_pythagoras(expr: sp.Expr) -> sp.Expr:
-    """Expand, then replace cos(a)^k (k ≥ 2) by cos(a)^(k mod 2) (1 − sin(a)²)^(k div 2)."""
-
-    def is_target(e):
-        return e.is_Pow and isinstance(e.base, sp.cos) and e.exp.is_Integer and e.exp >= 2
-
-    def reduce(e):
-        k = int(e.exp)
-        return e.base ** (k % 2) * (1 - sp.sin(e.base.args[0]) ** 2) ** (k // 2)
-
-    return sp.expand(sp.expand(expr).replace(is_target, reduce))
 
 
 def _canonical(expr: sp.Expr, psi: sp.Symbol) -> sp.Expr:
@@ -797,228 +590,3 @@ def eliminate_wheels(eqs: SymbolicEquations) -> EliminatedEquations:
         f=_compact_matrix(sp.Matrix(rhs), P),
         residual=sp.ImmutableMatrix(residual),
     )
-
-
-# -- the printer -----------------------------------------------------------------------------
-def _display_numbers(expr: sp.Expr) -> sp.Expr:
-    """Exact rationals with long denominators (values that came from floats) as decimals."""
-    long = {
-        r: sp.Float(r, _DISPLAY_DIGITS)
-        for r in expr.atoms(sp.Rational)
-        if r.q > _DISPLAY_DENOMINATOR
-    }
-    return expr.xreplace(long) if long else expr
-
-
-class _Display:
-    """Readable forms of the expressions of one :class:`SymbolicEquations`."""
-
-    def __init__(self, eqs: SymbolicEquations) -> None:
-        self.eqs = eqs
-        self.psi = eqs.psi
-        self.kinematic = set(eqs.coordinates[3:]) | set(eqs.rates) | set(eqs.accelerations)
-        self.kinematic |= set(eqs.twist) | set(eqs.twist_rates) | set(eqs.torques)
-        self.kinematic |= set(eqs.multipliers)
-        self.masses = (_MG, _MW, _JG, _J22, _J33) if eqs.general_four_wheel else ()
-
-    def _key(self, factor: sp.Expr) -> bool:
-        """A factor that stays outside the collected coefficients."""
-        return bool(factor.free_symbols & self.kinematic) or factor.has(self.psi)
-
-    def _coefficient(self, c: sp.Expr) -> sp.Expr:
-        if not self.eqs.general_four_wheel:
-            return c
-        collected = sp.collect(sp.expand(c), self.masses, func=self._factor_polynomial)
-        factored = self._factor_polynomial(c)
-        best = min((factored, collected), key=sp.count_ops)
-        return best.subs({_L1 - _L2: _DL, _D1 - _D2: _DD})
-
-    @staticmethod
-    def _factor_polynomial(c: sp.Expr) -> sp.Expr:
-        # Factor sums of products of lengths (2 m_w (l1 − l2)); leave sums of fractions alone.
-        return sp.factor(c) if sp.denom(sp.together(c)) == 1 else c
-
-    def expr(self, e: sp.Expr) -> sp.Expr:
-        """Group terms by their kinematic and ψ factors, tidy each coefficient."""
-        e = sp.expand(e)
-        groups: dict[sp.Expr, sp.Expr] = {}
-        for term in sp.Add.make_args(e):
-            key, coeff = sp.S.One, sp.S.One
-            for f in sp.Mul.make_args(term):
-                if self._key(f):
-                    key *= f
-                else:
-                    coeff *= f
-            groups[key] = groups.get(key, sp.S.Zero) + coeff
-        out = sp.Add(*(self._coefficient(c) * k for k, c in groups.items()))
-        return _display_numbers(out)
-
-    def latex(self, e, *, tidy: bool = True) -> str:
-        if tidy:
-            e = e.applyfunc(self.expr) if isinstance(e, sp.MatrixBase) else self.expr(e)
-        return sp.latex(e, symbol_names=self.eqs.latex_names)
-
-    def wheel_jacobian(self) -> sp.Matrix:
-        """J_B with each entry over one denominator."""
-        return self.eqs.wheel_jacobian.applyfunc(lambda e: _display_numbers(sp.together(e)))
-
-    def reduced_mass(self) -> sp.Matrix:
-        """M_r; for the general robot as rigid part + J_w33/R² Σ_i (R J_B,i)ᵀ (R J_B,i)."""
-        eqs = self.eqs
-        if not eqs.general_four_wheel:
-            return eqs.reduced_mass.applyfunc(self.expr)
-        n, J = eqs.n_wheels, eqs.wheel_jacobian
-        spin = sp.diag(*[eqs.mass_matrix[3 + i, 3 + i] for i in range(n)])
-        rigid = eqs.canonical(eqs.reduced_mass - J.T * spin * J)
-        rows = [[sp.together(_RADIUS * J[i, k]) for k in range(3)] for i in range(n)]
-        out = sp.zeros(3, 3)
-        for a in range(3):
-            for b in range(3):
-                wheels = sp.Add(*(sp.together(r[a] * r[b]) for r in rows))
-                out[a, b] = self.expr(rigid[a, b]) + _J33 / _RADIUS**2 * wheels
-        return out
-
-
-def format_equations(
-    eqs: SymbolicEquations, *, style: Literal["markdown", "latex"] = "markdown"
-) -> str:
-    """The equations of motion of ``eqs`` as readable text.
-
-    Sections: the coordinates and symbols; the kinetic energy T; the constraint
-    equations A(q) q̇ = 0 (one per wheel); Lagrange's equations with multipliers, one
-    per coordinate (the thesis' (1)–(7), corrected: ``ERRATA.md`` D1–D4); the reduced
-    body-frame form M_r ν̇ + c(ν) = J_Bᵀ τ. For the general four-wheel robot the
-    offsets Δl = l1 − l2 and Δd = d1 − d2 are shown where they appear.
-
-    Parameters
-    ----------
-    eqs : SymbolicEquations
-        From :func:`derive_equations`.
-    style : {"markdown", "latex"}
-        ``"markdown"``: headings and ``$$…$$`` display maths (with ``\\tag``);
-        ``"latex"``: a LaTeX document body (``\\section*``, ``equation*``; needs amsmath).
-
-    Returns
-    -------
-    str
-
-    Raises
-    ------
-    ConfigError
-        For an unknown style.
-
-    Examples
-    --------
-    >>> text = format_equations(derive_equations(symbolic_parameters=True))
-    >>> "Delta" in text and "Lagrange" in text
-    True
-    """
-    if style not in ("markdown", "latex"):
-        raise ConfigError(f"style must be 'markdown' or 'latex', got {style!r}")
-    d = _Display(eqs)
-    n = eqs.n_wheels
-    blocks: list[tuple[str, str]] = []  # (kind, text), kind: title, heading, text, math
-
-    def add(kind: str, text: str) -> None:
-        blocks.append((kind, text))
-
-    def equation(lhs: str, rhs: str, tag: str) -> None:
-        add("math", rf"{lhs} = {rhs} \tag{{{tag}}}")
-
-    name = _escape_latex(eqs.name) if style == "latex" else eqs.name
-    add("title", f"Equations of motion: {name}")
-    coordinates = rf"$q = (x, y, \psi, \varphi_1, \dots, \varphi_{{{n}}})$"
-    add("text", f"Generalised coordinates {coordinates}: " + _INTRO)
-    if eqs.general_four_wheel:
-        add(
-            "text",
-            "Symbolic parameters: " + _parameter_list(eqs.parameters) + ". " + _GENERAL_LAYOUT,
-        )
-    add("heading", "Kinetic energy")
-    add("math", "T = " + d.latex(eqs.kinetic_energy))
-    add("heading", "Constraints")
-    add("text", r"No slip along the roller axis of each wheel, $v_{Q_i} \cdot s_i = 0$:")
-    for i, eq in enumerate(eqs.constraint_equations(), start=1):
-        equation(d.latex(eq.lhs), "0", f"C{i}")
-    add("heading", "Lagrange's equations with multipliers")
-    add("text", _LAGRANGE)
-    for k, eq in enumerate(eqs.lagrange_equations(), start=1):
-        equation(d.latex(eq.lhs), d.latex(eq.rhs), str(k))
-    add("heading", "Reduced body-frame form")
-    add("text", _REDUCED)
-    add("math", "J_B = " + d.latex(d.wheel_jacobian(), tidy=False))
-    add("math", "M_r = " + d.latex(d.reduced_mass(), tidy=False))
-    add("math", r"c(\nu) = " + d.latex(eqs.reduced_bias))
-    equation(r"M_r \dot\nu + c(\nu)", r"J_B^T \tau = " + d.latex(eqs.reduced_forces), "R")
-    if not eqs.general_four_wheel:
-        add("text", "Written out:")
-        for k, eq in enumerate(eqs.reduced_equations(), start=1):
-            equation(d.latex(eq.lhs), d.latex(eq.rhs), f"R{k}")
-    return _render(blocks, style)
-
-
-def _escape_latex(text: str) -> str:
-    """``text`` safe in LaTeX running text (a robot name such as ``my_robot``)."""
-    special = {"\\": r"\textbackslash{}", "~": r"\textasciitilde{}", "^": r"\textasciicircum{}"}
-    special.update({c: "\\" + c for c in "&%$#_{}"})
-    return "".join(special.get(c, c) for c in text)
-
-
-def _parameter_list(parameters: tuple[sp.Symbol, ...]) -> str:
-    deltas = [p for p in parameters if p.name.startswith("delta_")]
-    items = []
-    for p in parameters:
-        if p in deltas[1:]:
-            continue
-        if p in deltas:
-            symbol = rf"$\delta_1, \dots, \delta_{{{len(deltas)}}}$"
-            items.append(f"{symbol} {_PARAMETER_DOC['delta_i']}")
-        else:
-            items.append(f"${sp.latex(p)}$ {_PARAMETER_DOC[p.name]}")
-    return "; ".join(items)
-
-
-_INTRO = (
-    "the position of the centre of mass G and the heading in the world frame, and the "
-    "wheel angles. Body frame at G, x forward, y left, counter-clockwise positive. "
-    r"$\tau_i$ is the torque on wheel i [N m], $\lambda_i$ the force of the ground on "
-    "wheel i along its roller axis [N]. SI units throughout."
-)
-_GENERAL_LAYOUT = (
-    "Wheels 1-4 at $(l_1, d_1)$, $(l_1, -d_2)$, $(-l_2, d_1)$, $(-l_2, -d_2)$ from G; "
-    r"$\Delta_{l} = l_1 - l_2$, $\Delta_{d} = d_1 - d_2$."
-)
-_LAGRANGE = (
-    r"$\frac{d}{dt}\frac{\partial T}{\partial \dot q_a} - \frac{\partial T}{\partial q_a}"
-    r" = Q_a + \sum_i \lambda_i A_{ia}$, one per coordinate:"
-)
-_REDUCED = (
-    r"With the body twist $\nu = (v_x, v_y, \omega)$ of G, "
-    r"$\dot x = v_x \cos\psi - v_y \sin\psi$, $\dot y = v_x \sin\psi + v_y \cos\psi$, "
-    r"$\dot\psi = \omega$ and $\dot\varphi = J_B \nu$, the constraints hold identically and "
-    r"$M_r \dot\nu + c(\nu) = J_B^T \tau$:"
-)
-
-
-def _render(blocks: list[tuple[str, str]], style: str) -> str:
-    out = []
-    for kind, text in blocks:
-        if style == "markdown":
-            out.append(
-                {
-                    "title": f"# {text}",
-                    "heading": f"## {text}",
-                    "text": text,
-                    "math": f"$$\n{text}\n$$",
-                }[kind]
-            )
-        else:
-            out.append(
-                {
-                    "title": f"\\section*{{{text}}}",
-                    "heading": f"\\subsection*{{{text}}}",
-                    "text": text,
-                    "math": f"\\begin{{equation*}}\n{text}\n\\end{{equation*}}",
-                }[kind]
-            )
-    return "\n\n".join(out) + "\n"
