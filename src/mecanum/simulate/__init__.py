@@ -1,8 +1,9 @@
 """Simulation in time: kinematic runs, dynamic runs and odometry.
 
-The integrators are scipy's adaptive DOP853 (default; the error is controlled per
-component relative to its own scale) and the classical fixed-step Runge–Kutta of
-order four that the thesis used (``method="rk4"``, with ``step``). Every result is
+The integrators (one driver, :func:`mecanum.simulate.ivp.solve`, with its events and
+guards) are scipy's adaptive DOP853 (default; the error is controlled per component
+relative to its own scale) and the classical fixed-step Runge–Kutta of order four that
+the thesis used (``method="rk4"``, with ``step``). Every result is
 time-major and sampled at the output times ``t_start, t_start + dt, …, t_end``.
 :func:`simulate_batch` runs that RK4 for many robots, parameter sets or inputs at once in one
 compiled kernel; :func:`odometry_batch` integrates many wheel-angle logs at once.

@@ -330,8 +330,8 @@ def _substep_grid(t: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
     output rows.
 
     Each interval [t_k, t_k+1] is cut into m_k = max(1, ⌈(t_k+1 − t_k)/step⌉) equal substeps
-    t_k + j h_k, the last one exactly t_k+1 — the substeps of the Python RK4 of
-    :func:`mecanum.simulate._integrate.integrate`. Vectorised: a loop over the output
+    t_k + j h_k, the last one exactly t_k+1 — the substeps of :class:`mecanum.simulate.ivp.RK4`
+    (``tests/simulate/test_rk4_grid.py``). Vectorised: a loop over the output
     intervals cost 3 µs each, most of a short compiled run.
     """
     span = np.diff(t)
