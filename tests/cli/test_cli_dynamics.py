@@ -213,22 +213,26 @@ def test_power_balance_and_constraint_drift_are_reported(tmp_path, capsys):
     assert side["solver"]["method"] == "DOP853"
 
 
-def test_rk4_run_records_its_engine_and_both_engines_write_the_same_file(tmp_path, capsys):
+def test_both_engines_write_the_same_file_and_the_same_sidecar(tmp_path, capsys):
     # A one-shot command (a fresh process, numba not loaded) runs the short RK4 on plain
     # floats; in a process that has the compiled kernel loaded the same command runs
-    # compiled. The two CSV files are the same bytes.
+    # compiled. The two CSV files are the same bytes, and the sidecars differ only in the
+    # command line and the creation time: which engine ran is not an output
+    # (tests/simulate/test_simulate_dynamic.py checks DynamicRun.solver["engine"]).
     from mecanum.simulate import _kernels  # noqa: F401 (loaded: this process runs compiled)
 
     argv = simulate_args(tmp_path / "compiled.csv", "--method", "rk4", "--step", "0.01")
     _, side, _, _ = run_ok(capsys, *argv)
-    assert side["solver"] == {"method": "rk4", "step_s": 0.01, "nfev": 400, "engine": "compiled"}
+    assert side["solver"] == {"method": "rk4", "step_s": 0.01, "nfev": 400}
     plain = tmp_path / "plain.csv"
     argv = simulate_args(plain, "--method", "rk4", "--step", "0.01")
     exe = Path(sys.executable).with_name("mecanum")
     done = subprocess.run([str(exe), *argv], capture_output=True, text=True, timeout=120)
     assert done.returncode == 0, done.stderr
-    assert read_sidecar(plain)["solver"]["engine"] == "python"
     assert plain.read_bytes() == (tmp_path / "compiled.csv").read_bytes()
+    other = {"command", "created_utc", "csv"}  # the file names differ
+    fresh = {k: v for k, v in read_sidecar(plain).items() if k not in other}
+    assert fresh == {k: v for k, v in side.items() if k not in other}
 
 
 # -- the traction check ---------------------------------------------------------------------

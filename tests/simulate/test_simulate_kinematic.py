@@ -18,6 +18,10 @@ INTEGRATOR = dict(rtol=1e-9, atol=0.0)
 RK4_1MS = 1e-10
 
 R, L_PLUS_D = 0.01, 0.15
+#: ψ of Fig 2.4 is exactly 0; in floats ψ̇ = R/(4(l+d))·(−φ̇1 + φ̇2 − φ̇3 + φ̇4) cancels to a
+#: few ulp of its terms, |ψ̇| ≲ ε·R·max|φ̇|/(l+d) ≈ 1.5e-16 rad/s at φ̇ = 10 rad/s, and the
+#: integrator adds that up over 10 s: a bound of 4× that sum (the rounding is not signed).
+PSI_ROUND_OFF = 4 * np.finfo(float).eps * R * 10.0 / L_PLUS_D * 10.0
 
 
 def zero(t):
@@ -30,7 +34,7 @@ def test_fig_2_4_closed_form():
     rows = [1, 2, 5, 10]
     np.testing.assert_allclose(run.pose[rows, 0], [0.0025, 0.01, 0.0625, 0.25], **INTEGRATOR)
     np.testing.assert_allclose(run.pose[rows, 1], [0.0025, 0.01, 0.0625, 0.25], **INTEGRATOR)
-    assert np.max(np.abs(run.pose[:, 2])) < 1e-15
+    assert np.max(np.abs(run.pose[:, 2])) < PSI_ROUND_OFF
     assert np.max(np.abs(run.wheel_rates[:, 3])) < 1e-12
     # φ_2 = t²/2 exactly
     np.testing.assert_allclose(run.wheel_angles[1:, 1], run.t[1:] ** 2 / 2, **INTEGRATOR)

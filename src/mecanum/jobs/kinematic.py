@@ -202,6 +202,10 @@ def run_result(
     """The result of a simulated run: its columns and its sidecar, in the contract's order.
 
     The sidecar is the robot entries, ``inputs``, the grid, the solver, then ``extra``.
+    The solver record leaves out ``engine`` (plain floats or the compiled kernel, which give
+    the same numbers bit for bit): which one ran depends on what the process loaded before,
+    and the sidecar records what was computed, so that the same command writes the same
+    bytes in any process (``DynamicRun.solver["engine"]`` still says it).
     """
     sidecar = {
         **job.start_sidecar(run.robot),
@@ -209,7 +213,7 @@ def run_result(
         "t_start_s": job.t_start,
         "t_end_s": job.t_end,
         "dt_s": job.dt,
-        "solver": run.solver,
+        "solver": {k: v for k, v in run.solver.items() if k != "engine"},
         **(extra or {}),
     }
     return JobResult(
