@@ -502,15 +502,21 @@ def test_simulate_printed_reports_time_of_failure(monkeypatch):
     with pytest.raises(SimulationError, match=r"non-finite torque at t = 0\.5"):
         simulate_printed(robot, bad, t_end=1.0, dt=0.1)
 
-    # An integrator that gives up (step size underflow) after its step at 0.437 s, between
-    # output rows: the error names the time of the failure, not the last output row.
-    import mecanum.dynamics.printed as printed_module
+    # An integrator that gives up (step size underflow) after evaluating the equations at
+    # 0.437 s, between output rows: the error names the time of the failure, not the last
+    # output row. (The run integrates through mecanum.integrate, which calls scipy's
+    # solve_ivp; the stand-in evaluates the right-hand side as a real step would.)
+    import scipy.integrate
 
     class Failed:
         status, message = -1, "Required step size is less than spacing between numbers."
-        t = np.array([0.0, 0.2, 0.437])
 
-    monkeypatch.setattr(printed_module, "solve_ivp", lambda *args, **kwargs: Failed())
+    def gives_up(fun, t_span, y0, **kwargs):
+        for t in (0.0, 0.2, 0.437):
+            fun(t, y0)
+        return Failed()
+
+    monkeypatch.setattr(scipy.integrate, "solve_ivp", gives_up)
     with pytest.raises(SimulationError, match=r"integrator failed at t = 0\.437 s: Required"):
         simulate_printed(robot, TORQUES_D11, t_end=1.0, dt=0.1)
 

@@ -43,13 +43,13 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from mecanum._validation import as_float_array
 from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, SimulationError
 from mecanum.frames import world_to_body
 from mecanum.geometry import RobotSpec
+from mecanum.integrate import Adaptive, solve
 
 __all__ = ["PrintedRun", "PrintedThesisModel", "ThesisParameters", "simulate_printed"]
 
@@ -534,15 +534,10 @@ def simulate_printed(
     scale = np.array([length, length, 1.0, length, length, 1.0, 1.0])
     atol = _ATOL_FRACTION * rtol * scale
     y0 = np.concatenate([pose0, vel0, [0.0]])
-    # Dense output rather than t_eval, so that sol.t holds every accepted step and a
-    # failure is reported at the time it happened, not at the last output row.
-    sol = solve_ivp(
-        rhs, (0.0, t_out[-1]), y0, method="DOP853", dense_output=True, rtol=rtol, atol=atol
-    )
-    if sol.status != 0:
-        t_fail = sol.t[-1] if sol.t.size else 0.0
-        raise SimulationError(f"integrator failed at t = {t_fail:.9g} s: {sol.message}")
-    y = sol.sol(t_out).T  # solver output (7, N) → time-major
+    # The one integrator layer: a failure is reported at the time the integrator reached
+    # (its last evaluation), not at the last output row.
+    sol = solve(rhs, y0, t_out, solver=Adaptive(rtol=rtol, atol=atol))
+    y = sol.y
     y[0] = y0
     pose, vel, work = y[:, :3].copy(), y[:, 3:6].copy(), y[:, 6].copy()
     energy = true_model.kinetic_energy(world_to_body(vel, pose[:, 2]))
@@ -554,7 +549,7 @@ def simulate_printed(
         input_work=work,
         robot=robot,
         corrected=model.corrected,
-        solver={"method": "DOP853", "rtol": rtol, "atol": atol.tolist(), "nfev": int(sol.nfev)},
+        solver=sol.info,
     )
 
 
