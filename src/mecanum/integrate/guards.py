@@ -4,7 +4,8 @@ Each raises :class:`~mecanum.errors.SimulationError` with ``t``, ``state`` and `
 :class:`Divergence` (``"diverged"``), :class:`FiniteDerivative` (``"non-finite"``),
 :class:`InputsAfterStart` (``"input"``), :class:`Stall` (``"stalled"``) and
 :class:`ConstraintDrift` (``"drift"``). :func:`mecanum.integrate.solve` applies them
-around every evaluation (:func:`guarded`); all are importable from :mod:`mecanum.integrate` (and :mod:`mecanum.simulate.ivp`).
+around every evaluation (:func:`guarded`); all are importable from :mod:`mecanum.integrate`
+(and :mod:`mecanum.simulate.ivp`).
 """
 
 from __future__ import annotations
