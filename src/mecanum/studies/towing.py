@@ -1,8 +1,9 @@
 """For people who run trailers: footprints, the swept path and jackknife detection.
 
 Works on any robot–trailer run that carries the fields of
-:class:`~mecanum.articulated.TrailerRun` (kinematic) and
-:class:`~mecanum.trailer_dynamics.TowingRun` (dynamic), duck-typed on
+:class:`~mecanum.trailers.ArticulatedRun` (the result of every trailer run:
+:class:`~mecanum.trailers.TrailerRun`, kinematic, and :class:`~mecanum.trailers.TowingRun`,
+dynamic), duck-typed on
 
 * ``t`` (N,) [s], ``pose`` (N, 3) (x [m], y [m], ψ [rad]) of the robot's G,
 * ``beta``, ``theta`` (N,) [rad] rod direction and trailer heading,
@@ -63,9 +64,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.spatial import cKDTree
 
-from mecanum.articulated import TrailerSpec
 from mecanum.errors import ConfigError, DomainError, ShapeError
 from mecanum.geometry import RobotSpec
+from mecanum.trailers.spec import TrailerSpec
 
 __all__ = [
     "DEFAULT_TAIL_FRACTION",
@@ -493,7 +494,11 @@ def swept_path(
 
 
 def _wrap(a: np.ndarray) -> np.ndarray:
-    """Angles wrapped to (−π, π]."""
+    """Angles wrapped to (−π, π].
+
+    Not :func:`mecanum.frames.wrap_angle`, which wraps to [−π, π): a hitch angle of exactly
+    π reads π here, and the arithmetic differs.
+    """
     return np.pi - np.mod(np.pi - a, 2 * np.pi)
 
 
