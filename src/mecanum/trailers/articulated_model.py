@@ -310,12 +310,14 @@ def simulate_trailer(
         If the known set never determines the motion, is singular at t_start, or the motion
         reaches a configuration where it is singular, with the time and the angles: the
         determinant of the solved block changes sign (located by root finding), its scaled
-        condition number exceeds :data:`SINGULAR_CONDITION`, or the rates diverge while it
-        exceeds :data:`NEAR_SINGULAR_CONDITION` (the way a run meets a fold of the singular
-        set: the rates grow like 1/√(t* − t)).
+        condition number exceeds :data:`~mecanum.trailers.SINGULAR_CONDITION`, or the rates
+        diverge while it exceeds :data:`~mecanum.trailers.NEAR_SINGULAR_CONDITION` (the way a
+        run meets a fold of the singular set: the rates grow like 1/√(t* − t));
+        ``kind="singular"``, ``t`` and ``state`` (q) where it happens.
     SimulationError
-        If the articulation reaches the trailer's hitch-angle limit, a rate becomes
-        non-finite or diverges away from a singularity, or the integrator fails.
+        If the articulation reaches the trailer's hitch-angle limit (``kind="limit"``), a
+        rate becomes non-finite (``"non-finite"``) or diverges away from a singularity
+        (``"diverged"``), or the integrator fails (``"failed"``), with ``t`` and ``state``.
 
     Examples
     --------

@@ -285,7 +285,7 @@ def simulate_towing(
         (given with a trajectory, it must equal that).
     beta0, theta0 : float, optional
         Initial rod direction and trailer heading [rad]; defaults β0 = ψ0, θ0 = β0 (as
-        :func:`mecanum.articulated.simulate_trailer`).
+        :func:`mecanum.trailers.simulate_trailer`).
     initial_velocity_world : 3 floats, optional
         (ẋ0 [m/s], ẏ0 [m/s], ψ̇0 [rad/s]); default zeros, or the trajectory's velocity.
     beta_rate0, theta_rate0 : float, optional
@@ -310,11 +310,13 @@ def simulate_towing(
         Missing masses or motors (naming the trailer keys), not exactly one drive, wrong
         number of inputs, bad times or initial values.
     SingularConfigurationError
-        With a prescribed motion, if the trailer jams (no chart of free trailer speeds).
+        With a prescribed motion, if the trailer jams (no chart of free trailer speeds), or
+        where the motion meets a singular configuration; ``kind="singular"``, ``t``, ``state``.
     SimulationError
         If the articulation reaches the trailer's hitch-angle limit (|β − ψ|, and |β − θ| for
-        a free joint), with the time and the angles; a non-finite or diverging state; an
-        integrator failure.
+        a free joint; ``kind="limit"``), with the time and the angles; a non-finite or
+        diverging state (``"non-finite"``, ``"diverged"``), constraint drift (``"drift"``);
+        an integrator failure (``"failed"``). ``t`` and ``state`` (q) say where.
 
     Examples
     --------

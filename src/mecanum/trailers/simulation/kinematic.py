@@ -16,10 +16,11 @@ from collections.abc import Callable
 import numpy as np
 
 from mecanum.errors import ConfigError, ShapeError, SimulationError, SingularConfigurationError
-from mecanum.simulate._integrate import ATOL_FRACTION, DEFAULT_RTOL, DIVERGENCE_RATE, output_times
+from mecanum.simulate import ivp
+from mecanum.simulate._integrate import ATOL_FRACTION, DEFAULT_RTOL, output_times
+from mecanum.simulate.ivp import DIVERGENCE_RATE
 from mecanum.trailers.descriptions import format_angle, set_name
 from mecanum.trailers.equations import split_columns
-from mecanum.trailers.simulation._steppers import Stop, integrate_with_events
 from mecanum.trailers.simulation.results import TrailerRun
 from mecanum.trailers.solvability import NEAR_SINGULAR_CONDITION, SINGULAR_CONDITION
 
@@ -96,7 +97,7 @@ def integrate_trailer(
     limit = model.trailer.hitch_angle_limit
     where = model.known_set(idx).description.split(": ", 1)[1]
 
-    def solve(tt: float, y: np.ndarray) -> tuple[np.ndarray, float, float]:
+    def solve_rates(tt: float, y: np.ndarray) -> tuple[np.ndarray, float, float]:
         """q̇ at (t, y), the scaled block's determinant and condition number, (T10)."""
         A = model.constraint_matrix(y)[rows]
         B = A[:, cols_u] * scale_u
@@ -110,7 +111,7 @@ def integrate_trailer(
         return qd, float(np.linalg.det(B)), cond
 
     with np.errstate(all="ignore"):
-        _, det0, cond0 = solve(float(t[0]), q0)
+        _, det0, cond0 = solve_rates(float(t[0]), q0)
     if cond0 > SINGULAR_CONDITION:
         raise SingularConfigurationError(
             f"t = {t[0]:.9g} s: known wheels {set_name(idx)} cannot determine the motion in "
@@ -122,11 +123,21 @@ def integrate_trailer(
         )
     sign0 = math.copysign(1.0, det0)
 
+    def singular(tt: float, y: np.ndarray, why: str) -> SingularConfigurationError:
+        return SingularConfigurationError(
+            f"t = {tt:.9g} s: the motion reaches a singular configuration, "
+            f"{model.describe_angles(y)} ({why}): known wheels {set_name(idx)} no longer "
+            f"determine it; {where}",
+            t=tt,
+            state=y,
+            kind="singular",
+        )
+
     def rhs(tt: float, y: np.ndarray) -> np.ndarray:
         with np.errstate(all="ignore"):
-            qd, _, cond = solve(tt, y)
+            qd, _, cond = solve_rates(tt, y)
         if cond > SINGULAR_CONDITION:
-            raise Stop(tt, y, "singular", f"condition number {cond:.3g} > {SINGULAR_CONDITION:g}")
+            raise singular(tt, y, f"condition number {cond:.3g} > {SINGULAR_CONDITION:g}")
         if not np.all(np.isfinite(qd)):
             raise SimulationError(
                 f"non-finite rates at t = {tt:.9g} s ({model.describe_angles(y)})",
@@ -137,10 +148,9 @@ def integrate_trailer(
         fastest = float(np.max(np.abs(qd[wheel_cols])))
         if fastest > DIVERGENCE_RATE:
             if cond > NEAR_SINGULAR_CONDITION:
-                raise Stop(
+                raise singular(
                     tt,
                     y,
-                    "singular",
                     f"the rates grow without bound: "
                     f"{fastest:.3g} rad/s at condition number {cond:.3g}",
                 )
@@ -156,7 +166,7 @@ def integrate_trailer(
     # Events, zero where the run must stop (each positive at the start):
     def det_event(tt, y):  # the solved block's determinant crosses zero: a singular set
         with np.errstate(all="ignore"):
-            return solve(tt, y)[1] * sign0
+            return solve_rates(tt, y)[1] * sign0
 
     def robot_limit(tt, y):  # |β − ψ| reaches the limit
         psi, beta, _ = model.angles(y)
@@ -185,29 +195,29 @@ def integrate_trailer(
     scale = np.ones(len(model.coordinates))
     scale[:2] = rmin
     atol = ATOL_FRACTION * rtol * scale
-    try:
-        y, info = integrate_with_events(
-            rhs, events, q0, t, method=method, step=step, rtol=rtol, atol=atol
+    solver = ivp.Adaptive(rtol, atol) if method == "adaptive" else ivp.RK4(step)
+    sol = ivp.solve(
+        rhs,
+        q0,
+        t,
+        solver=solver,
+        events=[ivp.Event(kind, g) for kind, g in events],
+        guards=(ivp.Stall(), ivp.InputsAfterStart()),  # non-finite inputs after t0, stalls
+    )
+    hit = sol.hit
+    if hit is not None and hit.name.startswith("limit: "):
+        raise SimulationError(
+            f"t = {hit.t:.9g} s: the articulation reaches the hitch-angle limit "
+            f"{format_angle(limit)} ({hit.name[7:]}; {model.describe_angles(hit.y)})",
+            t=hit.t,
+            state=hit.y,
+            kind="limit",
         )
-    except Stop as stop:
-        angles = model.describe_angles(stop.y)
-        if stop.kind.startswith("limit: "):
-            raise SimulationError(
-                f"t = {stop.t:.9g} s: the articulation reaches the hitch-angle limit "
-                f"{format_angle(limit)} ({stop.kind[7:]}; {angles})",
-                t=stop.t,
-                state=stop.y,
-                kind="limit",
-            ) from None
-        raise SingularConfigurationError(
-            f"t = {stop.t:.9g} s: the motion reaches a singular configuration, {angles} "
-            f"({stop.why}): known wheels {set_name(idx)} no longer determine it; {where}",
-            t=stop.t,
-            state=stop.y,
-            kind="singular",
-        ) from None
+    if hit is not None:
+        raise singular(hit.t, hit.y, "the determinant of the solved block changes sign")
+    y, info = sol.y, sol.info
     with np.errstate(all="ignore"):
-        qd = np.array([solve(float(tt), yy)[0] for tt, yy in zip(t, y, strict=True)])
+        qd = np.array([solve_rates(float(tt), yy)[0] for tt, yy in zip(t, y, strict=True)])
     _, beta, theta = model.angles(y)
     return TrailerRun(
         t=t,

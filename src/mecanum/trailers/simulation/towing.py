@@ -16,10 +16,11 @@ from collections.abc import Callable
 import numpy as np
 
 from mecanum.errors import ConfigError, ShapeError, SimulationError, SingularConfigurationError
-from mecanum.simulate._integrate import ATOL_FRACTION, DEFAULT_RTOL, DIVERGENCE_RATE, output_times
+from mecanum.simulate import ivp
+from mecanum.simulate._integrate import ATOL_FRACTION, DEFAULT_RTOL, output_times
+from mecanum.simulate.ivp import DIVERGENCE_RATE
 from mecanum.trailers.charts import CHART_SWITCH_RATIO
 from mecanum.trailers.equations import spd_solve
-from mecanum.trailers.simulation._steppers import adaptive, rk4
 from mecanum.trailers.simulation.results import TowingRun
 from mecanum.trailers.simulation.towing_outputs import collect
 from mecanum.trailers.solvability import NEAR_SINGULAR_CONDITION
@@ -29,14 +30,6 @@ __all__ = ["TimeFunction", "integrate_towing"]
 
 #: An input u(t) of a run: a torque [N·m] or a voltage [V].
 TimeFunction = Callable[[float], float]
-
-
-class _Limit(Exception):
-    """Internal: a run reached the hitch-angle limit."""
-
-    def __init__(self, t: float, y: np.ndarray, kind: str) -> None:
-        super().__init__(kind)
-        self.t, self.y, self.kind = t, y, kind
 
 
 class Drive:
@@ -272,7 +265,10 @@ def integrate_towing(
         theta=theta0,
         wheel_angles=initial_wheel_angles,
     )
-    qd0 = model.initial_rates(q0, vel0, beta_rate0, theta_rate0)
+    try:
+        qd0 = model.initial_rates(q0, vel0, beta_rate0, theta_rate0)
+    except SingularConfigurationError as exc:  # the trailer jams at the start: t = t_start
+        raise SingularConfigurationError(str(exc), t=t[0], state=exc.state, kind=exc.kind) from None
     limit = trailer.hitch_angle_limit
     limits = []
     if limit is not None and limit < math.pi:
@@ -297,20 +293,9 @@ def integrate_towing(
         trajectory=robot_trajectory,
         friction=float(bearing_friction),
     )
-    try:
-        segments, info = _integrate(
-            model, drive, q0, qd0, t, prescribed, limits, limit, method, step, rtol
-        )
-    except _Limit as stop:
-        q_stop = stop.y[: model.n_coordinates]
-        raise SimulationError(
-            f"t = {stop.t:.9g} s: the articulation reaches the hitch-angle limit "
-            f"{math.degrees(limit):.4g}° ({stop.kind}; jackknifing; "
-            f"{km.describe_angles(q_stop)})",
-            t=stop.t,
-            state=q_stop,
-            kind="limit",
-        ) from None
+    segments, info = _integrate(
+        model, drive, q0, qd0, t, prescribed, limits, limit, method, step, rtol
+    )
     return collect(model, drive, t, segments, info)
 
 
@@ -331,7 +316,12 @@ def _atol(model, K, rtol: float) -> np.ndarray:
 
 
 def _integrate(model, drive, q0, qd0, t, prescribed, limits, limit, method, step, rtol):
-    """Integrate (q, ν, W, D) chart by chart; returns [(t_rows, y_rows, chart)], info."""
+    """Integrate (q, ν, W, D) chart by chart; returns [(t_rows, y_rows, chart)], info.
+
+    Each chart's segment is one :func:`mecanum.simulate.ivp.solve` from the time reached
+    (``t_start``) through the pending outputs, stopped by the chart event (at the end of the
+    RK4 step where the chart degraded) or a hitch-angle limit (interpolated within the step).
+    """
     n, km = model.n_coordinates, model.kinematics
     speeds = model.speeds
     chart, cond0 = speeds.best(model.evaluate(q0).A, prescribed, q0, float(t[0]))
@@ -355,22 +345,40 @@ def _integrate(model, drive, q0, qd0, t, prescribed, limits, limit, method, step
             with np.errstate(all="ignore"):
                 return threshold - model.chart_condition(q, K)
 
-        events = [("chart", chart_g)] + [(what, limit_g(j)) for what, j in limits]
+        events = [ivp.Event("chart", chart_g, locate="step_end")]
+        events += [ivp.Event(what, limit_g(j)) for what, j in limits]
         pending = t[t > t_now + 1e-12 * max(1.0, abs(t_now))]
-        if method == "adaptive":
-            t_seg, y_seg, stop, n_ev = adaptive(
-                drive, K, events, y, t_now, pending, rtol, _atol(model, K, rtol)
-            )
-        else:
-            t_seg, y_seg, stop, n_ev = rk4(drive, K, events, y, t_now, pending, step)
-        nfev += n_ev
-        if t_seg.size:
-            segments.append((t_seg, y_seg, K))
-        if stop is None:
+        if method == "adaptive":  # non-finite inputs after t_now, stalls
+            solver = ivp.Adaptive(rtol, _atol(model, K, rtol))
+            guards = (ivp.Stall(), ivp.InputsAfterStart())
+        else:  # non-finite inputs after t_now
+            solver, guards = ivp.RK4(step), (ivp.InputsAfterStart(),)
+        sol = ivp.solve(
+            drive.rhs,
+            y,
+            pending,
+            t_start=t_now,
+            solver=solver,
+            events=events,
+            guards=guards,
+            args=(K,),
+        )
+        nfev += sol.info["nfev"]
+        if sol.t.size:
+            segments.append((sol.t, sol.y, K))
+        if sol.hit is None:
             break
-        kind, t_now, y_ev = stop
-        if kind != "chart":
-            raise _Limit(t_now, y_ev, kind)
+        t_now, y_ev = sol.hit.t, sol.hit.y
+        if sol.hit.name != "chart":
+            q_stop = y_ev[:n]
+            raise SimulationError(
+                f"t = {t_now:.9g} s: the articulation reaches the hitch-angle limit "
+                f"{math.degrees(limit):.4g}° ({sol.hit.name}; jackknifing; "
+                f"{km.describe_angles(q_stop)})",
+                t=t_now,
+                state=q_stop,
+                kind="limit",
+            )
         # (T-D9): the same state in the new chart's speeds, ν' = q̇_K'.
         q, nu = drive.state(t_now, y_ev)
         qd = model.speed_basis(q, K) @ nu

@@ -12,31 +12,10 @@ from __future__ import annotations
 import numpy as np
 
 from mecanum.errors import SimulationError
+from mecanum.simulate.ivp import CONSTRAINT_DRIFT_LIMIT, check_constraint_drift
 from mecanum.trailers.simulation.results import TowingRun
 
 __all__ = ["CONSTRAINT_DRIFT_LIMIT", "collect"]
-
-#: Largest relative constraint residual |A q̇| / max Σ|A_ij q̇_j| a run may end with. The
-#: speeds come from the null-space basis, so the residual is round-off (~1e-15); a million
-#: times that means the constraints no longer hold and the run is not the model's.
-CONSTRAINT_DRIFT_LIMIT = 1e-9
-
-
-def _check_constraint_drift(residual, terms, t, q) -> None:
-    """Raise if the wheel constraints A(q) q̇ = 0 drift beyond :data:`CONSTRAINT_DRIFT_LIMIT`."""
-    relative = residual / np.maximum(terms, 1e-300)
-    relative[terms <= 1e-300] = 0.0  # at rest: nothing to cancel
-    if np.any(relative > CONSTRAINT_DRIFT_LIMIT):
-        row = int(np.argmax(relative > CONSTRAINT_DRIFT_LIMIT))
-        raise SimulationError(
-            f"the wheel constraints drift: |A q̇| = {residual[row]:.3g} m/s at t = {t[row]:.9g} s, "
-            f"{relative[row]:.3g} of the terms that must cancel (limit "
-            f"{CONSTRAINT_DRIFT_LIMIT:g}; state q = "
-            f"{np.array2string(q[row], precision=6, max_line_width=10**6)})",
-            t=t[row],
-            state=q[row],
-            kind="drift",
-        )
 
 
 def collect(model, drive, t, segments, info) -> TowingRun:
@@ -91,7 +70,7 @@ def collect(model, drive, t, segments, info) -> TowingRun:
         raise SimulationError(
             f"non-finite state at t = {t[row]:.9g} s", t=t[row], state=q[row], kind="non-finite"
         )
-    _check_constraint_drift(residual, terms, t, q)
+    check_constraint_drift(residual, terms, t, q, CONSTRAINT_DRIFT_LIMIT)
     work, dissipated = energy[:, 0], energy[:, 1]
     d_ke = ke - ke[0]
     # The energy scale includes T itself: a run at constant speed (ΔT = W = 0) is not
