@@ -16,9 +16,9 @@ from collections.abc import Callable
 import numpy as np
 
 from mecanum.errors import ConfigError, ShapeError, SimulationError, SingularConfigurationError
+from mecanum.integrate import DIVERGENCE_RATE
 from mecanum.simulate import ivp
 from mecanum.simulate._integrate import ATOL_FRACTION, DEFAULT_RTOL, output_times
-from mecanum.simulate.ivp import DIVERGENCE_RATE
 from mecanum.trailers.descriptions import format_angle, set_name
 from mecanum.trailers.equations import split_columns
 from mecanum.trailers.simulation.results import TrailerRun

@@ -16,9 +16,9 @@ from collections.abc import Callable
 import numpy as np
 
 from mecanum.errors import ConfigError, ShapeError, SimulationError, SingularConfigurationError
+from mecanum.integrate import DIVERGENCE_RATE
 from mecanum.simulate import ivp
 from mecanum.simulate._integrate import ATOL_FRACTION, DEFAULT_RTOL, output_times
-from mecanum.simulate.ivp import DIVERGENCE_RATE
 from mecanum.trailers.charts import CHART_SWITCH_RATIO
 from mecanum.trailers.equations import spd_solve
 from mecanum.trailers.simulation.results import TowingRun
@@ -318,7 +318,7 @@ def _atol(model, K, rtol: float) -> np.ndarray:
 def _integrate(model, drive, q0, qd0, t, prescribed, limits, limit, method, step, rtol):
     """Integrate (q, ν, W, D) chart by chart; returns [(t_rows, y_rows, chart)], info.
 
-    Each chart's segment is one :func:`mecanum.simulate.ivp.solve` from the time reached
+    Each chart's segment is one :func:`mecanum.integrate.solve` from the time reached
     (``t_start``) through the pending outputs, stopped by the chart event (at the end of the
     RK4 step where the chart degraded) or a hitch-angle limit (interpolated within the step).
     """

@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from mecanum.errors import SimulationError
-from mecanum.simulate.ivp import CONSTRAINT_DRIFT_LIMIT, check_constraint_drift
+from mecanum.integrate import CONSTRAINT_DRIFT_LIMIT, check_constraint_drift
 from mecanum.trailers.simulation.results import TowingRun
 
 __all__ = ["CONSTRAINT_DRIFT_LIMIT", "collect"]
