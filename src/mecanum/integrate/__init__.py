@@ -15,50 +15,5 @@ as :mod:`mecanum.simulate.ivp`.
 
 from __future__ import annotations
 
-from mecanum.integrate.ivp import (
-    CONSTRAINT_DRIFT_LIMIT,
-    DIVERGENCE_RATE,
-    RK4,
-    STALL_EVALUATIONS,
-    STALL_FRACTION,
-    STEP_SLACK,
-    Adaptive,
-    ConstraintDrift,
-    Divergence,
-    Event,
-    EventHit,
-    FiniteDerivative,
-    Guard,
-    InputsAfterStart,
-    Solution,
-    Stall,
-    check_constraint_drift,
-    format_state,
-    guarded,
-    solve,
-    solver_for,
-)
-
-__all__ = [
-    "CONSTRAINT_DRIFT_LIMIT",
-    "DIVERGENCE_RATE",
-    "RK4",
-    "STALL_EVALUATIONS",
-    "STALL_FRACTION",
-    "STEP_SLACK",
-    "Adaptive",
-    "ConstraintDrift",
-    "Divergence",
-    "Event",
-    "EventHit",
-    "FiniteDerivative",
-    "Guard",
-    "InputsAfterStart",
-    "Solution",
-    "Stall",
-    "check_constraint_drift",
-    "format_state",
-    "guarded",
-    "solve",
-    "solver_for",
-]
+from mecanum.integrate.ivp import *  # noqa: F403 (the layer's names: ivp's __all__)
+from mecanum.integrate.ivp import __all__  # noqa: F401

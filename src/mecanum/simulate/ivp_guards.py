@@ -5,34 +5,5 @@ Defined in :mod:`mecanum.integrate.guards`; this module keeps their names import
 
 from __future__ import annotations
 
-from mecanum.integrate.guards import (
-    CONSTRAINT_DRIFT_LIMIT,
-    DIVERGENCE_RATE,
-    STALL_EVALUATIONS,
-    STALL_FRACTION,
-    ConstraintDrift,
-    Divergence,
-    FiniteDerivative,
-    Guard,
-    InputsAfterStart,
-    Stall,
-    check_constraint_drift,
-    format_state,
-    guarded,
-)
-
-__all__ = [
-    "CONSTRAINT_DRIFT_LIMIT",
-    "DIVERGENCE_RATE",
-    "STALL_EVALUATIONS",
-    "STALL_FRACTION",
-    "ConstraintDrift",
-    "Divergence",
-    "FiniteDerivative",
-    "Guard",
-    "InputsAfterStart",
-    "Stall",
-    "check_constraint_drift",
-    "format_state",
-    "guarded",
-]
+from mecanum.integrate.guards import *  # noqa: F403 (a re-export: the names of __all__)
+from mecanum.integrate.guards import __all__  # noqa: F401
