@@ -41,6 +41,7 @@ from mecanum.trajectory import (
     diagonal_line,
     thesis_lissajous,
 )
+from robots import light_off_centre_robot as off_centre_robot
 
 #: Linear algebra on float64 data of unit condition: round-off only.
 EXACT = dict(rtol=1e-12, atol=0.0)
@@ -81,23 +82,6 @@ def robot_a() -> RobotSpec:
         wheel_mass=0.3,
         wheel_inertia_axle=3.75e-4,
         wheel_inertia_vertical=2.275e-4,
-    )
-
-
-def off_centre_robot(motor=MAXON_DCX16S) -> RobotSpec:
-    """Asymmetric: G off centre, unequal rollers, wheel masses and inertias."""
-    return mecanum_robot(
-        l1=0.12,
-        l2=0.08,
-        d1=0.06,
-        d2=0.04,
-        radius=0.03,
-        roller_angles_deg=(40, -50, -45, 45),
-        body=BodySpec(mass=2.0, inertia=0.03),
-        wheel_mass=0.2,
-        wheel_inertia_vertical=1e-4,
-        wheel_inertia_axle=2e-4,
-        motor=motor,
     )
 
 

@@ -15,6 +15,7 @@ import io
 import numpy as np
 import pytest
 
+from cli_support import run as _run
 from mecanum.animation import frame_indices, frame_rows, load_scene, scene_from_columns
 from mecanum.cli import main
 from mecanum.geometry import preset
@@ -141,12 +142,6 @@ def test_trailer_video(trailer_csv, tmp_path):
     frames = _gif_frames(out)
     assert len(frames) == 10  # 2 s of run at 5 frames/s (real time)
     assert np.mean(np.abs(frames[0] - frames[-1])) > DIFFERENT
-
-
-def _run(capsys, *argv):
-    code = main(list(argv))
-    c = capsys.readouterr()
-    return code, c.out, c.err
 
 
 def test_animate_bad_inputs_exit_2_and_write_nothing(run_csv, tmp_path, capsys):

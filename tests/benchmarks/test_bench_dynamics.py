@@ -11,7 +11,8 @@ import pytest
 
 import mecanum.benchmarks.dynamics as bd
 from mecanum.dynamics.kkt import KKTModel
-from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot, preset
+from mecanum.geometry import preset
+from robots import off_centre_robot
 
 #: The same matrices evaluated by two routes (sympy's lambdified floats, numpy): round-off of
 #: O(1) trigonometry and products of the robot's numbers.
@@ -28,15 +29,6 @@ ORDER_FOUR = (12.0, 20.0)
 SAME_ARITHMETIC = 1e-13
 SHORT_RUN = 0.2  # s
 N_STATES = 5
-
-
-def off_centre_robot() -> RobotSpec:
-    """G off the wheels' centroid (β ≠ 0, so h ≠ 0 and M depends on ψ), unequal rollers."""
-    return mecanum_robot(
-        l1=0.12, l2=0.08, d1=0.06, d2=0.04, radius=0.03, roller_angles_deg=(40, -50, -45, 45),
-        body=BodySpec(mass=2.0, inertia=3.0), wheel_mass=0.5, wheel_inertia_vertical=0.2,
-        wheel_inertia_axle=0.3,
-    )  # fmt: skip
 
 
 @pytest.fixture(scope="module")

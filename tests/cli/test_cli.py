@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import mecanum
+from cli_support import assert_input_error, robot_file, run
 from mecanum import SimulationError, preset
 from mecanum.cli import main
 from mecanum.cli._common import join_values
@@ -35,32 +36,11 @@ RK4 = RK4_STEP**4
 EXACT = 1e-12
 
 
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def run_ok(capsys, *argv: str) -> tuple[dict[str, np.ndarray], str]:
     code, out, err = run(capsys, *argv)
     assert (code, err) == (0, ""), err
     path = Path(argv[argv.index("--out") + 1])
     return read_timeseries_csv(path), out
-
-
-def assert_input_error(capsys, tmp_path, *argv: str, expect: str, lines: int = 1) -> str:
-    """Exit 2, ``lines`` lines of ``mecanum: error: ...`` one of which contains ``expect``."""
-    before = set(tmp_path.rglob("*"))
-    code, out, err = run(capsys, *argv)
-    assert code == 2, err
-    assert out == ""
-    err_lines = err.splitlines()
-    assert len(err_lines) == lines, err
-    assert all(line.startswith("mecanum: error: ") for line in err_lines), err
-    assert any(expect in line for line in err_lines), err
-    assert "Traceback" not in err
-    assert set(tmp_path.rglob("*")) == before  # no output file, no temporary file
-    return err
 
 
 # -- closed forms (thesis §2.2) -------------------------------------------------------------
@@ -341,13 +321,6 @@ radius_m = 0.05
 roller_angle_deg = 90
 heading_deg = 90
 """
-
-
-def robot_file(tmp_path, text: str, name: str = "robot.toml") -> str:
-    path = tmp_path / "in" / name
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(text, encoding="utf-8")
-    return str(path)
 
 
 def forward_args(out, *extra: str, rates=("0", "t", "t")) -> list[str]:

@@ -17,8 +17,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cli_support import assert_input_error as assert_error
+from cli_support import robot_file, run
 from mecanum import preset
-from mecanum.cli import main
 from mecanum.io.results import read_sidecar, read_timeseries_csv
 
 #: Linear algebra on float64 data of unit condition: round-off, relative to the peak.
@@ -82,19 +83,6 @@ NO_MOTOR = (
 NO_BODY = 'schema_version = 1\nname = "no-body"\n' + wheels_toml(0.1, 0.05, 0.01) + MOTOR
 
 
-def robot_file(tmp_path, text: str, name: str = "robot.toml") -> str:
-    path = tmp_path / "in" / name
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(text, encoding="utf-8")
-    return str(path)
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def run_ok(capsys, *argv: str):
     """Exit 0, nothing on stderr; the CSV columns, the sidecar and the stdout lines."""
     code, out, err = run(capsys, *argv)
@@ -107,21 +95,6 @@ def run_ok(capsys, *argv: str):
 
 def allocate_args(out, *extra: str, t_end: str = "2", dt: str = "0.1") -> list[str]:
     return ["allocate", *LISSAJOUS, "--t-end", t_end, "--dt", dt, "--out", str(out), *extra]
-
-
-def assert_error(capsys, tmp_path, *argv: str, expect: str, lines: int = 1, code: int = 2):
-    """Exit ``code``; ``lines`` lines ``mecanum: error: ...``, one with ``expect``; no file."""
-    before = set(tmp_path.rglob("*"))
-    got, out, err = run(capsys, *argv)
-    assert got == code, err
-    assert out == ""
-    err_lines = err.splitlines()
-    assert len(err_lines) == lines, err
-    assert all(line.startswith("mecanum: error: ") for line in err_lines), err
-    assert any(expect in line for line in err_lines), err
-    assert "Traceback" not in err
-    assert set(tmp_path.rglob("*")) == before  # no output file, no temporary file
-    return err
 
 
 def columns_of(cols, name: str, n: int = 4) -> np.ndarray:

@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cli_support import assert_input_error, run
 from mecanum import preset
-from mecanum.cli import main
 from mecanum.dynamics.traction import STANDARD_GRAVITY
 from mecanum.io.results import read_sidecar, read_timeseries_csv
 from mecanum.io.robot_file import load_robot, robot_from_dict
@@ -48,12 +48,6 @@ def thesis_values():
     )  # fmt: skip
 
 
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def run_ok(capsys, *argv: str, warnings: int | None = 0):
     """Exit 0, ``warnings`` warning lines on stderr (None: any number).
 
@@ -66,21 +60,6 @@ def run_ok(capsys, *argv: str, warnings: int | None = 0):
     assert all(line.startswith("mecanum: warning: ") for line in lines), err
     path = Path(argv[argv.index("--out") + 1])
     return read_timeseries_csv(path), read_sidecar(path), out, err
-
-
-def assert_input_error(capsys, tmp_path, *argv: str, expect: str, lines: int = 1, code=2) -> str:
-    """Exit ``code``; ``lines`` lines ``mecanum: error: ...``, one with ``expect``; no file."""
-    before = set(tmp_path.rglob("*"))
-    got, out, err = run(capsys, *argv)
-    assert got == code, err
-    assert out == ""
-    err_lines = err.splitlines()
-    assert len(err_lines) == lines, err
-    assert all(line.startswith("mecanum: error: ") for line in err_lines), err
-    assert any(expect in line for line in err_lines), err
-    assert "Traceback" not in err
-    assert set(tmp_path.rglob("*")) == before  # no output file, no temporary file
-    return err
 
 
 def simulate_args(out, *extra, drive=("--torques", "1e-4", "1e-4", "1e-4", "1e-4")):

@@ -15,7 +15,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mecanum.cli import main
+from cli_support import assert_input_error as assert_error
+from cli_support import run
 from mecanum.geometry import preset
 from mecanum.io.results import read_sidecar, read_timeseries_csv, robot_to_dict
 from mecanum.io.trailer_file import load_trailer, trailer_to_dict
@@ -40,27 +41,6 @@ RK4_STEP = "0.01"
 ROUND_OFF = 1e-15
 
 TIMES = ("--t-end", "1", "--dt", "0.5")
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def assert_error(capsys, tmp_path, *argv: str, code: int, expect: str, lines: int = 1) -> str:
-    """Exit ``code``, ``lines`` lines of ``mecanum: error: ...``, one containing ``expect``."""
-    before = set(tmp_path.rglob("*"))
-    got, out, err = run(capsys, *argv)
-    assert got == code, err
-    assert out == ""
-    err_lines = err.splitlines()
-    assert len(err_lines) == lines, err
-    assert all(line.startswith("mecanum: error: ") for line in err_lines), err
-    assert any(expect in line for line in err_lines), err
-    assert "Traceback" not in err
-    assert set(tmp_path.rglob("*")) == before  # no output file, no temporary file
-    return err
 
 
 def towed(out: Path, *extra: str) -> list[str]:

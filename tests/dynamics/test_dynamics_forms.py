@@ -21,8 +21,10 @@ import pytest
 from mecanum.dynamics.kkt import KKTModel
 from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError
-from mecanum.geometry import BodySpec, kiwi, mecanum_robot, preset
+from mecanum.geometry import mecanum_robot, preset
 from mecanum.kinematics import wheel_jacobian
+from robots import asymmetric_robot as asymmetric
+from robots import massive_kiwi
 
 #: Reduced vs KKT: different algorithms (a 3×3 inverse against a (3 + 2n)² KKT solve with
 #: condition numbers up to ~3e5, from mixing kg with 1e-6 kg·m² spin inertias), so round-off
@@ -35,32 +37,6 @@ ROUNDOFF = 1e-13
 CLOSED_FORM = 1e-14
 N_STATES = 24
 SEED = 7
-
-
-def asymmetric():
-    """Off-centre G, unequal roller angles (the robot of test_dynamics_symbolic)."""
-    return mecanum_robot(
-        l1=0.12,
-        l2=0.08,
-        d1=0.06,
-        d2=0.045,
-        radius=0.03,
-        roller_angles_deg=(30.0, -40.0, -35.0, 50.0),
-        name="asymmetric",
-        body=BodySpec(mass=2.0, inertia=0.3),
-        wheel_mass=0.5,
-        wheel_inertia_axle=0.2,
-        wheel_inertia_vertical=0.3,
-    )
-
-
-def massive_kiwi():
-    return kiwi(
-        body=BodySpec(mass=1.5, inertia=0.02),
-        wheel_mass=0.2,
-        wheel_inertia_axle=1e-4,
-        wheel_inertia_vertical=6e-5,
-    )
 
 
 ROBOTS = {"thesis": lambda: preset("thesis"), "asymmetric": asymmetric, "kiwi": massive_kiwi}

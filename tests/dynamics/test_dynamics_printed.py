@@ -25,6 +25,7 @@ from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, world_to_body
 from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, kiwi, mecanum_robot
+from robots import printed_asymmetric_robot as asymmetric_robot
 
 #: Two independent solves of the same linear equations: the printed-form 3×3 solve and
 #: the reduced 3×3 (or KKT 11×11) solve. Both lose at most log10(cond) digits; the test
@@ -47,30 +48,6 @@ SEED = 20240519
 
 
 # -- robots ------------------------------------------------------------------------------------
-def asymmetric_robot(**inertia) -> RobotSpec:
-    """An off-centre robot with unusual roller angles, SI values of order one."""
-    values = dict(
-        body_mass=2.0,
-        body_inertia=3.0,
-        wheel_mass=0.5,
-        wheel_inertia_vertical=0.2,
-        wheel_inertia_axle=0.3,
-    )
-    values.update(inertia)
-    return mecanum_robot(
-        l1=0.12,
-        l2=0.08,
-        d1=0.06,
-        d2=0.04,
-        radius=0.03,
-        roller_angles_deg=(40, -50, -35, 55),
-        body=BodySpec(mass=values["body_mass"], inertia=values["body_inertia"]),
-        wheel_mass=values["wheel_mass"],
-        wheel_inertia_axle=values["wheel_inertia_axle"],
-        wheel_inertia_vertical=values["wheel_inertia_vertical"],
-    )
-
-
 def errata_d11_robot() -> RobotSpec:
     """The off-centre case of ERRATA D11, rebuilt: (m_G, J_Gzz, m_w, J_w22, J_w33) = (2, 3, 0.5,
     0.2, 0.3) in SI. The errata do not give the geometry; these inertias are those of a 4 m × 2 m

@@ -37,8 +37,10 @@ from mecanum.dynamics.symbolic import (
     format_equations,
 )
 from mecanum.errors import ConfigError
-from mecanum.geometry import BodySpec, kiwi, mecanum_robot, preset
+from mecanum.geometry import mecanum_robot, preset
 from mecanum.kinematics import wheel_jacobian
+from robots import asymmetric_robot as asymmetric
+from robots import massive_kiwi
 
 #: Symbolic vs numeric: both sides evaluate the same closed forms in float64 (tens of
 #: flops on quantities scaled to O(1) by a natural scale of each quantity), so they agree
@@ -51,33 +53,6 @@ SEED = 20240611
 
 
 # -- robots ----------------------------------------------------------------------------------
-def asymmetric():
-    """An off-centre robot with unequal roller angles (brief of this module)."""
-    return mecanum_robot(
-        l1=0.12,
-        l2=0.08,
-        d1=0.06,
-        d2=0.045,
-        radius=0.03,
-        roller_angles_deg=(30.0, -40.0, -35.0, 50.0),
-        name="asymmetric",
-        body=BodySpec(mass=2.0, inertia=0.3),
-        wheel_mass=0.5,
-        wheel_inertia_axle=0.2,
-        wheel_inertia_vertical=0.3,
-    )
-
-
-def massive_kiwi():
-    """Three omni wheels with headings, with masses."""
-    return kiwi(
-        body=BodySpec(mass=1.5, inertia=0.02),
-        wheel_mass=0.2,
-        wheel_inertia_axle=1e-4,
-        wheel_inertia_vertical=6e-5,
-    )
-
-
 ROBOTS = {"thesis": lambda: preset("thesis"), "asymmetric": asymmetric, "kiwi": massive_kiwi}
 
 

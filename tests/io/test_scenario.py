@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from mecanum.cli import main
+from cli_support import run
 from mecanum.errors import ConfigError
 from mecanum.io import load_robot, read_timeseries_csv
 from mecanum.io.scenario import load_scenario, parse_scenario_toml
@@ -42,12 +42,6 @@ def write(tmp_path: Path, text: str, name: str = "scenario.toml") -> Path:
     path = tmp_path / name
     path.write_text(text, encoding="utf-8")
     return path
-
-
-def run(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def problems(text: str, tmp_path: Path | None = None) -> list[str]:

@@ -11,6 +11,18 @@ repository's ``examples/``, ``tests/data/`` and ``docs/`` (the files the pages r
 command can use what an earlier one on the same page wrote — a log, a robot file. They are
 run in this process through :func:`mecanum.cli.main`, which is what the ``mecanum`` script
 calls.
+
+Two kinds of command are not run again here, because the session has run exactly that
+command line already and asserted that it exits 0; their output is copied to where the
+page's command would write it, so that later commands can use it:
+
+* ``mecanum demo --out DIR`` — the session's demo build (``demo_build`` of
+  tests/conftest.py, also read by tests/report/test_demo.py and test_report_browser.py);
+* ``mecanum run examples/NAME.toml --out DIR`` — the session's run of that example
+  (``example_runs`` of tests/conftest.py, checked by tests/project/test_examples.py).
+
+Any other flag on such a line (``--json``, ``--force``, ...) makes it an ordinary command,
+run here.
 """
 
 from __future__ import annotations
@@ -22,6 +34,7 @@ from pathlib import Path
 
 import pytest
 
+from cli_support import DEMO_ARGV, EXAMPLE_ARGV
 from mecanum.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -94,9 +107,35 @@ def test_the_walkthroughs_show_their_commands():
     assert {"docs/tutorial.md", "docs/bring-your-own-robot.md", "docs/scenarios.md"} <= names
 
 
+def reused_output(argv: list[str], demo: Path, examples: dict[str, Path]) -> Path | None:
+    """The session's output of ``mecanum ARGV`` when the session ran that command line."""
+    if argv[:-1] == ["mecanum", *DEMO_ARGV]:
+        return demo
+    if len(argv) != 5:
+        return None
+    scenario = Path(argv[2])
+    expected = ["mecanum", *(a.format(scenario=argv[2]) for a in EXAMPLE_ARGV)]
+    if argv[:-1] == expected and scenario.parent == Path("examples"):
+        return examples.get(scenario.name)
+    return None
+
+
+def test_only_the_sessions_own_command_lines_are_reused(tmp_path):
+    demo, examples = tmp_path / "demo", {"2.2-one-wheel.toml": tmp_path / "one"}
+    assert reused_output(["mecanum", "demo", "--out", "out"], demo, examples) == demo
+    assert reused_output(["mecanum", "demo", "--out", "o", "--force"], demo, examples) is None
+    run = ["mecanum", "run", "examples/2.2-one-wheel.toml", "--out", "w"]
+    assert reused_output(run, demo, examples) == tmp_path / "one"
+    assert reused_output([*run, "--json"], demo, examples) is None
+    assert reused_output([*run[:2], "examples/other.toml", *run[3:]], demo, examples) is None
+    assert reused_output([*run[:2], "x/2.2-one-wheel.toml", *run[3:]], demo, examples) is None
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("page", RUNNABLE, ids=_page_id)
-def test_every_command_of_the_page_exits_0(page, tmp_path, monkeypatch, capsys):
+def test_every_command_of_the_page_exits_0(
+    page, tmp_path, monkeypatch, capsys, demo_build, example_runs
+):
     found = commands(page.read_text("utf-8"))
     shutil.copytree(ROOT / "examples", tmp_path / "examples")
     shutil.copytree(ROOT / "tests" / "data", tmp_path / "tests" / "data")
@@ -107,6 +146,10 @@ def test_every_command_of_the_page_exits_0(page, tmp_path, monkeypatch, capsys):
         argv = shlex.split(command)
         if not argv or argv[0] != "mecanum":
             failures.append(f"{_page_id(page)}:{line}: not a mecanum command: {command}")
+            continue
+        reused = reused_output(argv, demo_build, example_runs)
+        if reused is not None:  # the session ran this command line and it exited 0
+            shutil.copytree(reused, tmp_path / argv[-1])
             continue
         target = None
         if len(argv) > 2 and argv[-2] == ">":  # stdout to a file, as the shell would

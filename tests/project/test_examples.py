@@ -17,7 +17,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mecanum.cli import main
 from mecanum.geometry import preset
 from mecanum.io import read_timeseries_csv
 from mecanum.io.scenario import load_scenario
@@ -61,12 +60,16 @@ def _m_eff() -> float:
 
 
 @pytest.fixture(scope="module")
-def runs(tmp_path_factory):
-    """name → (scenario, output directory, CSV columns, sidecar) of every example, run once."""
+def runs(example_runs):
+    """name → (scenario, output directory, CSV columns, sidecar) of every example, run once.
+
+    The runs are the session's (``example_runs`` of tests/conftest.py: ``mecanum run PATH
+    --out DIR``, once per test run, shared with tests/project/test_docs_examples.py).
+    """
+    assert sorted(example_runs) == [p.name for p in SCENARIOS]
     done = {}
     for path in SCENARIOS:
-        out = tmp_path_factory.mktemp(path.stem)
-        assert main(["run", str(path), "--out", str(out), "--force"]) == 0, path.name
+        out = example_runs[path.name]
         scenario = load_scenario(path)
         csv = out / scenario.outputs.csv
         sidecar = json.loads((out / (scenario.outputs.csv + ".json")).read_text("utf-8"))

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cli_support import run as _run
 from mecanum.animation import DEFAULT_MAX_FRAMES, scene_from_columns
 from mecanum.cli import main
 from mecanum.dynamics.traction import STANDARD_GRAVITY
@@ -294,12 +295,6 @@ def test_with_plotly_the_pngs_fold_away_and_plotly_is_inlined():
 
 
 # -- mecanum report: inputs ----------------------------------------------------------------
-
-
-def _run(capsys, *argv):
-    code = main(list(argv))
-    captured = capsys.readouterr()
-    return code, captured.out, captured.err
 
 
 def test_report_of_two_results_through_the_cli(simulated, tmp_path, capsys):

@@ -4,22 +4,37 @@ A server runs on loopback in a thread; the page is loaded from it. Checked: the 
 with no console or page errors and no failed request (plotly.js comes from the server, not
 a CDN), a roller-angle edit redraws the wheel-rate plot with the rates the API gives for
 the edited robot, a malformed input shows the server's message in the page while the
-server goes on serving, the animation advances when played, and a screenshot is not blank.
+server goes on serving, the animation advances when played, and a screenshot is not blank;
+and the rollers the animation draws lie along the roller axis of ``docs/conventions.md``
+(read from the page's canvas calls, ``browser.harness.CANVAS_RECORDER``).
 """
 
 from __future__ import annotations
 
+import math
 import threading
 
+import numpy as np
 import pytest
 
-from browser.harness import open_page, screenshot_is_blank
+from browser.harness import canvas_strokes, open_page, screenshot_is_blank
+from mecanum.geometry import preset
+from mecanum.plotting import robot_outline
 from mecanum.server import explore, make_server, preset_robot
 
 pytestmark = pytest.mark.slow
 
 #: How long to wait for the page to react to an edit (debounce 250 ms + a request) [ms].
-REACT_MS = 15_000
+#: A bound on a wait for a condition, not a timing assertion: generous for a loaded machine.
+REACT_MS = 60_000
+#: The canvas stroke colour of the explorer's rollers (explorer.js, as the canvas reports it).
+ROLLER_STYLE = "#eeeeee"
+#: Directions compared as unit vectors: the page computes the drawn points in float64 from
+#: the same sines and cosines (times a pixel scale), so they agree to round-off; a mirrored
+#: roller (the bug this catches) is off by sin 2δ = 1 for the thesis' ±45°.
+DIRECTION = 1e-9
+#: A constant heading [rad] for the roller test: the drawn axes must turn with the robot.
+PSI = 0.5
 
 
 @pytest.fixture(scope="module")
@@ -105,3 +120,52 @@ def test_explorer_in_chromium(url):
 
         assert not screenshot_is_blank(page.screenshot(full_page=True))
         assert log.problems == []
+
+
+def roller_axis_world(delta: float, heading: float, psi: float) -> np.ndarray:
+    """docs/conventions.md: s_i = (sin θ_i, −cos θ_i) in W, θ_i = ψ + h_i + δ_i."""
+    theta = psi + heading + delta
+    return np.array([math.sin(theta), -math.cos(theta)])
+
+
+def test_the_rollers_are_drawn_along_the_roller_axis_of_the_conventions(url):
+    # The thesis robot, δ = (45, −45, −45, 45)°: its rollers form an X seen from above
+    # (docs/conventions.md); drawn mirrored they would form an O.
+    robot = preset("thesis")
+    with open_page(url, record_canvas=True) as (page, log):
+        wait_answers(page, 1)
+        answers = page.evaluate("window.explorer.answers")
+        page.fill("#traj-psi", str(PSI))
+        wait_answers(page, answers + 1)
+        strokes = canvas_strokes(
+            page,
+            "#anim-canvas",
+            "canvas => { const s = document.getElementById('anim-scrub');"
+            " s.value = '0'; s.dispatchEvent(new Event('input')); }",
+        )
+        assert page.evaluate("window.explorer.answer.pose.psi[0]") == PSI
+        assert log.problems == []
+    rollers = [s["subpaths"] for s in strokes if s["style"] == ROLLER_STYLE]
+    assert len(rollers) == len(robot.wheels) and all(len(p) == 1 for p in rollers)
+    segments = np.array([p[0] for p in rollers], dtype=float)  # (wheel, end, xy) canvas px
+    assert segments.shape == (4, 2, 2)
+    # Canvas y points down: world = (x, −y) up to a scale and a shift.
+    world = segments * np.array([1.0, -1.0])
+    mids = world.mean(axis=1)
+    c, s = math.cos(PSI), math.sin(PSI)
+    outline = robot_outline(robot)["rollers"]  # body frame, mecanum.plotting
+    for i, wheel in enumerate(robot.wheels):
+        # Drawn in wheel order, each through its wheel's centre: the centre's quadrant
+        # relative to G, in the body frame, is the wheel's.
+        rel = mids[i] - mids.mean(axis=0)
+        body = np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]])
+        assert np.array_equal(np.sign(body), np.sign([wheel.x, wheel.y])), i
+        drawn = world[i, 1] - world[i, 0]
+        drawn /= np.linalg.norm(drawn)
+        expected = roller_axis_world(wheel.roller_angle, wheel.heading, PSI)
+        plotted = outline[i, 1] - outline[i, 0]  # mecanum.plotting draws the same axis
+        plotted = np.array([c * plotted[0] - s * plotted[1], s * plotted[0] + c * plotted[1]])
+        plotted /= np.linalg.norm(plotted)
+        # A segment has no direction: compare the axes by their cross product.
+        assert abs(np.cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
+        assert abs(np.cross(plotted, expected)) < DIRECTION, (i, plotted, expected)

@@ -17,6 +17,7 @@ from mecanum.motor import MAXON_DCX16S
 from mecanum.simulate import _batch_kernels as K
 from mecanum.simulate import odometry, simulate_dynamics
 from mecanum.simulate.batch import bytes_per_robot, odometry_batch, simulate_batch
+from robots import driven_off_centre_robot as off_centre_robot
 
 #: The batch kernel and simulate_dynamics(method="rk4") run the same RK4 stages; they differ
 #: by the order of sums, fused multiply-adds and the heading's rotation products instead of
@@ -33,15 +34,6 @@ STEP = 1e-3
 #: 20× more steps may not add memory: the peak may move only by allocator noise (the same
 #: arrays allocated again), a few per cent.
 STEPS_COST_NOTHING = 1.05
-
-
-def off_centre_robot(motor=MAXON_DCX16S) -> RobotSpec:
-    """Off-centre G (β ≠ 0), unequal rollers, inertias (2, 3, 0.5, 0.2, 0.3) SI."""
-    return mecanum_robot(
-        l1=0.12, l2=0.08, d1=0.06, d2=0.04, radius=0.03, roller_angles_deg=(40, -50, -45, 45),
-        body=BodySpec(mass=2.0, inertia=3.0), wheel_mass=0.5, wheel_inertia_vertical=0.2,
-        wheel_inertia_axle=0.3, motor=motor,
-    )  # fmt: skip
 
 
 def lopsided_robot() -> RobotSpec:

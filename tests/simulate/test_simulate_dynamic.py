@@ -13,6 +13,7 @@ from mecanum.expressions import parse_expression
 from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot, preset
 from mecanum.motor import MAXON_DCX16S
 from mecanum.simulate import simulate_dynamics
+from robots import off_centre_robot
 
 #: The power balance is promised to 1e-8 relative (issue: dynamics); the adaptive
 #: integrator at its default rtol = 1e-12 stays far below, so 1e-8 is a real bound.
@@ -21,15 +22,6 @@ POWER_BALANCE = 1e-8
 INTEGRATOR = dict(rtol=1e-9, atol=0.0)
 #: Two implementations of the same RK4 arithmetic: round-off only.
 SAME_ARITHMETIC = dict(rtol=1e-12, atol=1e-15)
-
-
-def off_centre_robot() -> RobotSpec:
-    """An asymmetric robot: off-centre G, unequal rollers, inertias (2, 3, 0.5, 0.2, 0.3) SI."""
-    return mecanum_robot(
-        l1=0.12, l2=0.08, d1=0.06, d2=0.04, radius=0.03, roller_angles_deg=(40, -50, -45, 45),
-        body=BodySpec(mass=2.0, inertia=3.0), wheel_mass=0.5, wheel_inertia_vertical=0.2,
-        wheel_inertia_axle=0.3,
-    )
 
 
 TORQUES = (

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mecanum.cli import main
+from cli_support import run as run_cli
 from mecanum.errors import ConfigError, InputError
 from mecanum.io.sweep_spec import load_sweep_spec, parse_sweep_toml
 from mecanum.io.sweep_store import read_results_csv
@@ -65,12 +65,6 @@ def write(tmp_path: Path, text: str, name: str = "sweep.toml") -> Path:
     path = tmp_path / name
     path.write_text(textwrap.dedent(text), encoding="utf-8")
     return path
-
-
-def run_cli(capsys, *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 # -- the run list ---------------------------------------------------------------------------

@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mecanum.cli import main
+from cli_support import run as cli
 from mecanum.errors import InputError
 from mecanum.geometry import preset
 from mecanum.io.measured import write_measured_csv
@@ -282,12 +282,6 @@ def test_bad_input():
 
 
 # -- the command line -----------------------------------------------------------------------
-
-
-def cli(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_cli_reports_the_fault(tmp_path, capsys):

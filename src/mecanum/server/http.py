@@ -17,6 +17,10 @@ computations take one of ``compute_slots`` slots (default: the number of cores),
 a burst of requests queues instead of overloading the machine; a request that waits
 longer than ``queue_seconds`` for a slot gets 503.
 
+A client that goes away — it resets its connection, or sends half a request and closes —
+is no error of the server's: the connection is dropped with nothing on stderr (a line
+with ``log=True``) and the server goes on serving.
+
 Why the standard library's server and not a web framework: the explorer has five fixed
 routes, JSON in and out, no sessions, templates or uploads; ``http.server`` serves that
 with no dependency, and its threading server holds the load test of
@@ -28,6 +32,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 import threading
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
@@ -97,6 +102,21 @@ class ExplorerServer(ThreadingHTTPServer):
     def url(self) -> str:
         host, port = self.server_address[:2]
         return f"http://{host}:{port}/"
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        """Report an exception of a request's handler (called by socketserver).
+
+        A client that went away (:class:`ConnectionError`: reset, broken pipe; or
+        :class:`TimeoutError`: silent past :data:`SOCKET_TIMEOUT_S`) ends its connection
+        and nothing else: no traceback, one line on stderr with ``log=True``. Any other
+        exception is socketserver's report, a traceback on stderr.
+        """
+        error = sys.exc_info()[1]
+        if isinstance(error, ConnectionError | TimeoutError):
+            if self.log:
+                print(f"{client_address[0]}: client went away: {error}", file=sys.stderr)
+            return
+        super().handle_error(request, client_address)
 
 
 def make_server(host: str = "127.0.0.1", port: int = 8765, **options: Any) -> ExplorerServer:

@@ -213,9 +213,10 @@ function render() {
       j ? ctx.lineTo(px(wx), py(wy)) : ctx.moveTo(px(wx), py(wy));
     });
     ctx.closePath(); ctx.fill();
-    // Roller direction: the roller axis at δ from the axle.
+    // Roller direction: the axis of the roller in ground contact, at δ from the axle,
+    // s = sin δ · e1 − cos δ · e2 (docs/conventions.md; mecanum.plotting.robot_outline).
     const d = (w.roller_angle_deg * Math.PI) / 180;
-    const ra = Math.sin(d), rb = Math.cos(d);  // the roller axis in (rolling, axle) axes
+    const ra = Math.sin(d), rb = -Math.cos(d);  // s in (rolling e1, axle e2) axes
     const L = 0.9 * Math.min(R / Math.max(Math.abs(ra), 1e-9), half / Math.max(Math.abs(rb), 1e-9));
     const [r0x, r0y] = pt(-L * ra, -L * rb);
     const [r1x, r1y] = pt(L * ra, L * rb);
