@@ -5,21 +5,26 @@ The demo report (``mecanum demo``, built once here) and a ``mecanum report`` pag
 console error, page error or failed request; every resource the page loaded is a
 ``file:`` or ``data:`` URL (offline); an element for each thesis figure and table of
 chapter 2; every plotly figure drawn, with as many lines as its data has traces; hover
-and zoom answer; the animation advances when played and the slider sets its frame; the
-screenshots are not blank.
+and zoom answer; the animation advances when played and the slider sets its frame, and
+draws each roller along the roller axis of ``docs/conventions.md`` (read from the page's
+canvas calls, ``browser.harness.CANVAS_RECORDER``); the screenshots are not blank.
+
+Nothing waits for a time: each wait is for a condition of the page, with a generous bound.
 """
 
 from __future__ import annotations
 
 import io
 import json
+import math
 
 import numpy as np
 import pytest
 from matplotlib import image
 
-from browser.harness import open_page, screenshot_is_blank
+from browser.harness import canvas_strokes, open_page, screenshot_is_blank
 from mecanum.cli import main
+from mecanum.geometry import preset
 from mecanum.report.demo import THESIS_IDS
 from mecanum.report.results import build_results_report
 
@@ -32,6 +37,12 @@ RENDER_TIMEOUT_MS = 240_000
 #: Mean absolute difference of two canvas screenshots' pixels (0–1) above which they differ:
 #: the robot moves across the canvas between the first and the last frame.
 DIFFERENT = 1e-3
+#: The canvas stroke colour of the animation's rollers (animation.js COLORS.roller).
+ROLLER_STYLE = "#ff9f40"
+#: Directions compared as unit vectors: the page computes the drawn points in float64 from
+#: the outline's numbers and the pose (times a pixel scale): round-off only; a mirrored
+#: roller is off by sin 2δ = 1 for the thesis' ±45°.
+DIRECTION = 1e-9
 
 
 def _wait_for_plots(page) -> None:
@@ -44,7 +55,8 @@ def _wait_for_plots(page) -> None:
 @pytest.fixture(scope="module")
 def demo_page(demo_build):
     report = demo_build / "report.html"
-    with open_page(report.as_uri(), timeout_ms=RENDER_TIMEOUT_MS) as (page, log):
+    opened = open_page(report.as_uri(), timeout_ms=RENDER_TIMEOUT_MS, record_canvas=True)
+    with opened as (page, log):
         _wait_for_plots(page)
         yield page, log
 
@@ -159,7 +171,23 @@ def test_demo_plot_answers_hover_and_zoom(demo_page):
     page.mouse.up()
     after = plot.evaluate("div => div.layout.xaxis.range.slice()")
     assert after[1] - after[0] < 0.5 * (before[1] - before[0])  # zoomed in
-    plot.evaluate("div => Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}])")
+    # Hover point 3 of trace 0 through Plotly's API, with the mouse off the plot (a real
+    # hover there could replace ours). Plotly throttles hovers (50 ms): the call may be
+    # served later, so wait for its plotly_hover event and then for the label, instead of
+    # reading the label at once (which failed on a loaded machine).
+    page.mouse.move(0, 0)
+    hovered = plot.evaluate(
+        """div => new Promise(resolve => {
+            const seen = ev => {
+                div.removeListener('plotly_hover', seen);
+                resolve(ev.points.map(p => [p.curveNumber, p.pointNumber]));
+            };
+            div.on('plotly_hover', seen);
+            Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}]);
+        })"""
+    )
+    assert hovered == [[0, 3]]
+    plot.locator(".hoverlayer .hovertext").first.wait_for(timeout=RENDER_TIMEOUT_MS)
     assert plot.locator(".hoverlayer .hovertext").count() == 1
     assert "xT_m" in plot.locator(".hoverlayer .hovertext").text_content()
     assert log.problems == []
@@ -168,6 +196,45 @@ def test_demo_plot_answers_hover_and_zoom(demo_page):
 def test_demo_animation_of_the_robot_plays_and_scrubs(demo_page):
     page, log = demo_page
     _animation_plays_and_scrubs(page, "#fig-2-8 div.anim")
+    assert log.problems == []
+
+
+def test_demo_animation_draws_the_rollers_along_the_conventions_roller_axis(demo_page):
+    # Fig 2.8's robot is the thesis robot (δ = 45, −45, −45, 45°, headings 0). At a frame
+    # where it has turned, each drawn roller lies along s_i = (sin θ_i, −cos θ_i),
+    # θ_i = ψ + h_i + δ_i (docs/conventions.md), through its wheel's centre.
+    page, log = demo_page
+    anim = page.locator("#fig-2-8 div.anim")
+    anim.scroll_into_view_if_needed()
+    scene = json.loads(page.locator("#fig-2-8 script[type='application/json']").first.inner_text())
+    robot = preset("thesis")
+    assert [(w["x"], w["y"], w["heading"]) for w in scene["wheels"]] == [
+        (w.x, w.y, w.heading) for w in robot.wheels
+    ]
+    psi = np.array(scene["columns"]["psi_rad"], dtype=float)
+    k = int(np.argmax(np.abs(np.sin(psi))))  # the frame turned farthest from the axes
+    assert abs(math.sin(psi[k])) > 0.1
+    strokes = canvas_strokes(
+        page,
+        "#fig-2-8 div.anim canvas",
+        f"canvas => {{ const s = canvas.closest('div.anim').querySelector('.anim-scrub');"
+        f" s.value = '{k}'; s.dispatchEvent(new Event('input')); }}",
+    )
+    assert anim.get_attribute("data-frame") == str(k)
+    rollers = [s["subpaths"] for s in strokes if s["style"] == ROLLER_STYLE]
+    assert len(rollers) == 4 and all(len(p) == 1 and len(p[0]) == 2 for p in rollers)
+    world = np.array([p[0] for p in rollers], dtype=float) * np.array([1.0, -1.0])  # y up
+    mids = world.mean(axis=1)
+    c, s = math.cos(psi[k]), math.sin(psi[k])
+    for i, wheel in enumerate(robot.wheels):
+        rel = mids[i] - mids.mean(axis=0)
+        body = np.array([c * rel[0] + s * rel[1], -s * rel[0] + c * rel[1]])
+        assert np.array_equal(np.sign(body), np.sign([wheel.x, wheel.y])), i
+        drawn = world[i, 1] - world[i, 0]
+        drawn /= np.linalg.norm(drawn)
+        theta = psi[k] + wheel.heading + wheel.roller_angle
+        expected = np.array([math.sin(theta), -math.cos(theta)])
+        assert abs(np.cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
     assert log.problems == []
 
 
