@@ -34,6 +34,9 @@ pytestmark = pytest.mark.slow
 #: bound so that a busy test machine does not fail the test (it is no timing assertion:
 #: the wait ends as soon as the page says it is done).
 RENDER_TIMEOUT_MS = 240_000
+#: Calls of Plotly.Fx.hover, 100 ms apart, before the hover counts as unanswered: 60 s, far
+#: beyond Plotly's 50 ms throttle on any machine, and finite so that the test cannot hang.
+HOVER_TRIES = 600
 #: Mean absolute difference of two canvas screenshots' pixels (0–1) above which they differ:
 #: the robot moves across the canvas between the first and the last frame.
 DIFFERENT = 1e-3
@@ -172,19 +175,30 @@ def test_demo_plot_answers_hover_and_zoom(demo_page):
     after = plot.evaluate("div => div.layout.xaxis.range.slice()")
     assert after[1] - after[0] < 0.5 * (before[1] - before[0])  # zoomed in
     # Hover point 3 of trace 0 through Plotly's API, with the mouse off the plot (a real
-    # hover there could replace ours). Plotly throttles hovers (50 ms): the call may be
-    # served later, so wait for its plotly_hover event and then for the label, instead of
-    # reading the label at once (which failed on a loaded machine).
+    # hover there could replace ours). A hover called from code emits no plotly_hover event,
+    # and Plotly throttles hovers (50 ms): a call too soon after the last one is served
+    # later. So the call is repeated every 100 ms until its label is drawn (at most
+    # HOVER_TRIES calls: then the assertion below fails, the page never hangs), and the
+    # hovered point is read from the plot's own record of it (gd._hoverdata).
     page.mouse.move(0, 0)
     hovered = plot.evaluate(
-        """div => new Promise(resolve => {
-            const seen = ev => {
-                div.removeListener('plotly_hover', seen);
-                resolve(ev.points.map(p => [p.curveNumber, p.pointNumber]));
+        """(div, tries) => new Promise(resolve => {
+            let left = tries;
+            const ask = () => {
+                if (div.querySelector('.hoverlayer .hovertext')) {
+                    clearInterval(timer);
+                    resolve((div._hoverdata || []).map(p => [p.curveNumber, p.pointNumber]));
+                } else if (left-- <= 0) {
+                    clearInterval(timer);
+                    resolve(null);
+                } else {
+                    Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}]);
+                }
             };
-            div.on('plotly_hover', seen);
-            Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}]);
-        })"""
+            const timer = setInterval(ask, 100);
+            ask();
+        })""",
+        HOVER_TRIES,
     )
     assert hovered == [[0, 3]]
     plot.locator(".hoverlayer .hovertext").first.wait_for(timeout=RENDER_TIMEOUT_MS)
