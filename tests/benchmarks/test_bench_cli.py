@@ -1,48 +1,79 @@
 """``mecanum bench``: the JSON contract, the output checks, the Markdown page. Timings never
-decide a test: the contract test checks keys and types, not values."""
+decide a test: the contract test checks keys and types, not values.
+
+The whole ``mecanum bench --quick`` takes about a minute (Dask clusters, cold subprocesses,
+compilations); the tests here run its smallest benchmarks, those of
+:mod:`mecanum.benchmarks.kinematics`, through the command line, and check the JSON object on
+that real run. What another benchmark module promises is checked by its own tests
+(``test_bench_dynamics.py``) and, for a missing peer, by the "null" path below.
+"""
 
 from __future__ import annotations
 
 import json
 import math
+import sys
 
 import pytest
 
+from mecanum import benchmarks
 from mecanum.benchmarks import runner
 from mecanum.cli import main
 
-#: The keys `mecanum bench --json` promises (issue 7), each a number or null.
-REQUIRED = (
-    "batch_robot_steps_per_s",
-    "batch_flop_roof_robot_steps_per_s",
-    "ik_batch_ns_per_sample",
-    "copy_floor_ns_per_sample",
-    "ik_call_us",
-    "wpimath_ik_call_us",
-    "rk4_10s_ms",
-    "naive_rk4_10s_ms",
-    "ours_realtime_factor",
-    "mujoco_realtime_factor",
-    "sweep_dask_ratio_2_to_1",
-    "sweep_dask_overhead_ms_per_task",
-)
+#: The keys `mecanum bench --json` promises (issue 7; docs/cli.md), each a number or null,
+#: by the benchmark module that measures them.
+REQUIRED = {
+    "mecanum.benchmarks.kinematics": (
+        "ik_batch_ns_per_sample",
+        "copy_floor_ns_per_sample",
+        "ik_call_us",
+        "wpimath_ik_call_us",
+    ),
+    "mecanum.benchmarks.dynamics": (
+        "rk4_10s_ms",
+        "naive_rk4_10s_ms",
+        "ours_realtime_factor",
+        "mujoco_realtime_factor",
+    ),
+    "mecanum.benchmarks.batch": ("batch_robot_steps_per_s", "batch_flop_roof_robot_steps_per_s"),
+    "mecanum.benchmarks.sweep": ("sweep_dask_ratio_2_to_1", "sweep_dask_overhead_ms_per_task"),
+}
+#: The smallest benchmarks, run for real through the command line.
+SMALLEST = "mecanum.benchmarks.kinematics"
+
+
+def test_every_module_that_promises_keys_is_run_by_bench():
+    assert set(REQUIRED) <= set(benchmarks.MODULES)
 
 
 @pytest.mark.slow
-def test_quick_json_prints_one_object_with_every_key(capsys):
+def test_quick_json_prints_one_object_of_numbers(capsys, monkeypatch):
+    monkeypatch.setattr(benchmarks, "MODULES", (SMALLEST,))
     assert main(["bench", "--quick", "--json"]) == 0
     out = capsys.readouterr().out
     data = json.loads(out)  # one JSON object and nothing else
     assert isinstance(data, dict) and data["quick"] is True
-    missing = [k for k in REQUIRED if k not in data]
+    missing = [k for k in REQUIRED[SMALLEST] if k not in data]
     assert not missing, missing
     for key, value in data.items():
         if key in ("quick", "machine"):
             continue
         assert value is None or (isinstance(value, int | float) and math.isfinite(value)), key
-    for key in ("batch_robot_steps_per_s", "batch_flop_roof_robot_steps_per_s", "rk4_10s_ms"):
+    for key in ("ik_batch_ns_per_sample", "copy_floor_ns_per_sample", "ik_call_us"):
         assert data[key] > 0  # measured, not a placeholder
     assert isinstance(data["machine"], dict) and "cpu" in data["machine"]
+
+
+def test_a_missing_peer_gives_its_keys_as_null(monkeypatch):
+    # Without dask.distributed the sweep benchmark still names its keys, with None (JSON
+    # null), and measures nothing.
+    from mecanum.benchmarks.sweep import sweep_dask
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # import distributed: ImportError
+    result = sweep_dask(True)
+    assert result.rows == [] and "dask.distributed is not installed" in result.notes[0]
+    assert set(REQUIRED["mecanum.benchmarks.sweep"]) <= set(result.metrics)
+    assert all(v is None for v in result.metrics.values())
 
 
 def test_existing_out_is_refused_before_any_work(tmp_path, capsys):

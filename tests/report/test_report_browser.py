@@ -45,6 +45,11 @@ ROLLER_STYLE = "#ff9f40"
 DIRECTION = 1e-9
 
 
+def cross(a, b) -> float:
+    """The z component of a × b for 2-D vectors: 0 for parallel axes."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
 def _wait_for_plots(page) -> None:
     page.wait_for_function(
         "() => document.documentElement.dataset.plotsRendered !== undefined",
@@ -172,22 +177,20 @@ def test_demo_plot_answers_hover_and_zoom(demo_page):
     after = plot.evaluate("div => div.layout.xaxis.range.slice()")
     assert after[1] - after[0] < 0.5 * (before[1] - before[0])  # zoomed in
     # Hover point 3 of trace 0 through Plotly's API, with the mouse off the plot (a real
-    # hover there could replace ours). Plotly throttles hovers (50 ms): the call may be
-    # served later, so wait for its plotly_hover event and then for the label, instead of
-    # reading the label at once (which failed on a loaded machine).
+    # hover there could replace ours). Plotly throttles hovers (50 ms), so the call may be
+    # served later: wait for the figure's hover data (gd._hoverdata, what Plotly hovers)
+    # and its label, instead of reading the label at once (which failed on a loaded
+    # machine). A manual Fx.hover emits no plotly_hover event to wait for.
     page.mouse.move(0, 0)
-    hovered = plot.evaluate(
-        """div => new Promise(resolve => {
-            const seen = ev => {
-                div.removeListener('plotly_hover', seen);
-                resolve(ev.points.map(p => [p.curveNumber, p.pointNumber]));
-            };
-            div.on('plotly_hover', seen);
-            Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}]);
-        })"""
+    plot.evaluate("div => Plotly.Fx.hover(div, [{curveNumber: 0, pointNumber: 3}])")
+    page.wait_for_function(
+        """div => (div._hoverdata || []).length === 1
+            && div.querySelectorAll('.hoverlayer .hovertext').length === 1""",
+        arg=plot.element_handle(),
+        timeout=RENDER_TIMEOUT_MS,
     )
+    hovered = plot.evaluate("div => div._hoverdata.map(p => [p.curveNumber, p.pointNumber])")
     assert hovered == [[0, 3]]
-    plot.locator(".hoverlayer .hovertext").first.wait_for(timeout=RENDER_TIMEOUT_MS)
     assert plot.locator(".hoverlayer .hovertext").count() == 1
     assert "xT_m" in plot.locator(".hoverlayer .hovertext").text_content()
     assert log.problems == []
@@ -199,30 +202,29 @@ def test_demo_animation_of_the_robot_plays_and_scrubs(demo_page):
     assert log.problems == []
 
 
-def test_demo_animation_draws_the_rollers_along_the_conventions_roller_axis(demo_page):
-    # Fig 2.8's robot is the thesis robot (δ = 45, −45, −45, 45°, headings 0). At a frame
-    # where it has turned, each drawn roller lies along s_i = (sin θ_i, −cos θ_i),
-    # θ_i = ψ + h_i + δ_i (docs/conventions.md), through its wheel's centre.
-    page, log = demo_page
-    anim = page.locator("#fig-2-8 div.anim")
+def _rollers_follow_the_conventions(page, selector: str, robot) -> float:
+    """Draw the animation at ``selector`` at its frame turned farthest from the axes and
+    check each drawn roller: along s_i = (sin θ_i, −cos θ_i), θ_i = ψ + h_i + δ_i
+    (docs/conventions.md), through its own wheel's centre. Returns that frame's ψ [rad]."""
+    anim = page.locator(selector)
     anim.scroll_into_view_if_needed()
-    scene = json.loads(page.locator("#fig-2-8 script[type='application/json']").first.inner_text())
-    robot = preset("thesis")
+    scene = json.loads(page.locator(f"#{anim.get_attribute('data-scene')}").first.text_content())
+    assert scene["trailer"] is None
     assert [(w["x"], w["y"], w["heading"]) for w in scene["wheels"]] == [
         (w.x, w.y, w.heading) for w in robot.wheels
     ]
     psi = np.array(scene["columns"]["psi_rad"], dtype=float)
-    k = int(np.argmax(np.abs(np.sin(psi))))  # the frame turned farthest from the axes
-    assert abs(math.sin(psi[k])) > 0.1
+    k = int(np.argmax(np.abs(np.sin(psi))))
     strokes = canvas_strokes(
         page,
-        "#fig-2-8 div.anim canvas",
+        f"{selector} canvas",
         f"canvas => {{ const s = canvas.closest('div.anim').querySelector('.anim-scrub');"
         f" s.value = '{k}'; s.dispatchEvent(new Event('input')); }}",
     )
     assert anim.get_attribute("data-frame") == str(k)
     rollers = [s["subpaths"] for s in strokes if s["style"] == ROLLER_STYLE]
-    assert len(rollers) == 4 and all(len(p) == 1 and len(p[0]) == 2 for p in rollers)
+    assert len(rollers) == len(robot.wheels)
+    assert all(len(p) == 1 and len(p[0]) == 2 for p in rollers)
     world = np.array([p[0] for p in rollers], dtype=float) * np.array([1.0, -1.0])  # y up
     mids = world.mean(axis=1)
     c, s = math.cos(psi[k]), math.sin(psi[k])
@@ -234,7 +236,16 @@ def test_demo_animation_draws_the_rollers_along_the_conventions_roller_axis(demo
         drawn /= np.linalg.norm(drawn)
         theta = psi[k] + wheel.heading + wheel.roller_angle
         expected = np.array([math.sin(theta), -math.cos(theta)])
-        assert abs(np.cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
+        assert abs(cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
+    return float(psi[k])
+
+
+def test_demo_animation_draws_the_rollers_along_the_conventions_roller_axis(demo_page):
+    # Fig 2.8's robot is the thesis robot (δ = 45, −45, −45, 45°, headings 0): drawn as in
+    # docs/conventions.md its rollers form an X seen from above; mirrored, an O (each axis
+    # off by 90°). The results report below checks a robot that has turned.
+    page, log = demo_page
+    _rollers_follow_the_conventions(page, "#fig-2-8 div.anim", preset("thesis"))
     assert log.problems == []
 
 
@@ -267,5 +278,8 @@ def test_results_report_in_the_browser(demo_page, results_report):
     # 6 V on wheel 1 is the DCX 16 S's rated voltage: the last frame names the limit.
     status = page.locator("div.anim .anim-status").text_content()
     assert "wheel 1 (front_left): voltage at its limit" in status
+    # The simulated thesis robot turns (unequal voltages): its rollers turn with it.
+    psi = _rollers_follow_the_conventions(page, "div.anim", preset("thesis"))
+    assert abs(math.sin(psi)) > 0.1
     assert not screenshot_is_blank(page.screenshot())
     assert log.problems[seen:] == []

@@ -37,6 +37,11 @@ DIRECTION = 1e-9
 PSI = 0.5
 
 
+def cross(a, b) -> float:
+    """The z component of a × b for 2-D vectors: 0 for parallel axes."""
+    return float(a[0] * b[1] - a[1] * b[0])
+
+
 @pytest.fixture(scope="module")
 def url():
     srv = make_server("127.0.0.1", 0)
@@ -167,5 +172,5 @@ def test_the_rollers_are_drawn_along_the_roller_axis_of_the_conventions(url):
         plotted = np.array([c * plotted[0] - s * plotted[1], s * plotted[0] + c * plotted[1]])
         plotted /= np.linalg.norm(plotted)
         # A segment has no direction: compare the axes by their cross product.
-        assert abs(np.cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
-        assert abs(np.cross(plotted, expected)) < DIRECTION, (i, plotted, expected)
+        assert abs(cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
+        assert abs(cross(plotted, expected)) < DIRECTION, (i, plotted, expected)
