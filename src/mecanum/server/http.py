@@ -49,6 +49,11 @@ __all__ = ["ExplorerServer", "make_server"]
 #: Seconds a connection may stay silent while a request is read (a slow client cannot
 #: hold a thread forever).
 SOCKET_TIMEOUT_S = 10.0
+#: Seconds between two looks of ``serve_forever`` at its stop flag: ``shutdown()`` from
+#: another thread returns within this (socketserver's default, 0.5 s, made every stop of
+#: a server in a thread — each test fixture's — take half a second). Signals (Ctrl-C,
+#: SIGTERM) interrupt the wait at once whatever its length.
+POLL_S = 0.05
 
 
 def _plotly_js() -> bytes:
@@ -102,6 +107,10 @@ class ExplorerServer(ThreadingHTTPServer):
     def url(self) -> str:
         host, port = self.server_address[:2]
         return f"http://{host}:{port}/"
+
+    def serve_forever(self, poll_interval: float = POLL_S) -> None:
+        """Serve until :meth:`shutdown` (from another thread) or a signal's exception."""
+        super().serve_forever(poll_interval)
 
     def handle_error(self, request: Any, client_address: Any) -> None:
         """Report an exception of a request's handler (called by socketserver).
