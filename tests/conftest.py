@@ -106,6 +106,19 @@ def shared_directory(
     return directory
 
 
+#: Fixtures built once per run that several test files read (the demo report, the example
+#: scenarios' outputs): the tests that use them form one pytest-xdist group, so that one
+#: worker builds them and runs those tests while the other workers run the rest, instead of
+#: a second worker idling on the build's lock (``make test`` runs ``--dist loadgroup``).
+SHARED_BUILDS = {"demo_build", "example_runs"}
+
+
+def pytest_collection_modifyitems(config, items):
+    for item in items:
+        if SHARED_BUILDS & set(getattr(item, "fixturenames", ())):
+            item.add_marker(pytest.mark.xdist_group("shared-builds"))
+
+
 @pytest.fixture(scope="session")
 def thesis() -> RobotSpec:
     """Thesis §2.2 simulation robot: l = 0.1 m, d = 0.05 m, R = 0.01 m, δ = (45, −45, −45, 45)°."""

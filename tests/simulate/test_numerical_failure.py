@@ -218,6 +218,11 @@ CASES = [
             "10",
             "--dt",
             "0.5",
+            # DOP853 at the default 1e-12 needs ~37,000 evaluations of the towing model
+            # (~40 s) to follow e^(20 t) to the limit; at 1e-10 ~10× fewer, and the run is
+            # stopped by the same wheel-rate check at the same time (0.6738 s).
+            "--rtol",
+            "1e-10",
         ],
         SimulationError,
         ["the run diverges", "ψ = "],

@@ -14,10 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from mecanum.geometry import RobotSpec
-from mecanum.motor import MotorSpec
+from mecanum.motor import DriveFriction, DriveGains, MotorSpec
 from mecanum.verify.calibration_fit import EXCITATION_LIMIT, _weighted_fit
 from mecanum.verify.calibration_parameters import _NEEDS
-from mecanum.verify.compare import DriveFriction
 from mecanum.verify.measured import MeasuredRun
 
 __all__ = ["MOTOR_WINDOW", "MotorFit"]
@@ -116,8 +115,8 @@ def _fit_motor(
     if lhs.shape[0] < 6:
         warnings.append("motor: not identified: the run is too short for the motor windows")
         return None
-    a_nom = eta * N * m0.torque_constant_per_volt
-    c_nom = eta * N**2 * m0.speed_constant
+    nominal = DriveGains.of_motors([m0])  # the drive law's a = η N C_u, c = η N² C_v
+    a_nom, c_nom = float(nominal.a[0]), float(nominal.c[0])
     x0 = np.array([a_nom, c_nom, 0.0])
     scale = np.array([a_nom, c_nom, max(a_nom * m0.nominal_voltage * 0.01, 1e-12)])
 
