@@ -21,6 +21,7 @@ the job layer at start-up.
 from __future__ import annotations
 
 import re
+from abc import ABC, abstractmethod
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field, fields
 from typing import Any, ClassVar
@@ -216,7 +217,7 @@ class JobInputError(InputError):
 
 
 @dataclass(frozen=True, kw_only=True)
-class Job:
+class Job(ABC):
     """An analysis with its inputs: a frozen, typed dataclass.
 
     Subclasses define :meth:`problems` (every input problem at once, ``[]`` when the job
@@ -235,9 +236,9 @@ class Job:
     kind: ClassVar[str] = ""
     command: ClassVar[str] = ""
 
+    @abstractmethod
     def problems(self) -> list[Problem]:
         """Every input problem of the job, at once; ``[]`` when it can run."""
-        raise NotImplementedError
 
     def run(self, *, naming: Naming | None = None) -> JobResult:
         """Run the job.
@@ -267,8 +268,9 @@ class Job:
             raise JobInputError(found, naming)
         return self._run(naming)
 
+    @abstractmethod
     def _run(self, naming: Naming) -> JobResult:
-        raise NotImplementedError
+        """The computation on valid input (:meth:`run` has checked :meth:`problems`)."""
 
     def field_names(self) -> tuple[str, ...]:
         """The names of the job's fields, in order."""
