@@ -5,7 +5,6 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from mecanum.jobs.base import Naming
 from mecanum.jobs.summary import at_most, fmt
 
 __all__ = [
@@ -200,7 +199,7 @@ def _peak(symbol: str, values, unit: str) -> str:
     return f"{symbol} {fmt(abs(values[row, wheel]))} {unit} (wheel {wheel + 1})"
 
 
-def summary_lines(result, scaling, saved, loop, naming: Naming) -> list[str]:
+def summary_lines(result, scaling, saved, loop) -> list[str]:
     """The lines of the result: slow-down, peaks, feasibility, saving, closed loop."""
     lines = []
     if scaling is not None:

@@ -235,5 +235,5 @@ class AllocateJob(Timed, RobotJob):
             value=result,
             columns=columns,
             sidecar=sidecar,
-            summary=tuple(summary_lines(result, scaling, saved, loop, naming)),
+            summary=tuple(summary_lines(result, scaling, saved, loop)),
         )
