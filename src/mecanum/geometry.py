@@ -8,13 +8,14 @@ validate themselves once, at construction, and report every problem at once.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from mecanum._validation import check_finite, check_nonnegative, check_positive
 from mecanum.errors import ConfigError
-from mecanum.motor import MAXON_DCX16S, MotorSpec
+from mecanum.motor import MAXON_DCX16S, REV_NEO, MotorSpec
 
 __all__ = [
     "BodySpec",
@@ -385,11 +386,33 @@ def _nexus() -> RobotSpec:
     )
 
 
+def _competition() -> RobotSpec:
+    # The 40 kg competition-style robot of the planning benchmarks: wheels at the corners of a
+    # 0.4 m square inside a 0.5 m frame, 6 in (0.1524 m) Mecanum wheels of 0.5 kg, one REV NEO
+    # per wheel through a 12:1 gearbox; chassis inertia of a uniform 0.5 m square plate.
+    wm, r, width = 0.5, 0.0762, 0.05
+    return dataclasses.replace(
+        mecanum_robot(
+            l1=0.2, l2=0.2, d1=0.2, d2=0.2, radius=r, name="competition",
+            body=BodySpec(mass=38.0, inertia=38.0 * (0.5**2 + 0.5**2) / 12),
+            motor=dataclasses.replace(REV_NEO, gear_ratio=12.0),
+            wheel_mass=wm,
+            wheel_inertia_axle=0.5 * wm * r**2,
+            wheel_inertia_vertical=0.25 * wm * r**2 + wm * width**2 / 12,
+            description="40 kg competition-style robot: 0.5 m × 0.5 m frame, wheels at "
+                        "(±0.2, ±0.2) m, 6 in Mecanum wheels, one REV NEO per wheel at 12:1, "
+                        "μ = 0.8 (illustrative, not measured)",
+        ),
+        friction_coefficient=0.8,
+    )
+
+
 _PRESETS = {
     "thesis": _thesis,
     "nexus100": _nexus,
     "kiwi": kiwi,
     "x-drive": x_drive,
+    "competition": _competition,
 }
 
 
@@ -403,8 +426,9 @@ def preset(name: str) -> RobotSpec:
 
     ``thesis``: the simulation robot of thesis §2.2 (l = 0.1 m, d = 0.05 m,
     R = 0.01 m, δ = (45, −45, −45, 45)°); ``nexus100``: an illustrative SI robot
-    with 100 mm Mecanum wheels; ``kiwi``: three omni wheels; ``x-drive``: four
-    omni wheels at the corners.
+    with 100 mm Mecanum wheels; ``competition``: a 40 kg competition-style robot
+    (6 in wheels, a REV NEO per wheel at 12:1, μ = 0.8); ``kiwi``: three omni wheels;
+    ``x-drive``: four omni wheels at the corners.
 
     Raises
     ------

@@ -376,6 +376,18 @@ MAXON_DCX16S = MotorSpec(
 )
 
 
+#: REV Robotics NEO brushless motor (REV-21-1650), from its datasheet at 12 V: free speed
+#: 5676 rpm at 1.8 A free current, stall torque 2.6 N·m at 105 A. R_a = 12 V / 105 A;
+#: k_t = 2.6 N·m / 105 A; k_e from the free speed after the resistive drop of the free
+#: current, (12 V − 1.8 A·R_a) / 594.4 rad/s. No gearbox (give ``gear_ratio`` with
+#: ``dataclasses.replace``).
+REV_NEO = MotorSpec(
+    nominal_voltage=12.0,
+    resistance=12.0 / 105.0,
+    torque_constant=2.6 / 105.0,
+    back_emf_constant=(12.0 - 1.8 * 12.0 / 105.0) / (5676.0 * 2.0 * math.pi / 60.0),
+)
+
 @dataclass(frozen=True, slots=True)
 class DriveFriction:
     """Friction at each wheel: smoothed Coulomb plus viscous.

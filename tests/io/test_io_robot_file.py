@@ -376,7 +376,8 @@ def test_load_robot_missing_file_names_the_path_and_the_presets(tmp_path):
     with pytest.raises(ConfigError) as info:
         load_robot(missing)
     assert info.value.problems == (
-        f"{missing}: neither a robot file nor a preset (presets: thesis, nexus100, kiwi, x-drive)",
+        f"{missing}: neither a robot file nor a preset "
+        "(presets: thesis, nexus100, kiwi, x-drive, competition)",
     )
 
 

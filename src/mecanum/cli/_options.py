@@ -48,7 +48,7 @@ def add_robot(f: Flags) -> None:
         "--robot",
         default="thesis",
         metavar="R",
-        help="a preset (thesis, nexus100, kiwi, x-drive) or a robot TOML file "
+        help="a preset (thesis, nexus100, kiwi, x-drive, competition) or a robot TOML file "
         "(docs/formats.md); default: thesis",
     )
 

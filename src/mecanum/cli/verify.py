@@ -50,8 +50,8 @@ def add_parser(commands: Commands) -> None:
         "--robot",
         required=True,
         metavar="R",
-        help="the nominal robot: a preset (thesis, nexus100, kiwi, x-drive) or a robot "
-        "TOML file (docs/formats.md)",
+        help="the nominal robot: a preset (thesis, nexus100, kiwi, x-drive, competition) or a "
+        "robot TOML file (docs/formats.md)",
     )
     f.one(
         "--log",
