@@ -441,7 +441,7 @@ def test_scenario4_set_1236_solvable_unless_l_cos_d6_plus_p_sin_d6_vanishes_tr9(
     det = _block_det(A, SCENARIOS[4], (0, 1, 2, 5))
     l, p = sp.Symbol("l", positive=True), sp.Symbol("p", positive=True)
     d6 = sp.Symbol("delta6", real=True)
-    ratio = sp.simplify(det / (l * sp.cos(d6) + p * sp.sin(d6)))
+    ratio = _constant_ratio(det, l * sp.cos(d6) + p * sp.sin(d6))
     assert ratio.free_symbols == set(), ratio
 
 
@@ -470,13 +470,48 @@ def test_wrong_number_or_bad_wheels_are_config_errors():
 # -- singularities, against sympy determinants -----------------------------------------------
 
 
+def _trig_polynomial(expr: sp.Expr) -> sp.Expr:
+    """``expr``, a polynomial in sines and cosines of angles, in a canonical form.
+
+    Each sin(a), cos(a) of an angle symbol becomes a symbol S_a, C_a (after expanding sums of
+    angles) and every S_a² is replaced by 1 − C_a², so that no sine has degree > 1: two such
+    polynomials are equal as functions exactly when these forms are equal (the angles are
+    independent, and {1, S_a} is a basis of the ring modulo S_a² + C_a² = 1 over the C_a).
+    Exact, and ~15× faster than ``sp.simplify`` on the 7 × 7 block determinants.
+    """
+    e = sp.expand(sp.expand_trig(expr))
+    angles = sorted({f.args[0] for f in e.atoms(sp.sin, sp.cos) if f.args[0].is_Symbol}, key=str)
+    assert all(f.args[0].is_Symbol or f.args[0].is_number for f in e.atoms(sp.sin, sp.cos)), e
+    reps = {}
+    for a in angles:
+        reps[sp.sin(a)], reps[sp.cos(a)] = sp.Symbol(f"S_{a.name}"), sp.Symbol(f"C_{a.name}")
+    e = sp.expand(e.xreplace(reps))
+    # The angles of this form, also those of an expression already in it.
+    names = sorted(x.name[2:] for x in e.free_symbols if x.name.startswith("S_"))
+    for S, C in ((sp.Symbol(f"S_{a}"), sp.Symbol(f"C_{a}")) for a in names):
+        e = sp.expand(sp.rem(e, S**2 + C**2 - 1, S))
+    return e
+
+
 def _block_det(A: sp.Matrix, spec: TrailerSpec, known, simplify: bool = True) -> sp.Expr:
-    """det of the solved block of the symbolic A: the model's independent rows, the unknowns."""
+    """det of the solved block of the symbolic A: the model's independent rows, the unknowns.
+
+    With ``simplify`` the determinant is in the canonical form of :func:`_trig_polynomial`
+    (computed from the block's entries in that form: a polynomial determinant, exact).
+    """
     model = ArticulatedModel(preset("thesis"), spec)
     cols_k = {model.wheel_index[k] for k in known}
     cols_u = [j for j in range(A.shape[1]) if j not in cols_k]
-    det = A.extract(list(model.rows), cols_u).det(method="berkowitz")
-    return sp.factor(sp.simplify(det)) if simplify else det
+    block = A.extract(list(model.rows), cols_u)
+    if not simplify:
+        return block.det(method="berkowitz")
+    return _trig_polynomial(block.applyfunc(_trig_polynomial).det(method="berkowitz"))
+
+
+def _constant_ratio(det: sp.Expr, formula: sp.Expr) -> sp.Expr:
+    """det / formula, exactly, for a det from :func:`_block_det`: a number when the two are
+    constant multiples of each other."""
+    return sp.cancel(det / _trig_polynomial(formula))
 
 
 def _zeros_of(f, lo=-math.pi, hi=math.pi, n=4000) -> list[float]:
@@ -508,7 +543,7 @@ def test_scenario1_three_robot_wheels_and_one_trailer_wheel_tr3():
     model = model_of(1)
     for known in ((0, 1, 2, 4), (0, 1, 3, 5), (1, 2, 3, 4)):
         det = _block_det(A, SCENARIOS[1], known)
-        ratio = sp.simplify(det / (-l * p * sp.cos(beta - theta)))
+        ratio = _constant_ratio(det, -l * p * sp.cos(beta - theta))
         assert ratio.free_symbols == set() and ratio != 0, ratio
         a = model.known_set(known)
         assert a.singular_beta_theta == (-math.pi / 2, math.pi / 2)
@@ -529,7 +564,7 @@ def test_scenario3_trailer_block_tr8(deltas):
     g = beta - theta
     formula = sp.cos(g - d5) * sp.sin(d6) + sp.cos(g - d6) * sp.sin(d5)
     det = _block_det(A, spec, (0, 1, 2, 4, 5))
-    ratio = sp.simplify(sp.expand_trig(det) / sp.expand_trig(formula))
+    ratio = _constant_ratio(det, formula)
     assert ratio.free_symbols == set() and ratio != 0, ratio
     gamma = sp.Symbol("gamma", real=True)
     f = sp.lambdify(
@@ -573,7 +608,7 @@ def test_scenario1_two_robot_and_two_trailer_wheels_singular_at_a_hitch_angle():
         ((0, 2, 4, 5), sp.cos, (-math.pi / 2, math.pi / 2)),
     ):
         det = _block_det(A, SCENARIOS[1], known)
-        ratio = sp.simplify(det / (l * p * factor(beta - psi)))
+        ratio = _constant_ratio(det, l * p * factor(beta - psi))
         assert ratio.free_symbols == set() and ratio != 0, ratio
         a = model.known_set(known)
         assert a.singular_beta_psi == zeros
