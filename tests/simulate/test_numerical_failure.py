@@ -21,6 +21,8 @@ import pytest
 from mecanum import preset
 from mecanum.cli import main
 from mecanum.errors import ComputationError, SimulationError, SingularConfigurationError
+from mecanum.integrate import Stall
+from mecanum.integrate.guards import STALL_EVALUATIONS, STALL_FRACTION
 from mecanum.simulate import simulate_dynamics
 from mecanum.simulate._integrate import DIVERGENCE_RATE, integrate
 
@@ -322,8 +324,16 @@ def _files(directory: Path) -> list[str]:
 @pytest.mark.parametrize(
     ("argv", "error", "pieces"), [c[1:] for c in CASES], ids=[c[0] for c in CASES]
 )
-def test_failing_run_is_reported_with_time_and_state(tmp_path, capsys, argv, error, pieces):
+def test_failing_run_is_reported_with_time_and_state(
+    tmp_path, capsys, monkeypatch, argv, error, pieces
+):
     out = tmp_path / "run.csv"
+    if CUSP in argv:
+        # The stall threshold is a parameter of the guard; a fifth of the default evaluations
+        # reaches the same report at the same cusp five times sooner (~2 s instead of ~12 s).
+        monkeypatch.setattr(
+            Stall.__init__, "__defaults__", (STALL_EVALUATIONS // 5, STALL_FRACTION)
+        )
     with pytest.raises(error) as info:  # the library's own error, not an internal error
         main([*argv, "--out", str(out), "--debug"])
     assert isinstance(info.value, ComputationError)
