@@ -226,7 +226,7 @@ def _job(robot, texts: dict[str, str], t_end: float, dt: float):
     return InverseJob(**fields)
 
 
-def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
+def explore(request: Any, limits: Limits | None = None) -> dict[str, Any]:
     """The explorer's answer to ``request``: path, wheel rates and, with dynamics, torques.
 
     Wheel rates are the exact inverse kinematics of the trajectory (K5); the torques are
@@ -239,7 +239,8 @@ def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
     ----------
     request : dict
         The decoded JSON request (module docstring).
-    limits : Limits
+    limits : Limits, optional
+        Default :data:`DEFAULT_LIMITS` (read when called).
 
     Returns
     -------
@@ -260,6 +261,7 @@ def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
     >>> [round(w[-1], 9) for w in explore(req)["wheel_rates"]]
     [10.0, 10.0, 10.0, 10.0]
     """
+    limits = DEFAULT_LIMITS if limits is None else limits
     from mecanum.errors import ComputationError
     from mecanum.io.robot_file import robot_to_dict
     from mecanum.jobs import Naming

@@ -42,7 +42,8 @@ from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
 from mecanum.errors import InputError
-from mecanum.server.api import DEFAULT_LIMITS, Limits, RequestError, explore, preset_robot
+from mecanum.server import api
+from mecanum.server.api import Limits, RequestError, explore, preset_robot
 
 __all__ = ["ExplorerServer", "make_server"]
 
@@ -90,12 +91,12 @@ class ExplorerServer(ThreadingHTTPServer):
         self,
         address: tuple[str, int],
         *,
-        limits: Limits = DEFAULT_LIMITS,
+        limits: Limits | None = None,
         compute_slots: int | None = None,
         queue_seconds: float = 30.0,
         log: bool = False,
     ):
-        self.limits = limits
+        self.limits = api.DEFAULT_LIMITS if limits is None else limits
         self.queue_seconds = queue_seconds
         self.log = log
         self.slots = threading.BoundedSemaphore(compute_slots or os.cpu_count() or 1)
