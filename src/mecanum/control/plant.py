@@ -124,6 +124,8 @@ class SlipPlant:
         T_b [s]: a slip velocity left after the wheel grips again decays as e^(−t/T_b) (F9).
     max_voltage : float, optional
         The supply: the plant clips |U_i| to it [V]; default each motor's nominal voltage.
+    slip : bool, default True
+        False: the wheels never slip (the constraint force is never clipped).
 
     Raises
     ------
@@ -132,7 +134,8 @@ class SlipPlant:
     """
 
     def __init__(self, robot: RobotSpec, *, friction_coefficient: float | None = None,
-                 relaxation: float = 0.01, max_voltage: float | None = None) -> None:
+                 relaxation: float = 0.01, max_voltage: float | None = None,
+                 slip: bool = True) -> None:
         from mecanum.dynamics.reduced import DynamicModel
         from mecanum.dynamics.traction import static_normal_loads
         from mecanum.motor import DriveGains
@@ -162,6 +165,8 @@ class SlipPlant:
         # (F8): the constraint forces Λ (torque units) that hold ṡ = −s/T_b solve A Λ = b.
         self._A = J @ self._Minv @ J.T + np.diag(1.0 / spin)
         mu = robot.friction_coefficient if friction_coefficient is None else friction_coefficient
+        if not slip:
+            mu = None
         if mu is not None and not (math.isfinite(mu) and mu > 0):
             raise ConfigError(f"friction coefficient must be > 0, got {mu}")
         self.friction_coefficient = mu

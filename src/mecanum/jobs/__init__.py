@@ -20,6 +20,7 @@ from __future__ import annotations
 from mecanum.jobs.allocation import AllocateJob
 from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
+from mecanum.jobs.follow import FollowJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
 from mecanum.jobs.output import write_result
 from mecanum.jobs.studies import RollerStudyJob
@@ -30,6 +31,7 @@ __all__ = [
     "JOBS",
     "AllocateJob",
     "EquationsJob",
+    "FollowJob",
     "ForwardJob",
     "InverseJob",
     "Job",
@@ -68,6 +70,7 @@ JOBS: dict[str, type[Job]] = {
         VerifyJob,
         MountingJob,
         TestbedJob,
+        FollowJob,
     )
 }
 
