@@ -164,6 +164,9 @@ class SlipPlant:
         self._spin = spin
         # (F8): the constraint forces Λ (torque units) that hold ṡ = −s/T_b solve A Λ = b.
         self._A = J @ self._Minv @ J.T + np.diag(1.0 / spin)
+        self._Ainv = np.linalg.inv(self._A)
+        self._JMinv = J @ self._Minv
+        self._m, self._beta = mp.mass, (float(bx), float(by))
         mu = robot.friction_coefficient if friction_coefficient is None else friction_coefficient
         if not slip:
             mu = None
@@ -189,17 +192,25 @@ class SlipPlant:
         return np.concatenate([np.asarray(pose, dtype=float), np.zeros(self.n), nu,
                                self._J @ nu])
 
-    def constraint_forces(self, y, torques) -> tuple[np.ndarray, np.ndarray]:
+    def _bias(self, nu) -> np.ndarray:
+        """c(ν) of (D7), as :meth:`DynamicModel.bias` (inlined: the right-hand side's cost)."""
+        vx, vy, w = nu
+        m, (bx, by) = self._m, self._beta
+        return np.array([-m * w * vy - w * w * by, m * w * vx + w * w * bx,
+                         w * (by * vx - bx * vy)])
+
+    def constraint_forces(self, y, torques, bias=None) -> tuple[np.ndarray, np.ndarray]:
         """Λ (n,) [N·m] and the mask of wheels at the friction limit, (F8)–(F10)."""
         n = self.n
         nu, rates = y[3 + n:6 + n], y[6 + n:]
         slip = self._J @ nu - rates
-        bias = self.model.bias(nu)
-        b = self._J @ (self._Minv @ bias) + torques / self._spin - slip / self.relaxation
+        if bias is None:
+            bias = self._bias(nu)
+        b = self._JMinv @ bias + torques / self._spin - slip / self.relaxation
         A = self._A
         sat = np.zeros(n, dtype=bool)
-        lam = np.linalg.solve(A, b)
-        if self._limit is None:
+        lam = self._Ainv @ b
+        if self._limit is None or np.all(np.abs(lam) <= self._limit):
             return lam, sat
         fixed = np.zeros(n)
         # Active set: a wheel whose force would exceed μ N_i gets exactly the limit, the
@@ -227,14 +238,15 @@ class SlipPlant:
         psi = y[2]
         nu, rates = y[3 + n:6 + n], y[6 + n:]
         tau = self.drive.a * voltages - self.drive.c * rates
-        lam, _ = self.constraint_forces(y, tau)
+        bias = self._bias(nu)
+        lam, _ = self.constraint_forces(y, tau, bias)
         dy = np.empty_like(y)
         c, s = math.cos(psi), math.sin(psi)
         dy[0] = c * nu[0] - s * nu[1]
         dy[1] = s * nu[0] + c * nu[1]
         dy[2] = nu[2]
         dy[3:3 + n] = rates
-        dy[3 + n:6 + n] = self._Minv @ (self._J.T @ lam - self.model.bias(nu))
+        dy[3 + n:6 + n] = self._Minv @ (self._J.T @ lam - bias)
         dy[6 + n:] = (tau - lam) / self._spin
         return dy
 
