@@ -66,7 +66,7 @@ def plan(plan_rows):
 
 
 def test_inverse_dynamics_feedforward_is_the_allocation(robot, plan, plan_rows):
-    t, traj, res = plan_rows
+    t, _traj, res = plan_rows
     without = PlannedTrajectory(plan.t, plan.pose, plan.velocity_world)
     f = TrajectoryFollower(robot, without, rate=1e9)  # mid-period shift 5e-10 s: none
     # The plan differentiates velocities for ν̇: exact where they are quadratic in t, so
@@ -97,13 +97,20 @@ def test_slip_plant_below_the_limit_is_the_reduced_model(robot):
 
     y0 = plant.initial_state((0.1, -0.2, 0.3))
     sol = solve(plant.rhs, y0, np.array([0.0, 0.5]), solver=RK4(1e-3), args=(np.array(volts),))
-    ref = simulate_dynamics(robot, voltages=[lambda t, v=v: v for v in volts], t_end=0.5,
-                            dt=0.5, initial_pose=(0.1, -0.2, 0.3), method="rk4", step=1e-3,
-                            compiled=False)
+    ref = simulate_dynamics(
+        robot,
+        voltages=[lambda t, v=v: v for v in volts],
+        t_end=0.5,
+        dt=0.5,
+        initial_pose=(0.1, -0.2, 0.3),
+        method="rk4",
+        step=1e-3,
+        compiled=False,
+    )
     n = robot.n_wheels
     np.testing.assert_allclose(sol.y[-1, :3], ref.pose[-1], atol=FORMULATION_TOL)
-    np.testing.assert_allclose(sol.y[-1, 3 + n:6 + n], ref.twist_body[-1], atol=FORMULATION_TOL)
-    np.testing.assert_allclose(sol.y[-1, 6 + n:], ref.wheel_rates[-1], atol=FORMULATION_TOL)
+    np.testing.assert_allclose(sol.y[-1, 3 + n : 6 + n], ref.twist_body[-1], atol=FORMULATION_TOL)
+    np.testing.assert_allclose(sol.y[-1, 6 + n :], ref.wheel_rates[-1], atol=FORMULATION_TOL)
 
 
 def test_traction_saturates_at_mu_n_and_bounds_the_acceleration(robot):
@@ -112,21 +119,22 @@ def test_traction_saturates_at_mu_n_and_bounds_the_acceleration(robot):
     y = plant.initial_state((0.0, 0.0, 0.0))
     u = np.full(4, 12.0)
     out = plant.outputs(y, u)
-    assert np.all(out["slipping"])          # a full-voltage start on a slippery floor
+    assert np.all(out["slipping"])  # a full-voltage start on a slippery floor
     np.testing.assert_allclose(np.abs(out["traction"]), plant.traction_limit, rtol=1e-12)
     dy = plant.rhs(0.0, y, u)
     n = plant.n
     accel = np.hypot(dy[3 + n], dy[4 + n])
     g = 9.80665
-    assert accel <= mu * g * (1 + 1e-9)     # Coulomb: |m a| ≤ Σ μ N_i = μ m g
+    assert accel <= mu * g * (1 + 1e-9)  # Coulomb: |m a| ≤ Σ μ N_i = μ m g
     # The wheels spin up faster than the body: slip grows.
-    assert np.all(dy[6 + n:] > plant._J @ dy[3 + n:6 + n])
+    assert np.all(dy[6 + n :] > plant._J @ dy[3 + n : 6 + n])
 
 
 def test_perturbed_robot():
     base = preset("competition")
-    p = perturbed(base, ModelError(mass=1.1, wheel_radius=0.98, torque_constant=0.9,
-                                   resistance=1.2))
+    p = perturbed(
+        base, ModelError(mass=1.1, wheel_radius=0.98, torque_constant=0.9, resistance=1.2)
+    )
     assert p.body.mass == pytest.approx(1.1 * base.body.mass)
     assert p.wheels[2].radius == pytest.approx(0.98 * base.wheels[2].radius)
     m, m0 = p.motor_of(0), base.motor_of(0)
@@ -144,10 +152,14 @@ def test_exact_plant_stays_on_the_plan(robot, plan):
     # Feedback matters: without it, +20 % mass leaves the robot behind.
     heavy = SlipPlant(perturbed(robot, ModelError(mass=1.2)))
     closed = follow(f, heavy, plan, step=4e-3, settle=0.0)
-    open_loop = follow(TrajectoryFollower(robot, plan, gains=FollowerGains(0.0)), heavy, plan,
-                       step=4e-3, settle=0.0)
-    assert closed.figures["rms_position_error_m"] < 0.25 * open_loop.figures[
-        "rms_position_error_m"]
+    open_loop = follow(
+        TrajectoryFollower(robot, plan, gains=FollowerGains(0.0)),
+        heavy,
+        plan,
+        step=4e-3,
+        settle=0.0,
+    )
+    assert closed.figures["rms_position_error_m"] < 0.25 * open_loop.figures["rms_position_error_m"]
 
 
 def test_noise_is_seeded(robot, plan):
@@ -161,8 +173,11 @@ def test_noise_is_seeded(robot, plan):
 
 def test_from_csv_reads_the_contract_and_names_what_is_missing(tmp_path, robot):
     good = tmp_path / "plan.csv"
-    good.write_text("t_s,x_m,y_m,psi_rad,xdot_m_s,ydot_m_s,psidot_rad_s,U1_V,U2_V,U3_V,U4_V\n"
-                    "0,0,0,0,0,0,0,0,0,0,0\n1,1,0,0,0,0,0,1,1,1,1\n", encoding="utf-8")
+    good.write_text(
+        "t_s,x_m,y_m,psi_rad,xdot_m_s,ydot_m_s,psidot_rad_s,U1_V,U2_V,U3_V,U4_V\n"
+        "0,0,0,0,0,0,0,0,0,0,0\n1,1,0,0,0,0,0,1,1,1,1\n",
+        encoding="utf-8",
+    )
     f = TrajectoryFollower.from_csv(robot, good)
     assert f.use_plan_voltages and f.plan.t_end == 1.0
     assert f.command(2.0, (1.0, 0.0, 0.0), (0.0, 0.0, 0.0)).tolist() == [0.0] * 4  # held
@@ -171,7 +186,9 @@ def test_from_csv_reads_the_contract_and_names_what_is_missing(tmp_path, robot):
     with pytest.raises(DataFormatError, match=r"bad\.csv.*missing psi_rad, xdot_m_s"):
         TrajectoryFollower.from_csv(robot, bad)
     back = tmp_path / "back.csv"
-    back.write_text("t_s,x_m,y_m,psi_rad,xdot_m_s,ydot_m_s,psidot_rad_s\n"
-                    "0,0,0,0,0,0,0\n0,1,0,0,0,0,0\n", encoding="utf-8")
+    back.write_text(
+        "t_s,x_m,y_m,psi_rad,xdot_m_s,ydot_m_s,psidot_rad_s\n0,0,0,0,0,0,0\n0,1,0,0,0,0,0\n",
+        encoding="utf-8",
+    )
     with pytest.raises(DataFormatError, match="row 2 has t_s = 0"):
         TrajectoryFollower.from_csv(robot, back)

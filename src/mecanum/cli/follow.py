@@ -20,8 +20,20 @@ from mecanum.cli._common import (
 
 __all__ = ["add_parser", "run_follow"]
 
-_NUMBERS = ("t_end", "rate", "step", "settle", "mass_error", "radius_error", "motor_error",
-            "resistance_error", "seed", "mu", "damping", "max_voltage")
+_NUMBERS = (
+    "t_end",
+    "rate",
+    "step",
+    "settle",
+    "mass_error",
+    "radius_error",
+    "motor_error",
+    "resistance_error",
+    "seed",
+    "mu",
+    "damping",
+    "max_voltage",
+)
 
 
 def add_parser(commands: Commands) -> None:
@@ -45,11 +57,17 @@ def add_parser(commands: Commands) -> None:
     f.one("--axle-y", metavar="E", help="with --trailer: axle y(t) [m]")
     f.one("--t-end", metavar="T", help="with --trailer: end of the path [s]")
     f.switch("--reverse", help="with --trailer: push the trailer backwards along the path")
-    f.one("--heading", default="aligned", metavar="H",
-          help="with --trailer: the robot's heading, aligned (with the trailer) or fixed")
-    f.one("--model", metavar="M",
-          help="plant: dynamic (default) or testbed with --plan; dynamic or kinematic with "
-          "--trailer")
+    f.one(
+        "--heading",
+        default="aligned",
+        metavar="H",
+        help="with --trailer: the robot's heading, aligned (with the trailer) or fixed",
+    )
+    f.one(
+        "--model",
+        metavar="M",
+        help="plant: dynamic (default) or testbed with --plan; dynamic or kinematic with --trailer",
+    )
     f.one("--rate", default="50", metavar="HZ", help="control rate [Hz]; default 50")
     f.one("--step", metavar="S", help="RK4 step between ticks [s]; default 0.001 (0.01 trailer)")
     f.one("--settle", default="0.5", metavar="S", help="run on after the plan [s]; default 0.5")
@@ -61,12 +79,19 @@ def add_parser(commands: Commands) -> None:
     f.one("--seed", default="0", metavar="N", help="noise seed; default 0")
     f.one("--mu", metavar="MU", help="plant friction coefficient; default the robot file's")
     f.switch("--no-slip", help="wheels never slip (rigid rolling)")
-    f.many("--frequency", metavar="WN",
-           help="controller natural frequencies of x, y, psi [rad/s]; default 9 9 12")
+    f.many(
+        "--frequency",
+        metavar="WN",
+        help="controller natural frequencies of x, y, psi [rad/s]; default 9 9 12",
+    )
     f.one("--damping", default="1", metavar="Z", help="controller damping ratio; default 1")
     f.one("--max-voltage", metavar="V", help="controller voltage limit [V]")
-    f.one("--feedforward", default="auto", metavar="FF",
-          help="auto (the plan's voltages, else inverse dynamics), plan, inverse-dynamics, none")
+    f.one(
+        "--feedforward",
+        default="auto",
+        metavar="FF",
+        help="auto (the plan's voltages, else inverse dynamics), plan, inverse-dynamics, none",
+    )
     add_out(f, help="tracking CSV")
     f.parser.set_defaults(handler=run_follow)
 
@@ -75,9 +100,21 @@ def run_follow(args: argparse.Namespace) -> int:
     """``mecanum follow``: run the closed loop and write the tracking error."""
     from mecanum.jobs import FollowJob
 
-    names = flags("robot", "plan", "trailer", "axle_x", "axle_y", "heading", "model",
-                  "frequency", "feedforward", "reverse", *_NUMBERS, noise="--no-noise",
-                  slip="--no-slip")
+    names = flags(
+        "robot",
+        "plan",
+        "trailer",
+        "axle_x",
+        "axle_y",
+        "heading",
+        "model",
+        "frequency",
+        "feedforward",
+        "reverse",
+        *_NUMBERS,
+        noise="--no-noise",
+        slip="--no-slip",
+    )
     cli = Translation(args, names)
     out = cli.out()
     robot = cli.robot()
@@ -99,8 +136,11 @@ def run_follow(args: argparse.Namespace) -> int:
             slip=not args.no_slip,
             frequency=cli.numbers("frequency"),
             feedforward=args.feedforward,
-            **{k: v for k, v in values.items() if v is not None or k in ("t_end", "step", "mu",
-                                                                         "max_voltage")},
+            **{
+                k: v
+                for k, v in values.items()
+                if v is not None or k in ("t_end", "step", "mu", "max_voltage")
+            },
         )
     )
     write_csv(out, result, args)

@@ -75,15 +75,27 @@ class FollowRun:
     def columns(self) -> dict[str, np.ndarray]:
         """The CSV columns (``docs/formats.md``, ``mecanum follow``)."""
         n = self.voltages.shape[1]
-        cols = {"t_s": self.t, "x_m": self.pose[:, 0], "y_m": self.pose[:, 1],
-                "psi_rad": self.pose[:, 2], "x_ref_m": self.reference[:, 0],
-                "y_ref_m": self.reference[:, 1], "psi_ref_rad": self.reference[:, 2],
-                "position_error_m": self.position_error, "heading_error_rad": self.heading_error,
-                "vx_m_s": self.twist_body[:, 0], "vy_m_s": self.twist_body[:, 1],
-                "omega_rad_s": self.twist_body[:, 2]}
-        for name, a in (("phidot{}_rad_s", self.wheel_rates), ("U{}_V", self.voltages),
-                        ("I{}_A", self.currents), ("lambda{}_N", self.traction),
-                        ("slip{}_m_s", self.slip_speed)):
+        cols = {
+            "t_s": self.t,
+            "x_m": self.pose[:, 0],
+            "y_m": self.pose[:, 1],
+            "psi_rad": self.pose[:, 2],
+            "x_ref_m": self.reference[:, 0],
+            "y_ref_m": self.reference[:, 1],
+            "psi_ref_rad": self.reference[:, 2],
+            "position_error_m": self.position_error,
+            "heading_error_rad": self.heading_error,
+            "vx_m_s": self.twist_body[:, 0],
+            "vy_m_s": self.twist_body[:, 1],
+            "omega_rad_s": self.twist_body[:, 2],
+        }
+        for name, a in (
+            ("phidot{}_rad_s", self.wheel_rates),
+            ("U{}_V", self.voltages),
+            ("I{}_A", self.currents),
+            ("lambda{}_N", self.traction),
+            ("slip{}_m_s", self.slip_speed),
+        ):
             for i in range(n):
                 cols[name.format(i + 1)] = a[:, i]
         return cols
@@ -112,9 +124,19 @@ def tracking_figures(t, pose, reference, voltages=None, limit=None, t_end=None) 
     return out
 
 
-def follow(controller, plant: SlipPlant, plan: PlannedTrajectory, *, rate: float = 50.0,
-           step: float = 1e-3, t_end: float | None = None, settle: float = 0.5,
-           noise: SensorNoise | None = None, seed: int = 0, initial_pose=None) -> FollowRun:
+def follow(
+    controller,
+    plant: SlipPlant,
+    plan: PlannedTrajectory,
+    *,
+    rate: float = 50.0,
+    step: float = 1e-3,
+    t_end: float | None = None,
+    settle: float = 0.5,
+    noise: SensorNoise | None = None,
+    seed: int = 0,
+    initial_pose=None,
+) -> FollowRun:
     """Run ``controller`` on ``plant`` along ``plan``, closed loop at ``rate``.
 
     Parameters
@@ -151,19 +173,28 @@ def follow(controller, plant: SlipPlant, plan: PlannedTrajectory, *, rate: float
         raise ConfigError(f"step must be > 0 s, got {step}")
     period = 1.0 / rate
     end = plan.t_end + settle if t_end is None else float(t_end)
-    ticks = plan.t_start + period * np.arange(int(math.floor((end - plan.t_start) / period
-                                                             + 1e-9)) + 1)
+    ticks = plan.t_start + period * np.arange(math.floor((end - plan.t_start) / period + 1e-9) + 1)
     n = plant.n
     rng = np.random.default_rng(seed)
     pose0 = plan.pose[0] if initial_pose is None else np.asarray(initial_pose, dtype=float)
     y = plant.initial_state(pose0)
-    rows = {k: np.empty((ticks.size, w)) for k, w in
-            (("pose", 3), ("twist", 3), ("u", n), ("cmd", n), ("rates", n), ("amps", n),
-             ("lam", n), ("slip", n))}
+    rows = {
+        k: np.empty((ticks.size, w))
+        for k, w in (
+            ("pose", 3),
+            ("twist", 3),
+            ("u", n),
+            ("cmd", n),
+            ("rates", n),
+            ("amps", n),
+            ("lam", n),
+            ("slip", n),
+        )
+    }
     slipping = np.zeros((ticks.size, n), dtype=bool)
     solver = RK4(step)
     for k, tk in enumerate(ticks):
-        pose, nu = y[:3].copy(), y[3 + n:6 + n].copy()
+        pose, nu = y[:3].copy(), y[3 + n : 6 + n].copy()
         if noise is not None:
             m_pose, m_nu = noise.measure(rng, pose, nu)
         else:
@@ -172,26 +203,51 @@ def follow(controller, plant: SlipPlant, plan: PlannedTrajectory, *, rate: float
         u = plant.clip(cmd)
         out = plant.outputs(y, u)
         rows["pose"][k], rows["twist"][k], rows["u"][k], rows["cmd"][k] = pose, nu, u, cmd
-        rows["rates"][k], rows["amps"][k] = y[6 + n:], out["currents"]
+        rows["rates"][k], rows["amps"][k] = y[6 + n :], out["currents"]
         rows["lam"][k], rows["slip"][k] = out["traction"], out["slip_speed"]
         slipping[k] = out["slipping"]
         if k + 1 < ticks.size:
-            sol = solve(plant.rhs, y, np.array([tk, ticks[k + 1]]), solver=solver, args=(u,),
-                        guards=(FiniteDerivative(),))
+            sol = solve(
+                plant.rhs,
+                y,
+                np.array([tk, ticks[k + 1]]),
+                solver=solver,
+                args=(u,),
+                guards=(FiniteDerivative(),),
+            )
             y = sol.y[-1]
             if not np.all(np.isfinite(y)):
-                raise SimulationError(f"the plant's state became non-finite at t = "
-                                      f"{ticks[k + 1]:.6g} s", t=float(ticks[k + 1]),
-                                      state=pose, kind="non-finite")
+                raise SimulationError(
+                    f"the plant's state became non-finite at t = {ticks[k + 1]:.6g} s",
+                    t=float(ticks[k + 1]),
+                    state=pose,
+                    kind="non-finite",
+                )
     reference = plan.poses_at(ticks)
-    figures = tracking_figures(ticks, rows["pose"], reference, rows["u"], plant.max_voltage,
-                               t_end=plan.t_end)
-    settings = {"rate_Hz": rate, "step_s": step, "t_end_s": float(ticks[-1]),
-                "noise": None if noise is None else {"pose": list(noise.pose),
-                                                     "twist": list(noise.twist)},
-                "seed": seed, "friction_coefficient": plant.friction_coefficient,
-                "relaxation_s": plant.relaxation}
-    return FollowRun(t=ticks, pose=rows["pose"], twist_body=rows["twist"], reference=reference,
-                     voltages=rows["u"], commanded=rows["cmd"], wheel_rates=rows["rates"],
-                     currents=rows["amps"], traction=rows["lam"], slip_speed=rows["slip"],
-                     slipping=slipping, figures=figures, settings=settings)
+    figures = tracking_figures(
+        ticks, rows["pose"], reference, rows["u"], plant.max_voltage, t_end=plan.t_end
+    )
+    settings = {
+        "rate_Hz": rate,
+        "step_s": step,
+        "t_end_s": float(ticks[-1]),
+        "noise": None if noise is None else {"pose": list(noise.pose), "twist": list(noise.twist)},
+        "seed": seed,
+        "friction_coefficient": plant.friction_coefficient,
+        "relaxation_s": plant.relaxation,
+    }
+    return FollowRun(
+        t=ticks,
+        pose=rows["pose"],
+        twist_body=rows["twist"],
+        reference=reference,
+        voltages=rows["u"],
+        commanded=rows["cmd"],
+        wheel_rates=rows["rates"],
+        currents=rows["amps"],
+        traction=rows["lam"],
+        slip_speed=rows["slip"],
+        slipping=slipping,
+        figures=figures,
+        settings=settings,
+    )

@@ -111,29 +111,39 @@ class TrajectoryFollower:
     True
     """
 
-    def __init__(self, robot: RobotSpec, plan: PlannedTrajectory, *,
-                 gains: FollowerGains | None = None, max_voltage: float | None = None,
-                 feedforward: str = "auto", rate: float = 50.0) -> None:
+    def __init__(
+        self,
+        robot: RobotSpec,
+        plan: PlannedTrajectory,
+        *,
+        gains: FollowerGains | None = None,
+        max_voltage: float | None = None,
+        feedforward: str = "auto",
+        rate: float = 50.0,
+    ) -> None:
         from mecanum.dynamics.reduced import DynamicModel
         from mecanum.motor import DriveGains
 
         if feedforward not in ("auto", "plan", "inverse-dynamics", "none"):
             raise ConfigError(
                 "feedforward must be 'auto', 'plan', 'inverse-dynamics' or 'none', got "
-                f"{feedforward!r}")
+                f"{feedforward!r}"
+            )
         if robot.body is None:
             raise ConfigError(f"robot {robot.name!r}: following needs [body] (mass, inertia)")
         missing = [robot.wheels[i].name for i in robot.wheels_without_motor()]
         if missing:
             raise ConfigError(
                 f"robot {robot.name!r}: following drives motors; wheels {', '.join(missing)} "
-                "have none")
+                "have none"
+            )
         if feedforward == "plan" and plan.voltages is None:
             raise ConfigError(f"{plan.source}: feedforward 'plan' needs the U{{i}}_V columns")
         if plan.voltages is not None and plan.voltages.shape[1] != robot.n_wheels:
             raise ConfigError(
                 f"{plan.source}: {plan.voltages.shape[1]} voltage columns for a robot with "
-                f"{robot.n_wheels} wheels")
+                f"{robot.n_wheels} wheels"
+            )
         self.robot = robot
         self.plan = plan
         self.gains = gains or FollowerGains()
@@ -146,8 +156,9 @@ class TrajectoryFollower:
         self.rate = float(rate)
         if max_voltage is not None and not (math.isfinite(max_voltage) and max_voltage > 0):
             raise ConfigError(f"max_voltage must be > 0 V, got {max_voltage}")
-        self.max_voltage = nominal if max_voltage is None else np.full(robot.n_wheels,
-                                                                        float(max_voltage))
+        self.max_voltage = (
+            nominal if max_voltage is None else np.full(robot.n_wheels, float(max_voltage))
+        )
         self.use_plan_voltages = plan.voltages is not None and feedforward in ("auto", "plan")
         self.feedforward = feedforward
         J = self.model.kinematics.jacobian
@@ -172,8 +183,7 @@ class TrajectoryFollower:
         v, a = ref.velocity_world, ref.acceleration_world
         nu = np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]])
         w = v[2]
-        nu_dot = np.array([c * a[0] + s * a[1] + w * nu[1], -s * a[0] + c * a[1] - w * nu[0],
-                           a[2]])
+        nu_dot = np.array([c * a[0] + s * a[1] + w * nu[1], -s * a[0] + c * a[1] - w * nu[0], a[2]])
         return nu, nu_dot, ref
 
     def feedforward_voltages(self, t: float) -> np.ndarray:
@@ -205,7 +215,7 @@ class TrajectoryFollower:
         c, s = math.cos(psi), math.sin(psi)
         dx, dy = ref.pose[0] - x, ref.pose[1] - y
         dpsi = math.remainder(ref.pose[2] - psi, 2.0 * math.pi)
-        e = np.array([c * dx + s * dy, -s * dx + c * dy, dpsi])          # (F3)
+        e = np.array([c * dx + s * dy, -s * dx + c * dy, dpsi])  # (F3)
         v = ref.velocity_world
         nu_d = np.array([c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]])  # (F4)
         g = self.gains

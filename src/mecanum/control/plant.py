@@ -46,8 +46,11 @@ class ModelError:
     back_emf_constant: float = 1.0
 
     def __post_init__(self) -> None:
-        bad = [f"{f.name} = {getattr(self, f.name)!r}" for f in dataclasses.fields(self)
-               if not (math.isfinite(getattr(self, f.name)) and getattr(self, f.name) > 0)]
+        bad = [
+            f"{f.name} = {getattr(self, f.name)!r}"
+            for f in dataclasses.fields(self)
+            if not (math.isfinite(getattr(self, f.name)) and getattr(self, f.name) > 0)
+        ]
         if bad:
             raise ConfigError(f"model error factors must be > 0: {', '.join(bad)}")
 
@@ -65,20 +68,32 @@ def _motor(motor, err: ModelError):
         resistance=motor.resistance * err.resistance,
         torque_constant=motor.torque_constant * err.torque_constant,
         back_emf_constant=motor.back_emf_constant * err.back_emf_constant,
-        nominal_voltage=motor.nominal_voltage, gear_ratio=motor.gear_ratio,
-        efficiency=motor.efficiency, max_current=motor.max_current, max_speed=motor.max_speed)
+        nominal_voltage=motor.nominal_voltage,
+        gear_ratio=motor.gear_ratio,
+        efficiency=motor.efficiency,
+        max_current=motor.max_current,
+        max_speed=motor.max_speed,
+    )
 
 
 def perturbed(robot: RobotSpec, error: ModelError) -> RobotSpec:
     """The robot of the plant: ``robot`` with the factors of ``error`` applied."""
     if robot.body is None:
         raise ConfigError(f"robot {robot.name!r}: a plant needs [body] (mass, inertia)")
-    body = dataclasses.replace(robot.body, mass=robot.body.mass * error.mass,
-                               inertia=robot.body.inertia * error.mass)
-    wheels = tuple(dataclasses.replace(w, radius=w.radius * error.wheel_radius,
-                                       motor=_motor(w.motor, error)) for w in robot.wheels)
-    return dataclasses.replace(robot, name=f"{robot.name} (plant)", body=body, wheels=wheels,
-                               motor=_motor(robot.motor, error))
+    body = dataclasses.replace(
+        robot.body, mass=robot.body.mass * error.mass, inertia=robot.body.inertia * error.mass
+    )
+    wheels = tuple(
+        dataclasses.replace(w, radius=w.radius * error.wheel_radius, motor=_motor(w.motor, error))
+        for w in robot.wheels
+    )
+    return dataclasses.replace(
+        robot,
+        name=f"{robot.name} (plant)",
+        body=body,
+        wheels=wheels,
+        motor=_motor(robot.motor, error),
+    )
 
 
 @dataclass(frozen=True, slots=True)
@@ -104,8 +119,10 @@ class SensorNoise:
 
     def measure(self, rng: np.random.Generator, pose, twist):
         """(pose, twist) with noise drawn from ``rng``."""
-        return (np.asarray(pose) + rng.normal(0.0, self.pose),
-                np.asarray(twist) + rng.normal(0.0, self.twist))
+        return (
+            np.asarray(pose) + rng.normal(0.0, self.pose),
+            np.asarray(twist) + rng.normal(0.0, self.twist),
+        )
 
 
 class SlipPlant:
@@ -133,9 +150,15 @@ class SlipPlant:
         Missing body, motors or spin inertias.
     """
 
-    def __init__(self, robot: RobotSpec, *, friction_coefficient: float | None = None,
-                 relaxation: float = 0.01, max_voltage: float | None = None,
-                 slip: bool = True) -> None:
+    def __init__(
+        self,
+        robot: RobotSpec,
+        *,
+        friction_coefficient: float | None = None,
+        relaxation: float = 0.01,
+        max_voltage: float | None = None,
+        slip: bool = True,
+    ) -> None:
         from mecanum.dynamics.reduced import DynamicModel
         from mecanum.dynamics.traction import static_normal_loads
         from mecanum.motor import DriveGains
@@ -146,7 +169,8 @@ class SlipPlant:
             names = [robot.wheels[i].name for i in np.flatnonzero(spin <= 0)]
             raise ConfigError(
                 f"robot {robot.name!r}: wheel slip needs each wheel's spin inertia "
-                f"(inertia_axle_kg_m2 > 0); {', '.join(names)} have none")
+                f"(inertia_axle_kg_m2 > 0); {', '.join(names)} have none"
+            )
         if not (math.isfinite(relaxation) and relaxation > 0):
             raise ConfigError(f"relaxation must be > 0 s, got {relaxation}")
         self.robot = robot
@@ -176,12 +200,15 @@ class SlipPlant:
         self.normal_loads = static_normal_loads(robot)
         lever = np.array([w.radius * abs(math.sin(w.roller_angle)) for w in robot.wheels])
         self._lever = lever
-        self.traction_limit = None if mu is None else mu * self.normal_loads   # [N]
+        self.traction_limit = None if mu is None else mu * self.normal_loads  # [N]
         self._limit = None if mu is None else mu * self.normal_loads * lever  # [N·m]
         self.relaxation = float(relaxation)
         motors = [robot.motor_of(i) for i in range(n)]
-        self.max_voltage = (np.array([m.nominal_voltage for m in motors]) if max_voltage is None
-                            else np.full(n, float(max_voltage)))
+        self.max_voltage = (
+            np.array([m.nominal_voltage for m in motors])
+            if max_voltage is None
+            else np.full(n, float(max_voltage))
+        )
         self._scale = model.traction_scale
 
     def initial_state(self, pose, velocity_world=(0.0, 0.0, 0.0)) -> np.ndarray:
@@ -189,20 +216,20 @@ class SlipPlant:
         from mecanum.frames import world_to_body
 
         nu = world_to_body(np.asarray(velocity_world, dtype=float), float(pose[2]))
-        return np.concatenate([np.asarray(pose, dtype=float), np.zeros(self.n), nu,
-                               self._J @ nu])
+        return np.concatenate([np.asarray(pose, dtype=float), np.zeros(self.n), nu, self._J @ nu])
 
     def _bias(self, nu) -> np.ndarray:
         """c(ν) of (D7), as :meth:`DynamicModel.bias` (inlined: the right-hand side's cost)."""
         vx, vy, w = nu
         m, (bx, by) = self._m, self._beta
-        return np.array([-m * w * vy - w * w * by, m * w * vx + w * w * bx,
-                         w * (by * vx - bx * vy)])
+        return np.array(
+            [-m * w * vy - w * w * by, m * w * vx + w * w * bx, w * (by * vx - bx * vy)]
+        )
 
     def constraint_forces(self, y, torques, bias=None) -> tuple[np.ndarray, np.ndarray]:
         """Λ (n,) [N·m] and the mask of wheels at the friction limit, (F8)–(F10)."""
         n = self.n
-        nu, rates = y[3 + n:6 + n], y[6 + n:]
+        nu, rates = y[3 + n : 6 + n], y[6 + n :]
         slip = self._J @ nu - rates
         if bias is None:
             bias = self._bias(nu)
@@ -236,7 +263,7 @@ class SlipPlant:
         """y' for the voltages (n,) held (already clipped)."""
         n = self.n
         psi = y[2]
-        nu, rates = y[3 + n:6 + n], y[6 + n:]
+        nu, rates = y[3 + n : 6 + n], y[6 + n :]
         tau = self.drive.a * voltages - self.drive.c * rates
         bias = self._bias(nu)
         lam, _ = self.constraint_forces(y, tau, bias)
@@ -245,20 +272,23 @@ class SlipPlant:
         dy[0] = c * nu[0] - s * nu[1]
         dy[1] = s * nu[0] + c * nu[1]
         dy[2] = nu[2]
-        dy[3:3 + n] = rates
-        dy[3 + n:6 + n] = self._Minv @ (self._J.T @ lam - bias)
-        dy[6 + n:] = (tau - lam) / self._spin
+        dy[3 : 3 + n] = rates
+        dy[3 + n : 6 + n] = self._Minv @ (self._J.T @ lam - bias)
+        dy[6 + n :] = (tau - lam) / self._spin
         return dy
 
     def outputs(self, y: np.ndarray, voltages: np.ndarray) -> dict[str, np.ndarray]:
         """Traction λ (n,) [N], the slip mask, the slip speed (n,) [m/s] and currents [A]."""
         n = self.n
-        rates = y[6 + n:]
+        rates = y[6 + n :]
         tau = self.drive.a * voltages - self.drive.c * rates
         lam, sat = self.constraint_forces(y, tau)
-        slip = (self._J @ y[3 + n:6 + n] - rates) * self._lever
+        slip = (self._J @ y[3 + n : 6 + n] - rates) * self._lever
         motors = [self.robot.motor_of(i) for i in range(n)]
-        amps = np.array([m.current(v, r) for m, v, r in zip(motors, voltages, rates,
-                                                            strict=True)])
-        return {"traction": lam * self._scale, "slipping": sat, "slip_speed": slip,
-                "currents": amps}
+        amps = np.array([m.current(v, r) for m, v, r in zip(motors, voltages, rates, strict=True)])
+        return {
+            "traction": lam * self._scale,
+            "slipping": sat,
+            "slip_speed": slip,
+            "currents": amps,
+        }

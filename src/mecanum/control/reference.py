@@ -78,10 +78,11 @@ class PlannedTrajectory:
         if bad.size:
             k = int(bad[0])
             raise DataFormatError(
-                f"{source}: t_s must increase; row {k + 2} has t_s = {t[k + 1]:g} after "
-                f"{t[k]:g}")
+                f"{source}: t_s must increase; row {k + 2} has t_s = {t[k + 1]:g} after {t[k]:g}"
+            )
         for name, a in (("pose", pose), ("velocity", vel)) + (
-                (("voltage", voltages),) if voltages is not None else ()):
+            (("voltage", voltages),) if voltages is not None else ()
+        ):
             a = np.asarray(a, dtype=float)
             if not np.all(np.isfinite(a)):
                 row = int(np.argmax(~np.all(np.isfinite(a.reshape(t.size, -1)), axis=1)))
@@ -92,8 +93,11 @@ class PlannedTrajectory:
         self.velocity_world = vel
         # The contract has no accelerations: second-order differences of the velocities
         # (exact for velocities quadratic in t, the sampling of a smooth plan).
-        self.acceleration_world = np.gradient(vel, t, axis=0, edge_order=2) if t.size > 2 \
+        self.acceleration_world = (
+            np.gradient(vel, t, axis=0, edge_order=2)
+            if t.size > 2
             else np.repeat(np.diff(vel, axis=0) / np.diff(t)[:, None], 2, axis=0)
+        )
         self.voltages = None if voltages is None else np.asarray(voltages, dtype=float)
         self.source = source
 
@@ -114,7 +118,8 @@ class PlannedTrajectory:
         if missing:
             raise DataFormatError(
                 f"{source}: a plan needs the columns {', '.join(REQUIRED_COLUMNS)}; missing "
-                f"{', '.join(missing)}")
+                f"{', '.join(missing)}"
+            )
         volts = None
         names = [c for c in cols if c.startswith("U") and c.endswith("_V")]
         if names:
@@ -124,7 +129,8 @@ class PlannedTrajectory:
             if absent:
                 raise DataFormatError(
                     f"{source}: the plan has voltage columns but not {', '.join(absent)} "
-                    f"(the robot has {n} wheels)")
+                    f"(the robot has {n} wheels)"
+                )
             volts = np.stack([cols[c] for c in wanted], axis=1)
         return cls(
             cols["t_s"],
@@ -161,8 +167,9 @@ class PlannedTrajectory:
             return (1.0 - w) * a[j] + w * a[j + 1]
 
         volts = None if self.voltages is None else lerp(self.voltages)
-        return ReferenceSample(lerp(self.pose), lerp(self.velocity_world),
-                               lerp(self.acceleration_world), volts, True)
+        return ReferenceSample(
+            lerp(self.pose), lerp(self.velocity_world), lerp(self.acceleration_world), volts, True
+        )
 
     def poses_at(self, t) -> np.ndarray:
         """Reference poses (N, 3) at the times t (N,), held at the ends."""

@@ -23,10 +23,18 @@ from mecanum.geometry import RobotSpec
 __all__ = ["follow_on_testbed"]
 
 
-def follow_on_testbed(controller, robot: RobotSpec, plan: PlannedTrajectory, *,
-                      rate: float = 50.0, rollers: int = 8, settle: float = 0.5,
-                      noise: SensorNoise | None = None, seed: int = 0,
-                      friction_coefficient: float | None = None) -> FollowRun:
+def follow_on_testbed(
+    controller,
+    robot: RobotSpec,
+    plan: PlannedTrajectory,
+    *,
+    rate: float = 50.0,
+    rollers: int = 8,
+    settle: float = 0.5,
+    noise: SensorNoise | None = None,
+    seed: int = 0,
+    friction_coefficient: float | None = None,
+) -> FollowRun:
     """Run ``controller`` on the MuJoCo testbed of ``robot`` (the plant) along ``plan``.
 
     Parameters
@@ -63,26 +71,35 @@ def follow_on_testbed(controller, robot: RobotSpec, plan: PlannedTrajectory, *,
     # here: the testbed's own default reads the datasheet's stall torque, which a motor given
     # by its electrical constants (REV_NEO) does not have.
     stall = float(np.min(drive.a * supply))
-    bed = Testbed(robot, rollers=rollers, drive="torque",
-                  settings=TestbedSettings(friction=friction_coefficient, torque_limit=stall))
+    bed = Testbed(
+        robot,
+        rollers=rollers,
+        drive="torque",
+        settings=TestbedSettings(friction=friction_coefficient, torque_limit=stall),
+    )
     h = bed.settings.timestep
     sub = round(1.0 / (rate * h))
     if sub < 1 or abs(sub * h * rate - 1.0) > 1e-9:
         raise ConfigError(f"rate {rate:g} Hz must be a whole number of {h:g} s testbed steps")
     period = sub * h
     end = plan.t_end + settle
-    ticks = plan.t_start + period * np.arange(int(math.floor((end - plan.t_start) / period
-                                                             + 1e-9)) + 1)
+    ticks = plan.t_start + period * np.arange(math.floor((end - plan.t_start) / period + 1e-9) + 1)
     model = bed.model
     data = mujoco.MjData(model)
     bed._place(data, plan.pose[0])
     bed._settle(mujoco, data)
     qadr, dadr = bed._wheel_qpos, bed._wheel_dof
-    limits = np.array([model.actuator_forcerange[i, 1] if model.actuator_forcelimited[i]
-                       else np.inf for i in range(n)])
+    limits = np.array(
+        [
+            model.actuator_forcerange[i, 1] if model.actuator_forcelimited[i] else np.inf
+            for i in range(n)
+        ]
+    )
     rng = np.random.default_rng(seed)
-    rows = {k: np.zeros((ticks.size, w)) for k, w in
-            (("pose", 3), ("twist", 3), ("u", n), ("cmd", n), ("rates", n), ("amps", n))}
+    rows = {
+        k: np.zeros((ticks.size, w))
+        for k, w in (("pose", 3), ("twist", 3), ("u", n), ("cmd", n), ("rates", n), ("amps", n))
+    }
     motors = [robot.motor_of(i) for i in range(n)]
     yaw_turns = 0.0
     last_yaw = None
@@ -111,19 +128,34 @@ def follow_on_testbed(controller, robot: RobotSpec, plan: PlannedTrajectory, *,
             data.ctrl[:] = np.clip(drive.a * u - drive.c * data.qvel[dadr], -limits, limits)
             mujoco.mj_step(model, data)
         if not (np.all(np.isfinite(data.qpos)) and np.all(np.isfinite(data.qvel))):
-            raise SimulationError(f"the testbed's state became non-finite at t = "
-                                  f"{ticks[k + 1]:.6g} s", t=float(ticks[k + 1]),
-                                  kind="non-finite")
+            raise SimulationError(
+                f"the testbed's state became non-finite at t = {ticks[k + 1]:.6g} s",
+                t=float(ticks[k + 1]),
+                kind="non-finite",
+            )
     del qadr
     reference = plan.poses_at(ticks)
-    figures = tracking_figures(ticks, rows["pose"], reference, rows["u"], supply,
-                               t_end=plan.t_end)
+    figures = tracking_figures(ticks, rows["pose"], reference, rows["u"], supply, t_end=plan.t_end)
     nan = np.full((ticks.size, n), np.nan)
-    return FollowRun(t=ticks, pose=rows["pose"], twist_body=rows["twist"], reference=reference,
-                     voltages=rows["u"], commanded=rows["cmd"], wheel_rates=rows["rates"],
-                     currents=rows["amps"], traction=nan, slip_speed=nan,
-                     slipping=np.zeros((ticks.size, n), dtype=bool), figures=figures,
-                     settings={"rate_Hz": rate, "plant": bed.source,
-                               "noise": None if noise is None else
-                               {"pose": list(noise.pose), "twist": list(noise.twist)},
-                               "seed": seed})
+    return FollowRun(
+        t=ticks,
+        pose=rows["pose"],
+        twist_body=rows["twist"],
+        reference=reference,
+        voltages=rows["u"],
+        commanded=rows["cmd"],
+        wheel_rates=rows["rates"],
+        currents=rows["amps"],
+        traction=nan,
+        slip_speed=nan,
+        slipping=np.zeros((ticks.size, n), dtype=bool),
+        figures=figures,
+        settings={
+            "rate_Hz": rate,
+            "plant": bed.source,
+            "noise": None
+            if noise is None
+            else {"pose": list(noise.pose), "twist": list(noise.twist)},
+            "seed": seed,
+        },
+    )

@@ -50,12 +50,23 @@ class TrailerSteering:
     damping : float, default 1
     """
 
-    def __init__(self, plan: TrailerPlan, *, path_frequency: float = 4.0,
-                 along_gain: float = 3.0, heading_gain: float = 5.0,
-                 velocity_gain: float = 20.0, damping: float = 1.0) -> None:
-        for name, v in (("path_frequency", path_frequency), ("along_gain", along_gain),
-                        ("heading_gain", heading_gain), ("velocity_gain", velocity_gain),
-                        ("damping", damping)):
+    def __init__(
+        self,
+        plan: TrailerPlan,
+        *,
+        path_frequency: float = 4.0,
+        along_gain: float = 3.0,
+        heading_gain: float = 5.0,
+        velocity_gain: float = 20.0,
+        damping: float = 1.0,
+    ) -> None:
+        for name, v in (
+            ("path_frequency", path_frequency),
+            ("along_gain", along_gain),
+            ("heading_gain", heading_gain),
+            ("velocity_gain", velocity_gain),
+            ("damping", damping),
+        ):
             if not (math.isfinite(v) and v >= 0):
                 raise ConfigError(f"{name} must be >= 0, got {v}")
         self.plan = plan
@@ -76,8 +87,9 @@ class TrailerSteering:
             self._drive = DriveGains.of(robot)
             self._J = self._model.kinematics.jacobian
             self._split = np.linalg.pinv(self._J.T)
-            self.max_voltage = np.array([robot.motor_of(i).nominal_voltage
-                                         for i in range(robot.n_wheels)])
+            self.max_voltage = np.array(
+                [robot.motor_of(i).nominal_voltage for i in range(robot.n_wheels)]
+            )
 
     def axle(self, robot_pose, theta) -> np.ndarray:
         """T (2,) [m] from the robot pose and the trailer heading (the rod is rigid)."""
@@ -104,8 +116,7 @@ class TrailerSteering:
         cp, sp = math.cos(psi), math.sin(psi)
         hx, hy = self.hitch
         g_vel = hitch_vel - psi_rate * np.array([-sp * hx - cp * hy, cp * hx - sp * hy])
-        return np.array([cp * g_vel[0] + sp * g_vel[1], -sp * g_vel[0] + cp * g_vel[1],
-                         psi_rate])
+        return np.array([cp * g_vel[0] + sp * g_vel[1], -sp * g_vel[0] + cp * g_vel[1], psi_rate])
 
     def command(self, t: float, robot_pose, twist_body, theta: float) -> np.ndarray:
         """Motor voltages (n,) [V]: the plan's (trailer in tow) plus the velocity loop (F1)."""
@@ -159,20 +170,36 @@ class TrailerFollowRun:
 
     def columns(self) -> dict[str, np.ndarray]:
         """CSV columns (``docs/formats.md``)."""
-        cols = {"t_s": self.t, "x_m": self.robot_pose[:, 0], "y_m": self.robot_pose[:, 1],
-                "psi_rad": self.robot_pose[:, 2], "xT_m": self.axle[:, 0],
-                "yT_m": self.axle[:, 1], "theta_rad": self.theta,
-                "xT_ref_m": self.axle_ref[:, 0], "yT_ref_m": self.axle_ref[:, 1],
-                "theta_ref_rad": self.theta_ref, "axle_error_m": self.axle_error}
+        cols = {
+            "t_s": self.t,
+            "x_m": self.robot_pose[:, 0],
+            "y_m": self.robot_pose[:, 1],
+            "psi_rad": self.robot_pose[:, 2],
+            "xT_m": self.axle[:, 0],
+            "yT_m": self.axle[:, 1],
+            "theta_rad": self.theta,
+            "xT_ref_m": self.axle_ref[:, 0],
+            "yT_ref_m": self.axle_ref[:, 1],
+            "theta_ref_rad": self.theta_ref,
+            "axle_error_m": self.axle_error,
+        }
         if self.voltages is not None:
             for i in range(self.voltages.shape[1]):
                 cols[f"U{i + 1}_V"] = self.voltages[:, i]
         return cols
 
 
-def steer_trailer(steering: TrailerSteering, *, model: str = "dynamic", rate: float = 50.0,
-                  step: float = 0.01, settle: float = 0.5, initial_offset=(0.0, 0.0, 0.0),
-                  plant_robot=None, plant_trailer=None) -> TrailerFollowRun:
+def steer_trailer(
+    steering: TrailerSteering,
+    *,
+    model: str = "dynamic",
+    rate: float = 50.0,
+    step: float = 0.01,
+    settle: float = 0.5,
+    initial_offset=(0.0, 0.0, 0.0),
+    plant_robot=None,
+    plant_trailer=None,
+) -> TrailerFollowRun:
     """Steer the trailer along ``steering.plan`` closed loop at ``rate``.
 
     Parameters
@@ -205,10 +232,13 @@ def steer_trailer(steering: TrailerSteering, *, model: str = "dynamic", rate: fl
     robot = plan.robot if plant_robot is None else plant_robot
     trailer = plan.trailer if plant_trailer is None else plant_trailer
     if (trailer.rod_length, trailer.trailer_hitch, tuple(trailer.robot_hitch)) != (
-            plan.trailer.rod_length, plan.trailer.trailer_hitch, tuple(plan.trailer.robot_hitch)):
+        plan.trailer.rod_length,
+        plan.trailer.trailer_hitch,
+        tuple(plan.trailer.robot_hitch),
+    ):
         raise ConfigError("the plant trailer must have the plan's rod length and hitches")
     period = 1.0 / rate
-    count = int(math.floor((plan.t[-1] + settle - plan.t[0]) / period + 1e-9))
+    count = math.floor((plan.t[-1] + settle - plan.t[0]) / period + 1e-9)
     ticks = plan.t[0] + period * np.arange(count + 1)
     pose = plan.robot_pose[0] + np.asarray(initial_offset, dtype=float)
     theta = float(plan.theta[0])
@@ -229,9 +259,19 @@ def steer_trailer(steering: TrailerSteering, *, model: str = "dynamic", rate: fl
             rates = J @ steering.twist(t0, pose, theta)
             if k + 1 == ticks.size:
                 break
-            run = simulate_trailer(robot, trailer, [lambda t, r=r: r for r in rates[:3]],
-                                   known=known, t_start=t0, t_end=t1, dt=period,
-                                   initial_pose=pose, theta0=theta, method="rk4", step=step)
+            run = simulate_trailer(
+                robot,
+                trailer,
+                [lambda t, r=r: r for r in rates[:3]],
+                known=known,
+                t_start=t0,
+                t_end=t1,
+                dt=period,
+                initial_pose=pose,
+                theta0=theta,
+                method="rk4",
+                step=step,
+            )
         else:
             c, s = math.cos(pose[2]), math.sin(pose[2])
             nu = np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
@@ -239,10 +279,19 @@ def steer_trailer(steering: TrailerSteering, *, model: str = "dynamic", rate: fl
             volts[k] = u
             if k + 1 == ticks.size:
                 break
-            run = simulate_towing(robot, trailer, voltages=[lambda t, v=v: v for v in u],
-                                  t_start=t0, t_end=t1, dt=period, initial_pose=pose,
-                                  theta0=theta, initial_velocity_world=vel, method="rk4",
-                                  step=step)
+            run = simulate_towing(
+                robot,
+                trailer,
+                voltages=[lambda t, v=v: v for v in u],
+                t_start=t0,
+                t_end=t1,
+                dt=period,
+                initial_pose=pose,
+                theta0=theta,
+                initial_velocity_world=vel,
+                method="rk4",
+                step=step,
+            )
             vel = run.velocity_world[-1].copy()
         pose, theta = run.pose[-1].copy(), float(run.theta[-1])
     axle = np.array([steering.axle(p, th) for p, th in zip(poses, thetas, strict=True)])
@@ -251,13 +300,23 @@ def steer_trailer(steering: TrailerSteering, *, model: str = "dynamic", rate: fl
     err = np.hypot(*(axle - axle_ref).T)
     keep = ticks <= plan.t[-1] + 1e-12
     dth = np.remainder(thetas - theta_ref + np.pi, 2 * np.pi) - np.pi
-    figures = {"rms_axle_error_m": float(np.sqrt(np.mean(err[keep] ** 2))),
-               "max_axle_error_m": float(np.max(err[keep])),
-               "rms_trailer_heading_error_rad": float(np.sqrt(np.mean(dth[keep] ** 2))),
-               "max_trailer_heading_error_rad": float(np.max(np.abs(dth[keep]))),
-               "final_axle_error_m": float(err[-1])}
+    figures = {
+        "rms_axle_error_m": float(np.sqrt(np.mean(err[keep] ** 2))),
+        "max_axle_error_m": float(np.max(err[keep])),
+        "rms_trailer_heading_error_rad": float(np.sqrt(np.mean(dth[keep] ** 2))),
+        "max_trailer_heading_error_rad": float(np.max(np.abs(dth[keep]))),
+        "final_axle_error_m": float(err[-1]),
+    }
     if volts is not None:
         figures["peak_voltage_V"] = float(np.max(np.abs(volts)))
-    return TrailerFollowRun(t=ticks, model=model, robot_pose=poses, theta=thetas,
-                            theta_ref=theta_ref, axle=axle, axle_ref=axle_ref, voltages=volts,
-                            figures=figures)
+    return TrailerFollowRun(
+        t=ticks,
+        model=model,
+        robot_pose=poses,
+        theta=thetas,
+        theta_ref=theta_ref,
+        axle=axle,
+        axle_ref=axle_ref,
+        voltages=volts,
+        figures=figures,
+    )

@@ -96,25 +96,47 @@ class TrailerPlan:
         def lerp(a):
             return None if a is None else (1 - w) * a[j] + w * a[j + 1]
 
-        return {"axle": lerp(self.axle), "theta": lerp(self.theta),
-                "theta_rate": lerp(self.theta_rate), "speed": lerp(self.speed),
-                "robot_pose": lerp(self.robot_pose), "robot_velocity": lerp(self.robot_velocity),
-                "voltages": lerp(self.voltages)}
+        return {
+            "axle": lerp(self.axle),
+            "theta": lerp(self.theta),
+            "theta_rate": lerp(self.theta_rate),
+            "speed": lerp(self.speed),
+            "robot_pose": lerp(self.robot_pose),
+            "robot_velocity": lerp(self.robot_velocity),
+            "voltages": lerp(self.voltages),
+        }
 
     def columns(self) -> dict[str, np.ndarray]:
         """CSV columns: the robot's contract columns first, then the trailer's."""
         n = self.robot.n_wheels
-        cols = {"t_s": self.t, "x_m": self.robot_pose[:, 0], "y_m": self.robot_pose[:, 1],
-                "psi_rad": self.robot_pose[:, 2], "xdot_m_s": self.robot_velocity[:, 0],
-                "ydot_m_s": self.robot_velocity[:, 1], "psidot_rad_s": self.robot_velocity[:, 2]}
-        for name, a in (("U{}_V", self.voltages), ("I{}_A", self.currents),
-                        ("lambda{}_N", self.traction)):
+        cols = {
+            "t_s": self.t,
+            "x_m": self.robot_pose[:, 0],
+            "y_m": self.robot_pose[:, 1],
+            "psi_rad": self.robot_pose[:, 2],
+            "xdot_m_s": self.robot_velocity[:, 0],
+            "ydot_m_s": self.robot_velocity[:, 1],
+            "psidot_rad_s": self.robot_velocity[:, 2],
+        }
+        for name, a in (
+            ("U{}_V", self.voltages),
+            ("I{}_A", self.currents),
+            ("lambda{}_N", self.traction),
+        ):
             if a is not None:
                 for i in range(n):
                     cols[name.format(i + 1)] = a[:, i]
-        cols.update({"xT_m": self.axle[:, 0], "yT_m": self.axle[:, 1], "theta_rad": self.theta,
-                     "thetadot_rad_s": self.theta_rate, "axle_speed_m_s": self.speed,
-                     "curvature_1_m": self.curvature, "articulation_rad": self.articulation})
+        cols.update(
+            {
+                "xT_m": self.axle[:, 0],
+                "yT_m": self.axle[:, 1],
+                "theta_rad": self.theta,
+                "thetadot_rad_s": self.theta_rate,
+                "axle_speed_m_s": self.speed,
+                "curvature_1_m": self.curvature,
+                "articulation_rad": self.articulation,
+            }
+        )
         return cols
 
 
@@ -123,14 +145,26 @@ def _check_trailer(trailer) -> None:
         raise ConfigError(
             "steering a trailer along a path needs a trailer on conventional wheels with its "
             f"rod fixed to it (scenario 2); got wheel_type {trailer.wheel_type!r}, joint "
-            f"{trailer.joint!r}")
+            f"{trailer.joint!r}"
+        )
 
 
-def plan_trailer_path(robot: RobotSpec, trailer, axle_path, *, t_end: float, dt: float = 0.01,
-                      t_start: float = 0.0, reverse: bool = False, heading: str = "aligned",
-                      heading_offset: float = 0.0, max_voltage: float | None = None,
-                      friction_coefficient: float | None = None, limits: bool = True,
-                      step: float = 2e-3) -> TrailerPlan:
+def plan_trailer_path(
+    robot: RobotSpec,
+    trailer,
+    axle_path,
+    *,
+    t_end: float,
+    dt: float = 0.01,
+    t_start: float = 0.0,
+    reverse: bool = False,
+    heading: str = "aligned",
+    heading_offset: float = 0.0,
+    max_voltage: float | None = None,
+    friction_coefficient: float | None = None,
+    limits: bool = True,
+    step: float = 2e-3,
+) -> TrailerPlan:
     """The robot motion that drives the trailer axle along ``axle_path``, (F11)–(F14).
 
     Parameters
@@ -171,7 +205,7 @@ def plan_trailer_path(robot: RobotSpec, trailer, axle_path, *, t_end: float, dt:
         raise ConfigError(f"heading must be 'aligned' or 'fixed', got {heading!r}")
     if not (math.isfinite(dt) and dt > 0 and math.isfinite(t_end) and t_end > t_start):
         raise ConfigError(f"need dt > 0 and t_end > t_start, got dt = {dt}, t_end = {t_end}")
-    count = int(round((t_end - t_start) / dt))
+    count = round((t_end - t_start) / dt)
     t = np.linspace(t_start, t_end, max(count, 2) + 1)
     pose, vel, acc = sample_trajectory(axle_path, t)
     xy, v, a = pose[:, :2], vel[:, :2], acc[:, :2]
@@ -180,24 +214,29 @@ def plan_trailer_path(robot: RobotSpec, trailer, axle_path, *, t_end: float, dt:
     if not np.any(moving):
         raise TrailerPathRefused("the axle path does not move", t=float(t[0]), kind="cusp")
     first, last = int(np.argmax(moving)), int(moving.size - 1 - np.argmax(moving[::-1]))
-    stops = np.flatnonzero(~moving[first:last + 1])
+    stops = np.flatnonzero(~moving[first : last + 1])
     if stops.size:
         k = first + int(stops[0])
         raise TrailerPathRefused(
             f"the axle stops at t = {t[k]:.6g} s at ({xy[k, 0]:.4g}, {xy[k, 1]:.4g}) m and goes "
             "on: a cusp, where the trailer heading is undefined; split the path there",
-            t=float(t[k]), kind="cusp")
+            t=float(t[k]),
+            kind="cusp",
+        )
     sigma = -1.0 if reverse else 1.0
     theta = np.arctan2(sigma * v[:, 1], sigma * v[:, 0])
-    theta[:first], theta[last + 1:] = theta[first], theta[last]
+    theta[:first], theta[last + 1 :] = theta[first], theta[last]
     theta = np.unwrap(theta)
     cross = v[:, 0] * a[:, 1] - v[:, 1] * a[:, 0]
     with np.errstate(divide="ignore", invalid="ignore"):
         theta_rate = np.where(moving, cross / np.where(moving, speed**2, 1.0), 0.0)
         curvature = np.where(moving, cross / np.where(moving, speed**3, 1.0), 0.0)
     L = trailer.rod_length + trailer.trailer_hitch
-    psi = theta + heading_offset if heading == "aligned" else np.full_like(theta,
-                                                                           theta[0] + heading_offset)
+    psi = (
+        theta + heading_offset
+        if heading == "aligned"
+        else np.full_like(theta, theta[0] + heading_offset)
+    )
     articulation = np.remainder(theta - psi + np.pi, 2 * np.pi) - np.pi
     limit = trailer.hitch_angle_limit or DEFAULT_JACKKNIFE_ANGLE
     over = np.flatnonzero(np.abs(articulation) > limit)
@@ -205,9 +244,12 @@ def plan_trailer_path(robot: RobotSpec, trailer, axle_path, *, t_end: float, dt:
         k = int(over[0])
         raise TrailerPathRefused(
             f"the trailer would jackknife at t = {t[k]:.6g} s (axle at ({xy[k, 0]:.4g}, "
-            f"{xy[k, 1]:.4g}) m): the articulation θ − ψ reaches {math.degrees(articulation[k]):.4g}°,"
-            f" beyond the limit of {math.degrees(limit):.4g}°; steer the robot's heading with the "
-            "trailer (heading 'aligned')", t=float(t[k]), kind="jackknife")
+            f"{xy[k, 1]:.4g}) m): the articulation θ − ψ reaches "
+            f"{math.degrees(articulation[k]):.4g}°, beyond the limit of {math.degrees(limit):.4g}°; steer the robot's heading with the "
+            "trailer (heading 'aligned')",
+            t=float(t[k]),
+            kind="jackknife",
+        )
     e1 = np.stack([np.cos(theta), np.sin(theta)], axis=1)
     e2 = np.stack([-np.sin(theta), np.cos(theta)], axis=1)
     hitch = xy + L * e1
@@ -220,19 +262,36 @@ def plan_trailer_path(robot: RobotSpec, trailer, axle_path, *, t_end: float, dt:
     robot_pose = np.column_stack([g, psi])
     robot_vel = np.column_stack([g_vel, psi_rate])
     signed = sigma * speed
-    checks = {"max_curvature_1_m": float(np.max(np.abs(curvature))),
-              "max_articulation_rad": float(np.max(np.abs(articulation))),
-              "hitch_length_m": L, "direction": "reverse" if reverse else "forward"}
+    checks = {
+        "max_curvature_1_m": float(np.max(np.abs(curvature))),
+        "max_articulation_rad": float(np.max(np.abs(articulation))),
+        "hitch_length_m": L,
+        "direction": "reverse" if reverse else "forward",
+    }
     volts = amps = lam = None
     if limits:
         traj = SplineTrajectory(t, robot_pose, bc_type="not-a-knot")
-        volts, amps, lam, extra = _limit_check(robot, trailer, traj, t, theta, xy, step,
-                                               max_voltage, friction_coefficient)
+        volts, amps, lam, extra = _limit_check(
+            robot, trailer, traj, t, theta, xy, step, max_voltage, friction_coefficient
+        )
         checks.update(extra)
-    return TrailerPlan(t=t, axle=xy, theta=theta, theta_rate=theta_rate, speed=signed,
-                       curvature=curvature, robot_pose=robot_pose, robot_velocity=robot_vel,
-                       articulation=articulation, voltages=volts, currents=amps, traction=lam,
-                       robot=robot, trailer=trailer, checks=checks)
+    return TrailerPlan(
+        t=t,
+        axle=xy,
+        theta=theta,
+        theta_rate=theta_rate,
+        speed=signed,
+        curvature=curvature,
+        robot_pose=robot_pose,
+        robot_velocity=robot_vel,
+        articulation=articulation,
+        voltages=volts,
+        currents=amps,
+        traction=lam,
+        robot=robot,
+        trailer=trailer,
+        checks=checks,
+    )
 
 
 def _limit_check(robot, trailer, traj, t, theta, xy, step, max_voltage, mu):
@@ -242,16 +301,26 @@ def _limit_check(robot, trailer, traj, t, theta, xy, step, max_voltage, mu):
     from mecanum.trailers import simulate_towing
 
     if trailer.mass is None or trailer.inertia is None:
-        raise ConfigError("the limit check of a trailer path needs trailer.mass_kg and "
-                          "trailer.inertia_kg_m2 (or no limit check)")
+        raise ConfigError(
+            "the limit check of a trailer path needs trailer.mass_kg and "
+            "trailer.inertia_kg_m2 (or no limit check)"
+        )
     n = robot.n_wheels
     motors = [robot.motor_of(i) for i in range(n)]
     if any(m is None for m in motors):
         raise ConfigError(f"robot {robot.name!r}: the limit check needs a motor on every wheel")
     dt = float(t[1] - t[0])
-    run = simulate_towing(robot, trailer, robot_trajectory=traj, t_start=float(t[0]),
-                          t_end=float(t[-1]), dt=dt, theta0=float(theta[0]), method="rk4",
-                          step=min(step, dt))
+    run = simulate_towing(
+        robot,
+        trailer,
+        robot_trajectory=traj,
+        t_start=float(t[0]),
+        t_end=float(t[-1]),
+        dt=dt,
+        theta0=float(theta[0]),
+        method="rk4",
+        step=min(step, dt),
+    )
     tau = run.torques
     rates = run.wheel_rates[:, :n]
     volts = np.stack([m.voltage_for(tau[:, i], rates[:, i]) for i, m in enumerate(motors)], 1)
@@ -261,8 +330,11 @@ def _limit_check(robot, trailer, traj, t, theta, xy, step, max_voltage, mu):
     imax = np.array([np.inf if m.max_current is None else m.max_current for m in motors])
     mu = robot.friction_coefficient if mu is None else mu
     lam_max = np.full(n, np.inf) if mu is None else mu * static_normal_loads(robot)
-    for kind, value, cap, unit in (("voltage", volts, umax, "V"), ("current", amps, imax, "A"),
-                                   ("traction", lam, lam_max, "N")):
+    for kind, value, cap, unit in (
+        ("voltage", volts, umax, "V"),
+        ("current", amps, imax, "A"),
+        ("traction", lam, lam_max, "N"),
+    ):
         ratio = np.abs(value) / cap
         bad = np.argwhere(ratio > 1.0 + 1e-9)
         if bad.size:
@@ -274,11 +346,19 @@ def _limit_check(robot, trailer, traj, t, theta, xy, step, max_voltage, mu):
                 f"{cap[i]:.4g} {unit} at t = {t[k]:.6g} s (axle at ({xy[k, 0]:.4g}, "
                 f"{xy[k, 1]:.4g}) m); worst {ratio[kpk, ipk]:.3g}× the limit at t = "
                 f"{t[kpk]:.6g} s (wheel {ipk + 1}); slow the path down",
-                t=float(t[k]), wheel=i + 1, kind=kind)
+                t=float(t[k]),
+                wheel=i + 1,
+                kind=kind,
+            )
     drift = np.hypot(*(run.trailer_centre - xy).T)
-    return volts, amps, lam, {
-        "peak_voltage_V": float(np.max(np.abs(volts))),
-        "peak_current_A": float(np.max(np.abs(amps))),
-        "peak_traction_ratio": float(np.max(np.abs(lam) / lam_max)) if mu is not None else None,
-        "open_loop_axle_deviation_m": float(np.max(drift)),
-    }
+    return (
+        volts,
+        amps,
+        lam,
+        {
+            "peak_voltage_V": float(np.max(np.abs(volts))),
+            "peak_current_A": float(np.max(np.abs(amps))),
+            "peak_traction_ratio": float(np.max(np.abs(lam) / lam_max)) if mu is not None else None,
+            "open_loop_axle_deviation_m": float(np.max(drift)),
+        },
+    )

@@ -111,9 +111,12 @@ class FollowJob(RobotJob):
         found = self.robot_problems() + nonfinite_problems(self)
         trailer_mode = any(v is not None for v in (self.trailer, self.axle_x, self.axle_y))
         if (self.plan is not None) == trailer_mode:
-            found.append(Problem.about(
-                "give either {plan} (a planned trajectory) or {trailer} with {axle_x}, "
-                "{axle_y} and {t_end} (a trailer path)"))
+            found.append(
+                Problem.about(
+                    "give either {plan} (a planned trajectory) or {trailer} with {axle_x}, "
+                    "{axle_y} and {t_end} (a trailer path)"
+                )
+            )
             return found
         if trailer_mode:
             for name in ("axle_x", "axle_y"):
@@ -127,41 +130,67 @@ class FollowJob(RobotJob):
             elif finite(self.t_end) and not self.t_end > 0:
                 found.append(Problem.about("{t_end} must be > 0 s, got {t_end!v}", self))
             if self.heading not in ("aligned", "fixed"):
-                found.append(Problem.about(
-                    "{heading} must be 'aligned' or 'fixed', got {heading!v}", self))
+                found.append(
+                    Problem.about("{heading} must be 'aligned' or 'fixed', got {heading!v}", self)
+                )
         models = _MODELS[self.mode]
         if self.model is not None and self.model not in models:
-            found.append(Problem.about(
-                f"{{model}} must be {' or '.join(repr(m) for m in models)} here, got "
-                "{model!v}", self))
-        for name in ("rate", "settle", "mass_error", "radius_error", "motor_error",
-                     "resistance_error", "damping", "step", "mu", "max_voltage"):
+            found.append(
+                Problem.about(
+                    f"{{model}} must be {' or '.join(repr(m) for m in models)} here, got "
+                    "{model!v}",
+                    self,
+                )
+            )
+        for name in (
+            "rate",
+            "settle",
+            "mass_error",
+            "radius_error",
+            "motor_error",
+            "resistance_error",
+            "damping",
+            "step",
+            "mu",
+            "max_voltage",
+        ):
             value = getattr(self, name)
             if value is None or not finite(value):
                 continue
             if not (value >= 0 if name in ("settle", "damping") else value > 0):
                 bound = ">= 0" if name in ("settle", "damping") else "> 0"
                 found.append(Problem.about(f"{{{name}}} must be {bound}, got {{{name}!v}}", self))
-        if self.frequency is not None and (len(self.frequency) != 3 or not all(
-                finite(f) and f >= 0 for f in self.frequency)):
-            found.append(Problem.about(
-                "{frequency} needs three natural frequencies >= 0 rad/s (x, y, psi)"))
+        if self.frequency is not None and (
+            len(self.frequency) != 3 or not all(finite(f) and f >= 0 for f in self.frequency)
+        ):
+            found.append(
+                Problem.about("{frequency} needs three natural frequencies >= 0 rad/s (x, y, psi)")
+            )
         if self.feedforward not in _FEEDFORWARD:
-            found.append(Problem.about(
-                "{feedforward} must be one of " + ", ".join(_FEEDFORWARD) + ", got "
-                "{feedforward!v}", self))
+            found.append(
+                Problem.about(
+                    "{feedforward} must be one of " + ", ".join(_FEEDFORWARD) + ", got "
+                    "{feedforward!v}",
+                    self,
+                )
+            )
         if finite(self.seed) and not (self.seed == int(self.seed) and self.seed >= 0):
             found.append(Problem.about("{seed} must be a whole number >= 0, got {seed!v}", self))
         robot = self.robot
         if robot is not None:
             if robot.body is None:
-                found.append(Problem.about(
-                    "{robot}: following needs [body] (mass_kg, inertia_kg_m2)"))
+                found.append(
+                    Problem.about("{robot}: following needs [body] (mass_kg, inertia_kg_m2)")
+                )
             missing = [robot.wheels[i].name for i in robot.wheels_without_motor()]
             if missing:
-                found.append(Problem.about(
-                    "{robot}: following drives motors; wheels "
-                    + literal(", ".join(missing)) + " have none (add [motor])"))
+                found.append(
+                    Problem.about(
+                        "{robot}: following drives motors; wheels "
+                        + literal(", ".join(missing))
+                        + " have none (add [motor])"
+                    )
+                )
         return found
 
     def _run(self, naming: Naming) -> JobResult:
@@ -172,15 +201,25 @@ class FollowJob(RobotJob):
     def _plant_robot(self):
         from mecanum.control import ModelError, perturbed
 
-        return perturbed(self.robot, ModelError(
-            mass=self.mass_error, wheel_radius=self.radius_error,
-            torque_constant=self.motor_error, back_emf_constant=self.motor_error,
-            resistance=self.resistance_error))
+        return perturbed(
+            self.robot,
+            ModelError(
+                mass=self.mass_error,
+                wheel_radius=self.radius_error,
+                torque_constant=self.motor_error,
+                back_emf_constant=self.motor_error,
+                resistance=self.resistance_error,
+            ),
+        )
 
     def _error_sidecar(self) -> dict[str, float]:
-        return {"mass": self.mass_error, "wheel_radius": self.radius_error,
-                "torque_constant": self.motor_error, "back_emf_constant": self.motor_error,
-                "resistance": self.resistance_error}
+        return {
+            "mass": self.mass_error,
+            "wheel_radius": self.radius_error,
+            "torque_constant": self.motor_error,
+            "back_emf_constant": self.motor_error,
+            "resistance": self.resistance_error,
+        }
 
     def _follow_plan(self, naming: Naming) -> JobResult:
         from mecanum.control import (
@@ -196,44 +235,78 @@ class FollowJob(RobotJob):
 
         try:
             plan = PlannedTrajectory.from_csv(self.plan, self.robot.n_wheels)
-            gains = FollowerGains() if self.frequency is None else FollowerGains(
-                tuple(self.frequency), self.damping)
+            gains = (
+                FollowerGains()
+                if self.frequency is None
+                else FollowerGains(tuple(self.frequency), self.damping)
+            )
             if self.frequency is None and self.damping != 1.0:
                 gains = FollowerGains(damping=self.damping)
-            follower = TrajectoryFollower(self.robot, plan, gains=gains,
-                                          max_voltage=self.max_voltage,
-                                          feedforward=self.feedforward, rate=self.rate)
+            follower = TrajectoryFollower(
+                self.robot,
+                plan,
+                gains=gains,
+                max_voltage=self.max_voltage,
+                feedforward=self.feedforward,
+                rate=self.rate,
+            )
         except InputError as exc:
-            raise JobInputError([Problem("{plan}: " + literal(line)) if not
-                                 str(line).startswith(str(self.plan)) else Problem(literal(line))
-                                 for line in str(exc).splitlines()], naming) from None
+            raise JobInputError(
+                [
+                    Problem("{plan}: " + literal(line))
+                    if not str(line).startswith(str(self.plan))
+                    else Problem(literal(line))
+                    for line in str(exc).splitlines()
+                ],
+                naming,
+            ) from None
         plant_robot = self._plant_robot()
         noise = SensorNoise() if self.noise else None
         model = self.model or "dynamic"
         if model == "testbed":
             try:
-                run = follow_on_testbed(follower, plant_robot, plan, rate=self.rate,
-                                        settle=self.settle, noise=noise, seed=int(self.seed),
-                                        friction_coefficient=self.mu)
+                run = follow_on_testbed(
+                    follower,
+                    plant_robot,
+                    plan,
+                    rate=self.rate,
+                    settle=self.settle,
+                    noise=noise,
+                    seed=int(self.seed),
+                    friction_coefficient=self.mu,
+                )
             except ImportError as exc:
                 raise JobInputError([Problem("testbed: " + literal(str(exc)))], naming) from None
         else:
             plant = SlipPlant(plant_robot, friction_coefficient=self.mu, slip=self.slip)
-            run = follow(follower, plant, plan, rate=self.rate, step=self.step or 1e-3,
-                         settle=self.settle, noise=noise, seed=int(self.seed))
+            run = follow(
+                follower,
+                plant,
+                plan,
+                rate=self.rate,
+                step=self.step or 1e-3,
+                settle=self.settle,
+                noise=noise,
+                seed=int(self.seed),
+            )
         fig = run.figures
         sidecar = {
             **self.start_sidecar(),
             "plan": self.plan,
             "plan_duration_s": plan.t_end - plan.t_start,
-            "plant": {"model": model, "model_error": self._error_sidecar(),
-                      "slip": self.slip if model == "dynamic" else "mujoco contacts",
-                      **run.settings},
-            "controller": {"natural_frequency_rad_s": list(follower.gains.kp ** 0.5),
-                           "damping": follower.gains.damping, "rate_Hz": self.rate,
-                           "feedforward": "plan voltages" if follower.use_plan_voltages
-                           else self.feedforward,
-                           "max_voltage_V": list(follower.max_voltage)},
+            "plant": {
+                "model": model,
+                "model_error": self._error_sidecar(),
+                "slip": self.slip if model == "dynamic" else "mujoco contacts",
+                **run.settings,
+            },
+            "controller": {
+                "natural_frequency_rad_s": list(follower.gains.kp**0.5),
+                "damping": follower.gains.damping,
+                "rate_Hz": self.rate,
+                "feedforward": "plan voltages" if follower.use_plan_voltages else self.feedforward,
+                "max_voltage_V": list(follower.max_voltage),
+            },
             "tracking": fig,
             "slipping_fraction": float(run.slipping.any(axis=1).mean()),
         }
@@ -246,8 +319,9 @@ class FollowJob(RobotJob):
             f"{fmt(100 * fig.get('saturated_fraction', 0.0))} % of the ticks, a wheel slipping "
             f"{fmt(100 * sidecar['slipping_fraction'])} %",
         )
-        return JobResult(job=self, value=run, columns=run.columns(), sidecar=sidecar,
-                         summary=summary)
+        return JobResult(
+            job=self, value=run, columns=run.columns(), sidecar=sidecar, summary=summary
+        )
 
     def _steer_trailer(self, naming: Naming) -> JobResult:
         from mecanum.control import TrailerSteering, plan_trailer_path, steer_trailer
@@ -258,28 +332,50 @@ class FollowJob(RobotJob):
         y = parse(self.axle_y, naming("{axle_y}"))
         model = self.model or "dynamic"
         try:
-            plan = plan_trailer_path(self.robot, self.trailer, ExpressionTrajectory(x, y),
-                                     t_end=self.t_end, dt=0.02, reverse=self.reverse,
-                                     heading=self.heading, max_voltage=self.max_voltage,
-                                     friction_coefficient=self.mu,
-                                     limits=model == "dynamic" or self.trailer.mass is not None)
+            plan = plan_trailer_path(
+                self.robot,
+                self.trailer,
+                ExpressionTrajectory(x, y),
+                t_end=self.t_end,
+                dt=0.02,
+                reverse=self.reverse,
+                heading=self.heading,
+                max_voltage=self.max_voltage,
+                friction_coefficient=self.mu,
+                limits=model == "dynamic" or self.trailer.mass is not None,
+            )
         except InputError as exc:
-            raise JobInputError([Problem("{trailer}: " + literal(line))
-                                 for line in str(exc).splitlines()], naming) from None
+            raise JobInputError(
+                [Problem("{trailer}: " + literal(line)) for line in str(exc).splitlines()], naming
+            ) from None
         steering = TrailerSteering(plan)
         plant_robot = self._plant_robot()
-        run = steer_trailer(steering, model=model, rate=self.rate, step=self.step or 0.01,
-                            settle=self.settle, plant_robot=plant_robot)
+        run = steer_trailer(
+            steering,
+            model=model,
+            rate=self.rate,
+            step=self.step or 0.01,
+            settle=self.settle,
+            plant_robot=plant_robot,
+        )
         fig = run.figures
         sidecar = {
             **self.start_sidecar(),
             "trailer_source": self.trailer_source,
-            "axle_path": {"x": self.axle_x, "y": self.axle_y, "t_end_s": self.t_end,
-                          "direction": "reverse" if self.reverse else "forward",
-                          "heading": self.heading},
+            "axle_path": {
+                "x": self.axle_x,
+                "y": self.axle_y,
+                "t_end_s": self.t_end,
+                "direction": "reverse" if self.reverse else "forward",
+                "heading": self.heading,
+            },
             "plan_checks": plan.checks,
-            "plant": {"model": model, "model_error": self._error_sidecar(), "rate_Hz": self.rate,
-                      "step_s": self.step or 0.01},
+            "plant": {
+                "model": model,
+                "model_error": self._error_sidecar(),
+                "rate_Hz": self.rate,
+                "step_s": self.step or 0.01,
+            },
             "tracking": fig,
         }
         way = "reversed" if self.reverse else "towed"
@@ -290,5 +386,6 @@ class FollowJob(RobotJob):
             f"{fmt(fig['rms_trailer_heading_error_rad'] * 1e3)} mrad; largest curvature "
             f"{fmt(plan.checks['max_curvature_1_m'])} 1/m",
         )
-        return JobResult(job=self, value=run, columns=run.columns(), sidecar=sidecar,
-                         summary=summary)
+        return JobResult(
+            job=self, value=run, columns=run.columns(), sidecar=sidecar, summary=summary
+        )
