@@ -245,8 +245,9 @@ def plan_trailer_path(
         raise TrailerPathRefused(
             f"the trailer would jackknife at t = {t[k]:.6g} s (axle at ({xy[k, 0]:.4g}, "
             f"{xy[k, 1]:.4g}) m): the articulation θ − ψ reaches "
-            f"{math.degrees(articulation[k]):.4g}°, beyond the limit of {math.degrees(limit):.4g}°; steer the robot's heading with the "
-            "trailer (heading 'aligned')",
+            f"{math.degrees(articulation[k]):.4g}°, beyond the limit of "
+            f"{math.degrees(limit):.4g}°; steer the robot's heading with the trailer "
+            "(heading 'aligned')",
             t=float(t[k]),
             kind="jackknife",
         )
