@@ -78,6 +78,20 @@ def test_flat_robot_motion_puts_the_axle_on_the_path(plan, trailer):
     assert 2.0 < plan.checks["max_curvature_1_m"] < 3.2
 
 
+def test_towing_forwards_the_trailer_trails_its_direction_of_motion(robot, trailer):
+    path = ExpressionTrajectory("0.5*t", "0.2*sin(t)")
+    fwd = plan_trailer_path(robot, trailer, path, t_end=2.0, dt=0.1, limits=False)
+    back = plan_trailer_path(robot, trailer, path, t_end=2.0, dt=0.1, reverse=True, limits=False)
+    direction = np.arctan2(0.2 * np.cos(fwd.t), 0.5)
+    np.testing.assert_allclose(fwd.theta, direction, atol=1e-12)
+    np.testing.assert_allclose(np.cos(back.theta - fwd.theta), -1.0, atol=1e-12)
+    assert np.all(fwd.speed > 0) and np.all(back.speed < 0)
+    # κ of y = 0.2 sin(2x) at x = 0: y'' / (1 + y'²)^1.5 = 0 there, −0.8 sin(2x)/… elsewhere.
+    x = 0.5 * fwd.t
+    kappa = -0.8 * np.sin(2 * x) / (1 + (0.4 * np.cos(2 * x)) ** 2) ** 1.5
+    np.testing.assert_allclose(fwd.curvature, kappa, atol=1e-12)
+
+
 def test_reversing_converges_closed_loop_on_the_kinematic_model(plan):
     run = steer_trailer(
         TrailerSteering(plan),

@@ -303,8 +303,8 @@ def _limit_check(robot, trailer, traj, t, theta, xy, step, max_voltage, mu):
 
     if trailer.mass is None or trailer.inertia is None:
         raise ConfigError(
-            "the limit check of a trailer path needs trailer.mass_kg and "
-            "trailer.inertia_kg_m2 (or no limit check)"
+            "the motor-limit check of a trailer path runs the towing dynamics: it needs "
+            "trailer.mass_kg and trailer.inertia_kg_m2 (the kinematic model does not)"
         )
     n = robot.n_wheels
     motors = [robot.motor_of(i) for i in range(n)]
