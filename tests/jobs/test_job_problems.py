@@ -15,6 +15,7 @@ from mecanum.jobs import (
     JOBS,
     AllocateJob,
     EquationsJob,
+    FollowJob,
     ForwardJob,
     InverseJob,
     JobInputError,
@@ -175,6 +176,12 @@ def _jobs(thesis):
             LayoutJob(robot=None),
             ["robot: no robot"],
         ),
+        (
+            FollowJob(robot=thesis, plan="plan.csv", model="kinematic", rate=0.0,
+                      feedforward="magic"),
+            ["model must be 'dynamic' or 'testbed' here", "rate must be > 0",
+             "feedforward must be one of"],
+        ),
     ]  # fmt: skip
 
 
@@ -183,7 +190,7 @@ def test_every_kind_of_job_is_covered(thesis):
     assert covered == set(JOBS.values())
 
 
-@pytest.mark.parametrize("i", range(15))
+@pytest.mark.parametrize("i", range(16))
 def test_every_job_reports_its_problems_together(thesis, i):
     job, pieces = _jobs(thesis)[i]
     found = [str(p) for p in job.problems()]
