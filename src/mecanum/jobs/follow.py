@@ -195,197 +195,200 @@ class FollowJob(RobotJob):
 
     def _run(self, naming: Naming) -> JobResult:
         if self.mode == "plan":
-            return self._follow_plan(naming)
-        return self._steer_trailer(naming)
+            return _follow_plan(self, naming)
+        return _steer_trailer(self, naming)
 
-    def _plant_robot(self):
-        from mecanum.control import ModelError, perturbed
 
-        return perturbed(
-            self.robot,
-            ModelError(
-                mass=self.mass_error,
-                wheel_radius=self.radius_error,
-                torque_constant=self.motor_error,
-                back_emf_constant=self.motor_error,
-                resistance=self.resistance_error,
-            ),
+# -- the two modes, outside the class (each a page of its own) --------------------------------
+
+
+def _plant_robot(job: FollowJob):
+    from mecanum.control import ModelError, perturbed
+
+    return perturbed(
+        job.robot,
+        ModelError(
+            mass=job.mass_error,
+            wheel_radius=job.radius_error,
+            torque_constant=job.motor_error,
+            back_emf_constant=job.motor_error,
+            resistance=job.resistance_error,
+        ),
+    )
+
+
+def _error_sidecar(job: FollowJob) -> dict[str, float]:
+    return {
+        "mass": job.mass_error,
+        "wheel_radius": job.radius_error,
+        "torque_constant": job.motor_error,
+        "back_emf_constant": job.motor_error,
+        "resistance": job.resistance_error,
+    }
+
+
+def _follow_plan(job: FollowJob, naming: Naming) -> JobResult:
+    from mecanum.control import (
+        FollowerGains,
+        PlannedTrajectory,
+        SensorNoise,
+        SlipPlant,
+        TrajectoryFollower,
+        follow,
+        follow_on_testbed,
+    )
+    from mecanum.errors import InputError
+
+    try:
+        plan = PlannedTrajectory.from_csv(job.plan, job.robot.n_wheels)
+        gains = (
+            FollowerGains()
+            if job.frequency is None
+            else FollowerGains(tuple(job.frequency), job.damping)
         )
-
-    def _error_sidecar(self) -> dict[str, float]:
-        return {
-            "mass": self.mass_error,
-            "wheel_radius": self.radius_error,
-            "torque_constant": self.motor_error,
-            "back_emf_constant": self.motor_error,
-            "resistance": self.resistance_error,
-        }
-
-    def _follow_plan(self, naming: Naming) -> JobResult:
-        from mecanum.control import (
-            FollowerGains,
-            PlannedTrajectory,
-            SensorNoise,
-            SlipPlant,
-            TrajectoryFollower,
-            follow,
-            follow_on_testbed,
+        if job.frequency is None and job.damping != 1.0:
+            gains = FollowerGains(damping=job.damping)
+        follower = TrajectoryFollower(
+            job.robot,
+            plan,
+            gains=gains,
+            max_voltage=job.max_voltage,
+            feedforward=job.feedforward,
+            rate=job.rate,
         )
-        from mecanum.errors import InputError
-
+    except InputError as exc:
+        raise JobInputError(
+            [
+                Problem("{plan}: " + literal(line))
+                if not str(line).startswith(str(job.plan))
+                else Problem(literal(line))
+                for line in str(exc).splitlines()
+            ],
+            naming,
+        ) from None
+    plant_robot = _plant_robot(job)
+    noise = SensorNoise() if job.noise else None
+    model = job.model or "dynamic"
+    if model == "testbed":
         try:
-            plan = PlannedTrajectory.from_csv(self.plan, self.robot.n_wheels)
-            gains = (
-                FollowerGains()
-                if self.frequency is None
-                else FollowerGains(tuple(self.frequency), self.damping)
-            )
-            if self.frequency is None and self.damping != 1.0:
-                gains = FollowerGains(damping=self.damping)
-            follower = TrajectoryFollower(
-                self.robot,
-                plan,
-                gains=gains,
-                max_voltage=self.max_voltage,
-                feedforward=self.feedforward,
-                rate=self.rate,
-            )
-        except InputError as exc:
-            raise JobInputError(
-                [
-                    Problem("{plan}: " + literal(line))
-                    if not str(line).startswith(str(self.plan))
-                    else Problem(literal(line))
-                    for line in str(exc).splitlines()
-                ],
-                naming,
-            ) from None
-        plant_robot = self._plant_robot()
-        noise = SensorNoise() if self.noise else None
-        model = self.model or "dynamic"
-        if model == "testbed":
-            try:
-                run = follow_on_testbed(
-                    follower,
-                    plant_robot,
-                    plan,
-                    rate=self.rate,
-                    settle=self.settle,
-                    noise=noise,
-                    seed=int(self.seed),
-                    friction_coefficient=self.mu,
-                )
-            except ImportError as exc:
-                raise JobInputError([Problem("testbed: " + literal(str(exc)))], naming) from None
-        else:
-            plant = SlipPlant(plant_robot, friction_coefficient=self.mu, slip=self.slip)
-            run = follow(
+            run = follow_on_testbed(
                 follower,
-                plant,
+                plant_robot,
                 plan,
-                rate=self.rate,
-                step=self.step or 1e-3,
-                settle=self.settle,
+                rate=job.rate,
+                settle=job.settle,
                 noise=noise,
-                seed=int(self.seed),
+                seed=int(job.seed),
+                friction_coefficient=job.mu,
             )
-        fig = run.figures
-        sidecar = {
-            **self.start_sidecar(),
-            "plan": self.plan,
-            "plan_duration_s": plan.t_end - plan.t_start,
-            "plant": {
-                "model": model,
-                "model_error": self._error_sidecar(),
-                "slip": self.slip if model == "dynamic" else "mujoco contacts",
-                **run.settings,
-            },
-            "controller": {
-                "natural_frequency_rad_s": list(follower.gains.kp**0.5),
-                "damping": follower.gains.damping,
-                "rate_Hz": self.rate,
-                "feedforward": "plan voltages" if follower.use_plan_voltages else self.feedforward,
-                "max_voltage_V": list(follower.max_voltage),
-            },
-            "tracking": fig,
-            "slipping_fraction": float(run.slipping.any(axis=1).mean()),
-        }
-        summary = (
-            f"followed {literal(str(self.plan))} at {fmt(self.rate)} Hz on the {model} plant: "
-            f"position error RMS {fmt(fig['rms_position_error_m'] * 1e3)} mm (max "
-            f"{fmt(fig['max_position_error_m'] * 1e3)} mm), heading RMS "
-            f"{fmt(fig['rms_heading_error_rad'] * 1e3)} mrad (max "
-            f"{fmt(fig['max_heading_error_rad'] * 1e3)} mrad); at the voltage limit "
-            f"{fmt(100 * fig.get('saturated_fraction', 0.0))} % of the ticks, a wheel slipping "
-            f"{fmt(100 * sidecar['slipping_fraction'])} %",
+        except ImportError as exc:
+            raise JobInputError([Problem("testbed: " + literal(str(exc)))], naming) from None
+    else:
+        plant = SlipPlant(plant_robot, friction_coefficient=job.mu, slip=job.slip)
+        run = follow(
+            follower,
+            plant,
+            plan,
+            rate=job.rate,
+            step=job.step or 1e-3,
+            settle=job.settle,
+            noise=noise,
+            seed=int(job.seed),
         )
-        return JobResult(
-            job=self, value=run, columns=run.columns(), sidecar=sidecar, summary=summary
-        )
+    fig = run.figures
+    sidecar = {
+        **job.start_sidecar(),
+        "plan": job.plan,
+        "plan_duration_s": plan.t_end - plan.t_start,
+        "plant": {
+            "model": model,
+            "model_error": _error_sidecar(job),
+            "slip": job.slip if model == "dynamic" else "mujoco contacts",
+            **run.settings,
+        },
+        "controller": {
+            "natural_frequency_rad_s": list(follower.gains.kp**0.5),
+            "damping": follower.gains.damping,
+            "rate_Hz": job.rate,
+            "feedforward": "plan voltages" if follower.use_plan_voltages else job.feedforward,
+            "max_voltage_V": list(follower.max_voltage),
+        },
+        "tracking": fig,
+        "slipping_fraction": float(run.slipping.any(axis=1).mean()),
+    }
+    summary = (
+        f"followed {literal(str(job.plan))} at {fmt(job.rate)} Hz on the {model} plant: "
+        f"position error RMS {fmt(fig['rms_position_error_m'] * 1e3)} mm (max "
+        f"{fmt(fig['max_position_error_m'] * 1e3)} mm), heading RMS "
+        f"{fmt(fig['rms_heading_error_rad'] * 1e3)} mrad (max "
+        f"{fmt(fig['max_heading_error_rad'] * 1e3)} mrad); at the voltage limit "
+        f"{fmt(100 * fig.get('saturated_fraction', 0.0))} % of the ticks, a wheel slipping "
+        f"{fmt(100 * sidecar['slipping_fraction'])} %",
+    )
+    return JobResult(job=job, value=run, columns=run.columns(), sidecar=sidecar, summary=summary)
 
-    def _steer_trailer(self, naming: Naming) -> JobResult:
-        from mecanum.control import TrailerSteering, plan_trailer_path, steer_trailer
-        from mecanum.errors import InputError
-        from mecanum.trajectory import ExpressionTrajectory
 
-        x = parse(self.axle_x, naming("{axle_x}"))
-        y = parse(self.axle_y, naming("{axle_y}"))
-        model = self.model or "dynamic"
-        try:
-            plan = plan_trailer_path(
-                self.robot,
-                self.trailer,
-                ExpressionTrajectory(x, y),
-                t_end=self.t_end,
-                dt=0.02,
-                reverse=self.reverse,
-                heading=self.heading,
-                max_voltage=self.max_voltage,
-                friction_coefficient=self.mu,
-                limits=model == "dynamic" or self.trailer.mass is not None,
-            )
-        except InputError as exc:
-            raise JobInputError(
-                [Problem("{trailer}: " + literal(line)) for line in str(exc).splitlines()], naming
-            ) from None
-        steering = TrailerSteering(plan)
-        plant_robot = self._plant_robot()
-        run = steer_trailer(
-            steering,
-            model=model,
-            rate=self.rate,
-            step=self.step or 0.01,
-            settle=self.settle,
-            plant_robot=plant_robot,
+def _steer_trailer(job: FollowJob, naming: Naming) -> JobResult:
+    from mecanum.control import TrailerSteering, plan_trailer_path, steer_trailer
+    from mecanum.errors import InputError
+    from mecanum.trajectory import ExpressionTrajectory
+
+    x = parse(job.axle_x, naming("{axle_x}"))
+    y = parse(job.axle_y, naming("{axle_y}"))
+    model = job.model or "dynamic"
+    try:
+        plan = plan_trailer_path(
+            job.robot,
+            job.trailer,
+            ExpressionTrajectory(x, y),
+            t_end=job.t_end,
+            dt=0.02,
+            reverse=job.reverse,
+            heading=job.heading,
+            max_voltage=job.max_voltage,
+            friction_coefficient=job.mu,
+            limits=model == "dynamic" or job.trailer.mass is not None,
         )
-        fig = run.figures
-        sidecar = {
-            **self.start_sidecar(),
-            "trailer_source": self.trailer_source,
-            "axle_path": {
-                "x": self.axle_x,
-                "y": self.axle_y,
-                "t_end_s": self.t_end,
-                "direction": "reverse" if self.reverse else "forward",
-                "heading": self.heading,
-            },
-            "plan_checks": plan.checks,
-            "plant": {
-                "model": model,
-                "model_error": self._error_sidecar(),
-                "rate_Hz": self.rate,
-                "step_s": self.step or 0.01,
-            },
-            "tracking": fig,
-        }
-        way = "reversed" if self.reverse else "towed"
-        summary = (
-            f"trailer {way} along the path on the {model} model at {fmt(self.rate)} Hz: axle "
-            f"error RMS {fmt(fig['rms_axle_error_m'] * 1e3)} mm (max "
-            f"{fmt(fig['max_axle_error_m'] * 1e3)} mm), trailer heading RMS "
-            f"{fmt(fig['rms_trailer_heading_error_rad'] * 1e3)} mrad; largest curvature "
-            f"{fmt(plan.checks['max_curvature_1_m'])} 1/m",
-        )
-        return JobResult(
-            job=self, value=run, columns=run.columns(), sidecar=sidecar, summary=summary
-        )
+    except InputError as exc:
+        raise JobInputError(
+            [Problem("{trailer}: " + literal(line)) for line in str(exc).splitlines()], naming
+        ) from None
+    steering = TrailerSteering(plan)
+    plant_robot = _plant_robot(job)
+    run = steer_trailer(
+        steering,
+        model=model,
+        rate=job.rate,
+        step=job.step or 0.01,
+        settle=job.settle,
+        plant_robot=plant_robot,
+    )
+    fig = run.figures
+    sidecar = {
+        **job.start_sidecar(),
+        "trailer_source": job.trailer_source,
+        "axle_path": {
+            "x": job.axle_x,
+            "y": job.axle_y,
+            "t_end_s": job.t_end,
+            "direction": "reverse" if job.reverse else "forward",
+            "heading": job.heading,
+        },
+        "plan_checks": plan.checks,
+        "plant": {
+            "model": model,
+            "model_error": _error_sidecar(job),
+            "rate_Hz": job.rate,
+            "step_s": job.step or 0.01,
+        },
+        "tracking": fig,
+    }
+    way = "reversed" if job.reverse else "towed"
+    summary = (
+        f"trailer {way} along the path on the {model} model at {fmt(job.rate)} Hz: axle "
+        f"error RMS {fmt(fig['rms_axle_error_m'] * 1e3)} mm (max "
+        f"{fmt(fig['max_axle_error_m'] * 1e3)} mm), trailer heading RMS "
+        f"{fmt(fig['rms_trailer_heading_error_rad'] * 1e3)} mrad; largest curvature "
+        f"{fmt(plan.checks['max_curvature_1_m'])} 1/m",
+    )
+    return JobResult(job=job, value=run, columns=run.columns(), sidecar=sidecar, summary=summary)
