@@ -148,3 +148,26 @@ def test_only_the_on_axle_trailer(robot):
     )
     with pytest.raises(ConfigError, match="scenario 2"):
         plan_trailer_path(robot, free, ExpressionTrajectory("t", "0"), t_end=1.0)
+
+
+def test_steering_on_the_towing_dynamics_with_a_heavier_trailer(robot, trailer):
+    import dataclasses
+
+    short = "(10*(t/1.5)**3-15*(t/1.5)**4+6*(t/1.5)**5)"
+    path = ExpressionTrajectory(f"0.4*{short}", f"0.1*{short}**2")
+    plan = plan_trailer_path(robot, trailer, path, t_end=1.5, dt=0.1, step=0.1)
+    heavy = dataclasses.replace(trailer, mass=6.0, inertia=0.18)
+    run = steer_trailer(
+        TrailerSteering(plan),
+        model="dynamic",
+        rate=20.0,
+        step=0.05,
+        settle=0.0,
+        plant_trailer=heavy,
+    )
+    assert run.voltages.shape == (run.t.size, 4)
+    assert run.figures["max_axle_error_m"] < 0.01
+    with pytest.raises(ConfigError, match="rod length and hitches"):
+        steer_trailer(
+            TrailerSteering(plan), plant_trailer=dataclasses.replace(trailer, rod_length=0.5)
+        )
