@@ -118,18 +118,23 @@ class TrailerSteering:
         g_vel = hitch_vel - psi_rate * np.array([-sp * hx - cp * hy, cp * hx - sp * hy])
         return np.array([cp * g_vel[0] + sp * g_vel[1], -sp * g_vel[0] + cp * g_vel[1], psi_rate])
 
-    def command(self, t: float, robot_pose, twist_body, theta: float) -> np.ndarray:
-        """Motor voltages (n,) [V]: the plan's (trailer in tow) plus the velocity loop (F1)."""
+    def command(
+        self, t: float, robot_pose, twist_body, theta: float, period: float = 0.02
+    ) -> np.ndarray:
+        """Motor voltages (n,) [V]: the plan's (trailer in tow) plus the velocity loop (F1).
+
+        ``period`` [s] is the hold: the feedforward is the plan's at t + period/2 (F2).
+        """
         if self._model is None:
             raise ConfigError("voltage steering needs [body] and motors in the robot file")
         nu_d = self.twist(t, robot_pose, theta)
         nu = np.asarray(twist_body, dtype=float)
-        ref = self.plan.sample(t + 0.01)
+        ref = self.plan.sample(t + 0.5 * period)
         vw = ref["robot_velocity"]
         pr = ref["robot_pose"][2]
         cr, sr = math.cos(pr), math.sin(pr)
         nu_ref = np.array([cr * vw[0] + sr * vw[1], -sr * vw[0] + cr * vw[1], vw[2]])
-        u_ff = ref["voltages"] if ref["voltages"] is not None else np.zeros(nu.size + 1)
+        u_ff = ref["voltages"] if ref["voltages"] is not None else np.zeros(self._J.shape[0])
         dtau = self._split @ (self._model.reduced_mass @ (self.kv * (nu_d - nu)))
         dtau = dtau + self._drive.c * (self._J @ (nu - nu_ref))
         return scale_to_limit(u_ff + dtau / self._drive.a, self.max_voltage)[0]
@@ -275,7 +280,7 @@ def steer_trailer(
         else:
             c, s = math.cos(pose[2]), math.sin(pose[2])
             nu = np.array([c * vel[0] + s * vel[1], -s * vel[0] + c * vel[1], vel[2]])
-            u = steering.command(t0, pose, nu, theta)
+            u = steering.command(t0, pose, nu, theta, period)
             volts[k] = u
             if k + 1 == ticks.size:
                 break
