@@ -96,8 +96,8 @@ def test_reversing_converges_closed_loop_on_the_kinematic_model(plan):
     run = steer_trailer(
         TrailerSteering(plan),
         model="kinematic",
-        rate=25.0,
-        step=0.04,
+        rate=20.0,
+        step=0.05,
         settle=0.0,
         initial_offset=(0.0, 0.02, 0.0),
     )
