@@ -88,7 +88,7 @@ def follow_on_testbed(
     data = mujoco.MjData(model)
     bed._place(data, plan.pose[0])
     bed._settle(mujoco, data)
-    qadr, dadr = bed._wheel_qpos, bed._wheel_dof
+    dadr = bed._wheel_dof
     limits = np.array(
         [
             model.actuator_forcerange[i, 1] if model.actuator_forcelimited[i] else np.inf
@@ -133,7 +133,6 @@ def follow_on_testbed(
                 t=float(ticks[k + 1]),
                 kind="non-finite",
             )
-    del qadr
     reference = plan.poses_at(ticks)
     figures = tracking_figures(ticks, rows["pose"], reference, rows["u"], supply, t_end=plan.t_end)
     nan = np.full((ticks.size, n), np.nan)
