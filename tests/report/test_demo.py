@@ -1047,7 +1047,16 @@ def test_scenario_4_follows_row_6(out):
 # -- writing -----------------------------------------------------------------------------------
 
 
-def test_a_failed_write_leaves_no_report(tmp_path, monkeypatch):
+@pytest.fixture
+def kinematics_only(monkeypatch):
+    """build_demo computes §2.2–2.3 only (the other stages announce themselves and add
+    nothing): what the writing tests check does not depend on which sections the report has,
+    and the whole build costs ~7× as much."""
+    for name in ("dynamics", "allocation", "trailers", "towing"):
+        monkeypatch.setattr(getattr(demo_module, name), "pieces", lambda *a, **k: [])
+
+
+def test_a_failed_write_leaves_no_report(tmp_path, monkeypatch, kinematics_only):
     def fail(files):
         raise OSError("disk full")
 
@@ -1068,7 +1077,7 @@ def test_a_failed_computation_writes_nothing(tmp_path, monkeypatch):
     assert not (tmp_path / "new").exists()
 
 
-def test_rebuilding_replaces_the_files(tmp_path, out):
+def test_rebuilding_replaces_the_files(tmp_path, out, kinematics_only):
     target = tmp_path / "again"
     shutil.copytree(out, target)
     before = (target / "fig2_4.csv").read_bytes()
