@@ -177,7 +177,12 @@ def _torque_limit(robot: RobotSpec, wheel_index: int, s: TestbedSettings) -> flo
     motor = robot.motor_of(wheel_index)
     if motor is None:
         return None
-    return motor.stall_torque * motor.gear_ratio
+    # The stall torque at the nominal voltage: the datasheet's, or k_t U_n / R_a (= C_u U_n)
+    # for a motor given by its electrical constants.
+    stall = motor.stall_torque
+    if stall is None:
+        stall = motor.torque_constant_per_volt * motor.nominal_voltage
+    return stall * motor.gear_ratio
 
 
 def _roller_inertia(layout: RollerLayout, mass: float, radius: float) -> np.ndarray:
