@@ -30,6 +30,7 @@ __all__ = [
     "ForwardResult",
     "KinematicModel",
     "LayoutReport",
+    "desaturate",
     "forward_kinematics",
     "inverse_kinematics",
     "inverse_kinematics_world",
@@ -372,6 +373,63 @@ class KinematicModel:
         residual = r - rates[..., list(idx)]
         return ForwardResult(twist_body=nu, rates=rates, residual=residual, known=idx)
 
+    # -- accelerations ---------------------------------------------------------------------
+    def inverse_acceleration(self, twist_dot_body) -> np.ndarray:
+        """Wheel accelerations φ̈ [rad/s²] of a body-frame acceleration ν̇, shape (..., n).
+
+        J_B does not depend on the pose, so differentiating (K4) gives φ̈ = J_B ν̇ exactly
+        (``docs/theory/kinematics.md``), with ν̇ = (v̇x, v̇y, ω̇) the derivative of the body
+        twist components (not the acceleration of G in the world, which adds ω × v).
+
+        Parameters
+        ----------
+        twist_dot_body : array_like, shape (..., 3)
+            (v̇x [m/s²], v̇y [m/s²], ω̇ [rad/s²]).
+
+        Examples
+        --------
+        >>> from mecanum.geometry import preset
+        >>> KinematicModel.of(preset("thesis")).inverse_acceleration([0.0, 0.0, 2.0]).round(9)
+        array([-30.,  30., -30.,  30.])
+        """
+        return self.inverse(as_float_array("twist_dot_body", twist_dot_body, 3))
+
+    def forward_acceleration(self, rate_dots, known: Sequence[int] | None = None) -> np.ndarray:
+        """Body-frame acceleration ν̇ from wheel accelerations φ̈, shape (..., 3).
+
+        The least-squares inverse of :meth:`inverse_acceleration`, (K7) applied to φ̈.
+
+        Parameters
+        ----------
+        rate_dots : array_like, shape (..., k)
+            φ̈ [rad/s²] of the known wheels, in the order of ``known``.
+        known : sequence of int, optional
+            0-based indices of the wheels given; default **all wheels** (least squares,
+            as WPILib's ``toChassisAccelerations``), unlike :meth:`forward`, whose default
+            is the thesis' first three.
+
+        Returns
+        -------
+        ndarray, shape (..., 3)
+            (v̇x [m/s²], v̇y [m/s²], ω̇ [rad/s²]).
+
+        Raises
+        ------
+        SingularConfigurationError
+            When the wheels given cannot determine the motion.
+
+        Examples
+        --------
+        >>> from mecanum.geometry import preset
+        >>> model = KinematicModel.of(preset("thesis"))
+        >>> model.forward_acceleration([-30.0, 30.0, -30.0, 30.0]).round(12) + 0.0
+        array([0., 0., 2.])
+        """
+        idx = tuple(range(self.n_wheels)) if known is None else self._check_known(known)
+        P = self.solver(idx)
+        r = as_float_array("rate_dots", rate_dots, len(idx))
+        return np.einsum("ij,...j->...i", P, r)
+
     def least_squares(self, rates) -> ForwardResult:
         """Least-squares twist from all wheel rates, with the residual, (K7)."""
         return self.forward(rates, known=tuple(range(self.n_wheels)))
@@ -403,6 +461,55 @@ class KinematicModel:
                 singular_values=tuple(float(x) for x in s), condition_number=float(cond),
                 length_scale=self.length_scale, uncontrolled=unctl, compatibility=left)
         return self._report
+
+
+def desaturate(rates, max_rate) -> np.ndarray:
+    """Wheel rates scaled down together so that none exceeds its limit.
+
+    If any |rate_i| exceeds ``max_rate_i``, every rate is multiplied by the same factor
+    1 / max_i(|rate_i| / max_rate_i), so that the largest ratio becomes exactly 1 and the
+    direction of the motion (the ratios between the wheels) is kept; otherwise the rates
+    are returned unchanged (WPILib's ``MecanumDriveWheelSpeeds.desaturate``, with a limit
+    per wheel allowed).
+
+    Parameters
+    ----------
+    rates : array_like, shape (..., n)
+        Wheel rates (any unit: rad/s, or surface speeds in m/s); leading axes are batches,
+        each row scaled on its own.
+    max_rate : float or array_like, shape (n,)
+        The limit, > 0, in the unit of ``rates``: one for every wheel, or one per wheel.
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+        A new array; ``rates`` is never modified.
+
+    Raises
+    ------
+    ConfigError
+        When a limit is not > 0 or not finite, or ``max_rate`` has the wrong length.
+    ShapeError
+        When ``rates`` is a scalar.
+
+    Examples
+    --------
+    >>> desaturate([5.0, 6.0, 4.0, -7.0], 5.5).round(6)
+    array([ 3.928571,  4.714286,  3.142857, -5.5     ])
+    >>> desaturate([1.0, -2.0, 0.5], 3.0)
+    array([ 1. , -2. ,  0.5])
+    """
+    r = np.array(rates, dtype=float)
+    if r.ndim == 0:
+        raise ShapeError(f"rates must have shape (..., n), got a scalar {r}")
+    limit = np.asarray(max_rate, dtype=float)
+    if limit.ndim > 1 or (limit.ndim == 1 and limit.shape[0] != r.shape[-1]):
+        raise ConfigError(f"max_rate must be one number or one per wheel ({r.shape[-1]}), "
+                          f"got shape {limit.shape}")
+    if not np.all(np.isfinite(limit) & (limit > 0)):
+        raise ConfigError(f"max_rate must be > 0 and finite, got {limit.tolist()}")
+    ratio = np.max(np.abs(r) / limit, axis=-1, keepdims=True)
+    return np.where(ratio > 1.0, r / np.maximum(ratio, 1.0), r)
 
 
 def inverse_kinematics(robot: RobotSpec, twist_body) -> np.ndarray:

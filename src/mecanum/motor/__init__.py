@@ -1,5 +1,8 @@
 """DC motors with an optional gearbox: from the datasheet or from the electrical constants.
 
+The common competition and research motors are named presets (:mod:`mecanum.motor.catalog`,
+:func:`motor_preset`); a robot file selects one with ``[motor] preset = "neo"``.
+
 A permanent-magnet DC motor is stored by its electrical constants — armature
 resistance R_a, torque constant k_t, back-EMF constant k_e, nominal voltage
 U_n — and a gearbox of ratio N (motor turns per wheel turn) and efficiency η.
@@ -38,7 +41,16 @@ from mecanum.errors import ConfigError
 if TYPE_CHECKING:
     from mecanum.geometry import RobotSpec
 
-__all__ = ["COULOMB_SMOOTHING", "MAXON_DCX16S", "DriveFriction", "DriveGains", "MotorSpec"]
+__all__ = [
+    "COULOMB_SMOOTHING",
+    "MAXON_DCX16S",
+    "REV_NEO",
+    "DriveFriction",
+    "DriveGains",
+    "MotorSpec",
+    "motor_preset",
+    "motor_preset_names",
+]
 
 #: Default smoothing rate ω_s [rad/s] of the Coulomb friction tanh(φ̇/ω_s): the friction
 #: torque reaches 76 % of its value at 1 rad/s, a few encoder counts per second.
@@ -367,27 +379,6 @@ class MotorSpec:
         return (motor_torque + self.speed_constant * n * wheel_rate) / self.torque_constant_per_volt
 
 
-#: Maxon DCX 16 S, 6 V winding, as quoted in thesis section 2.5.
-MAXON_DCX16S = MotorSpec(
-    nominal_voltage=6.0,
-    nominal_torque=4.04e-3,
-    nominal_speed=506.8,
-    stall_torque=10.5e-3,
-)
-
-
-#: REV Robotics NEO brushless motor (REV-21-1650), from its datasheet at 12 V: free speed
-#: 5676 rpm at 1.8 A free current, stall torque 2.6 N·m at 105 A. R_a = 12 V / 105 A;
-#: k_t = 2.6 N·m / 105 A; k_e from the free speed after the resistive drop of the free
-#: current, (12 V − 1.8 A·R_a) / 594.4 rad/s. No gearbox (give ``gear_ratio`` with
-#: ``dataclasses.replace``).
-REV_NEO = MotorSpec(
-    nominal_voltage=12.0,
-    resistance=12.0 / 105.0,
-    torque_constant=2.6 / 105.0,
-    back_emf_constant=(12.0 - 1.8 * 12.0 / 105.0) / (5676.0 * 2.0 * math.pi / 60.0),
-)
-
 @dataclass(frozen=True, slots=True)
 class DriveFriction:
     """Friction at each wheel: smoothed Coulomb plus viscous.
@@ -500,3 +491,8 @@ class DriveGains:
         if self.friction is not None:
             tau = tau - self.friction.torque(r)
         return tau
+
+
+# The named motors live in the catalog, the one place of their datasheet figures; they are
+# importable from here as they always were (the catalog needs MotorSpec, defined above).
+from mecanum.motor.catalog import MAXON_DCX16S, REV_NEO, motor_preset, motor_preset_names  # noqa: E402
