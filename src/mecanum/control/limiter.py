@@ -90,11 +90,13 @@ class SpeedLimiter:
         if acc is not None:
             neg, pos, dec, dec_rev = acc
             if neg > pos:
-                problems.append(f"max_acceleration_reverse ({neg}) must be <= max_acceleration "
-                                f"({pos})")
+                problems.append(
+                    f"max_acceleration_reverse ({neg}) must be <= max_acceleration ({pos})"
+                )
             if dec > dec_rev:
-                problems.append(f"max_deceleration ({dec}) must be <= max_deceleration_reverse "
-                                f"({dec_rev})")
+                problems.append(
+                    f"max_deceleration ({dec}) must be <= max_deceleration_reverse ({dec_rev})"
+                )
         jerk = self._jerk()
         if jerk is not None and jerk[0] > jerk[1]:
             problems.append(f"min_jerk ({jerk[0]}) must be <= max_jerk ({jerk[1]})")

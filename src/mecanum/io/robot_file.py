@@ -22,6 +22,7 @@ A robot file (schema 1)::
     [wheels.motor]               # optional: this wheel's own drive
     ...
     [motor]                      # optional: the drive of every other wheel
+    # preset = "neo"             # a motor of the catalog, instead of the values below
     nominal_voltage_V = 6.0      # U_n, and either the datasheet values ...
     nominal_torque_Nm = 4.04e-3
     nominal_speed_rad_s = 506.8
@@ -99,7 +100,9 @@ _MOTOR_DATASHEET = _required("motor", "datasheet")
 _MOTOR_ELECTRICAL = _required("motor", "electrical")
 _MOTOR_ELECTRICAL_OPTIONAL = _optional("motor", "electrical_optional")
 _MOTOR_OPTIONAL = _optional("motor", "optional")
-_MOTOR_KEYS = tuple(robot_file_keys("motor"))
+# ``preset`` names a motor of the catalog (mecanum.motor.catalog) instead of giving its
+# values: it sets no field of MotorSpec, so it is not in ROBOT_KEYS (the spec fields' table).
+_MOTOR_KEYS = (*robot_file_keys("motor"), "preset")
 _TOP_KEYS = tuple(robot_file_keys(""))
 _DEGREE_KEYS = {k.key for k in ROBOT_KEYS if k.unit == "deg"}
 
@@ -362,6 +365,8 @@ def _motor(raw: Any, where: str, report) -> MotorSpec | None:
         report(f"{where}motor must be a table ([motor]), got {_show(raw)}")
         return None
     _unknown_keys(raw, _MOTOR_KEYS, f"{where}motor: unknown key", report)
+    if "preset" in raw:
+        return _motor_preset(raw, where, report)
     sheet = [k for k in _MOTOR_DATASHEET if k in raw]
     elec = [k for k in (*_MOTOR_ELECTRICAL, *_MOTOR_ELECTRICAL_OPTIONAL) if k in raw]
     if sheet and elec:
@@ -397,6 +402,37 @@ def _motor(raw: Any, where: str, report) -> MotorSpec | None:
     kwargs, bad = _numbers(raw, required, optional, where, "motor.", report)
     # MotorSpec names the keys without the table: "nominal_voltage_V must be > 0, ...".
     return _build(MotorSpec, kwargs, bad, report, f"{where}motor.")
+
+
+def _motor_preset(raw: Mapping[str, Any], where: str, report) -> MotorSpec | None:
+    """A motor of the catalog (``preset = "neo"``), its optional keys replacing the preset's."""
+    import dataclasses
+
+    from mecanum.motor.catalog import MOTOR_PRESETS, unknown_preset_message
+
+    name = raw["preset"]
+    values = [k for k in (*_MOTOR_VOLTAGE, *_MOTOR_DATASHEET, *_MOTOR_ELECTRICAL,
+                          *_MOTOR_ELECTRICAL_OPTIONAL) if k in raw]  # fmt: skip
+    ok = True
+    if values:
+        ok = False
+        report(
+            f"{where}motor: give either preset or the motor's own values, not both; got preset "
+            f"and {', '.join(values)} (beside a preset only {', '.join(_MOTOR_OPTIONAL)} may be "
+            "given)"
+        )
+    if not isinstance(name, str):
+        report(f"{where}motor.preset must be a string, got {_show(name)}")
+        ok = False
+    elif name not in MOTOR_PRESETS:
+        report(f"{where}motor.preset: {unknown_preset_message(name)}")
+        ok = False
+    kwargs, bad = _numbers(raw, {}, _MOTOR_OPTIONAL, where, "motor.", report)
+    if not ok or bad:
+        return None
+    base = MOTOR_PRESETS[name].spec
+    return _build(lambda **kw: dataclasses.replace(base, **kw), kwargs, bad, report,
+                  f"{where}motor.")  # fmt: skip
 
 
 def _wheel(index: int, raw: Any, report) -> WheelSpec | None:
