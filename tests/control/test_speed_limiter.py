@@ -8,6 +8,7 @@ direction, with the asymmetric limits. The same cases, in mecanum's names.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -99,7 +100,7 @@ def test_a_run_of_commands_reaches_the_target_at_the_acceleration_limit():
         sent.append(v)
     assert sent[24] == pytest.approx(1.0, abs=EXACT)
     assert sent[10] == pytest.approx(0.44, abs=EXACT)
-    assert all(b - a <= 0.04 + EXACT for a, b in zip(sent, sent[1:]))
+    assert all(b - a <= 0.04 + EXACT for a, b in itertools.pairwise(sent))
 
 
 @pytest.mark.parametrize(

@@ -7,8 +7,8 @@ import dataclasses
 import math
 
 import pytest
-from cli_support import assert_input_error, robot_file
 
+from cli_support import assert_input_error, robot_file
 from mecanum.errors import ConfigError
 from mecanum.io.robot_file import parse_robot_toml, robot_to_toml
 from mecanum.motor import MAXON_DCX16S, REV_NEO, motor_preset, motor_preset_names
