@@ -147,7 +147,7 @@ def to_urdf(robot: RobotSpec, *, rollers: int = ROLLERS) -> str:
     root = urdf.write_xml()
     root = root.getroot() if hasattr(root, "getroot") else root
     root.insert(0, etree.Comment(
-        f" robot {robot.name!r}, exported by mecanum {__version__} (mecanum export --to urdf): "
+        f" robot {robot.name!r}, exported by mecanum {__version__} (mecanum export, to urdf): "
         "base_link at the centre of mass G on the ground; one continuous joint per wheel, "
         "named as the wheel, axis +y = the axle (positive rolls the wheel forward); rollers "
         "on each wheel say its roller angle "))  # fmt: skip
