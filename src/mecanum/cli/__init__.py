@@ -43,6 +43,7 @@ from collections.abc import Callable, Sequence
 from mecanum.cli import (
     allocate,
     bench,
+    convert,
     demo,
     dynamics,
     kinematics,
@@ -87,6 +88,7 @@ _COMMAND_MODULES = (
     report,
     serve,
     bench,
+    convert,
 )
 
 

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from mecanum.jobs.allocation import AllocateJob
 from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
+from mecanum.jobs.convert import ExportJob, ImportJob
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
 from mecanum.jobs.output import write_result
@@ -30,7 +31,9 @@ __all__ = [
     "JOBS",
     "AllocateJob",
     "EquationsJob",
+    "ExportJob",
     "ForwardJob",
+    "ImportJob",
     "InverseJob",
     "Job",
     "JobInputError",
@@ -68,6 +71,8 @@ JOBS: dict[str, type[Job]] = {
         VerifyJob,
         MountingJob,
         TestbedJob,
+        ExportJob,
+        ImportJob,
     )
 }
 
