@@ -96,8 +96,9 @@ def export_robot(
         return to_wpilib_python(robot) if language == "python" else to_wpilib_java(robot)
     if target == "roadrunner":
         if counts_per_rev is None:
-            raise ConfigError("Road Runner's parameters need the encoder counts per motor "
-                              "revolution")
+            raise ConfigError(
+                "Road Runner's parameters need the encoder counts per motor revolution"
+            )
         return to_roadrunner(robot, counts_per_rev, units)
     if target == "ros2-mecanum":
         return to_ros2_mecanum(robot, base_frame)

@@ -95,16 +95,17 @@ def mecanum_layout(
     problems: list[str] = []
     name = robot.name
     if robot.n_wheels != 4:
-        raise ConfigError(f"{tool} takes four Mecanum wheels; robot {name!r} has "
-                          f"{robot.n_wheels}")
+        raise ConfigError(f"{tool} takes four Mecanum wheels; robot {name!r} has {robot.n_wheels}")
     w = robot.wheels
     scale = max(max(abs(x.x), abs(x.y)) for x in w)
     d1 = w[0].roller_angle
     want = d1 if roller_angle is None else roller_angle
     for i, (wheel, sign) in enumerate(zip(w, _PATTERN, strict=True), 1):
         if abs(math.sin(wheel.heading)) > SAME or math.cos(wheel.heading) < 0:
-            problems.append(f"wheel {i} ({wheel.name}): heading_deg must be 0 for {tool}, "
-                            f"got {math.degrees(wheel.heading):.6g}")
+            problems.append(
+                f"wheel {i} ({wheel.name}): heading_deg must be 0 for {tool}, "
+                f"got {math.degrees(wheel.heading):.6g}"
+            )
         if abs(wheel.roller_angle - sign * want) > SAME:
             problems.append(
                 f"wheel {i} ({wheel.name}): {tool} assumes roller angles "
@@ -121,11 +122,15 @@ def mecanum_layout(
     if rectangle and not problems:
         tol = SAME * scale
         if abs(w[0].x - w[1].x) > tol or abs(w[2].x - w[3].x) > tol:
-            problems.append(f"{tool}: the front wheels (1, 2) and the rear wheels (3, 4) must "
-                            "each share an axle (equal x_m)")
+            problems.append(
+                f"{tool}: the front wheels (1, 2) and the rear wheels (3, 4) must "
+                "each share an axle (equal x_m)"
+            )
         if abs(w[0].y - w[2].y) > tol or abs(w[1].y - w[3].y) > tol:
-            problems.append(f"{tool}: the left wheels (1, 3) and the right wheels (2, 4) must "
-                            "each share a track (equal y_m)")
+            problems.append(
+                f"{tool}: the left wheels (1, 3) and the right wheels (2, 4) must "
+                "each share a track (equal y_m)"
+            )
         l1, l2, dl, dr = w[0].x, -w[2].x, w[0].y, -w[1].y
         if not problems and symmetric and (abs(l1 - l2) > tol or abs(dl - dr) > tol):
             problems.append(
@@ -193,8 +198,10 @@ def omni_layout(robot: RobotSpec, tool: str = "omni_wheel_drive_controller") -> 
             problems.append(f"wheel {i} ({x.name}): radius {x.radius:g} m differs from wheel 1's "
                             f"{r0:g} m; {tool} takes one wheel radius")  # fmt: skip
         if abs(dist[i - 1] - rho) > SAME * rho:
-            problems.append(f"wheel {i} ({x.name}) is {dist[i - 1]:.6g} m from G, wheel 1 "
-                            f"{rho:.6g} m; {tool} needs every wheel at robot_radius")
+            problems.append(
+                f"wheel {i} ({x.name}) is {dist[i - 1]:.6g} m from G, wheel 1 "
+                f"{rho:.6g} m; {tool} needs every wheel at robot_radius"
+            )
     order = sorted(range(n), key=lambda k: (angles[k] - angles[0]) % (2 * math.pi))
     step = 2 * math.pi / n
     for k, idx in enumerate(order):
@@ -202,7 +209,8 @@ def omni_layout(robot: RobotSpec, tool: str = "omni_wheel_drive_controller") -> 
         if abs(gap - k * step) > 1e-9:
             problems.append(
                 f"{tool} needs the wheels evenly spaced ({math.degrees(step):.6g}° apart); "
-                f"wheel {idx + 1} ({w[idx].name}) is at {math.degrees(angles[idx]):.6g}°")
+                f"wheel {idx + 1} ({w[idx].name}) is at {math.degrees(angles[idx]):.6g}°"
+            )
             break
     signs = []
     if not problems:
@@ -218,7 +226,8 @@ def omni_layout(robot: RobotSpec, tool: str = "omni_wheel_drive_controller") -> 
                 problems.append(
                     f"wheel {idx + 1} ({w[idx].name}) must roll along the tangent of the "
                     f"circle (heading_deg {math.degrees(a) - 90:.6g} or "
-                    f"{math.degrees(a) + 90:.6g}), got {math.degrees(w[idx].heading):.6g}")
+                    f"{math.degrees(a) + 90:.6g}), got {math.degrees(w[idx].heading):.6g}"
+                )
     if problems:
         raise ConfigError(problems=[f"robot {robot.name!r}: {p}" for p in problems])
     return OmniLayout(order=tuple(order), wheel_offset=angles[order[0]], robot_radius=rho,

@@ -99,8 +99,10 @@ def feedforward_gains(robot: RobotSpec, friction: DriveFriction | None = None) -
     """
     missing = robot.wheels_without_motor()
     if missing:
-        raise ConfigError(f"robot {robot.name!r}: feedforward gains need a motor for every "
-                          f"wheel; wheels {', '.join(map(str, missing))} have none")
+        raise ConfigError(
+            f"robot {robot.name!r}: feedforward gains need a motor for every "
+            f"wheel; wheels {', '.join(map(str, missing))} have none"
+        )
     dyn = DynamicModel(robot)
     J = dyn.kinematics.jacobian
     motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
@@ -110,16 +112,16 @@ def feedforward_gains(robot: RobotSpec, friction: DriveFriction | None = None) -
     kt = np.array([m.torque_constant for m in motors])
     ra = np.array([m.resistance for m in motors])
     ke = np.array([m.back_emf_constant for m in motors])
-    volts_per_torque = ra / (eta * n_ratio * kt)          # U per wheel torque [V/(N·m)]
+    volts_per_torque = ra / (eta * n_ratio * kt)  # U per wheel torque [V/(N·m)]
     kv = ke * n_ratio / radius
     tau_c = 0.0 if friction is None else friction.coulomb
     ks = volts_per_torque * tau_c
-    split = J @ np.linalg.pinv(J.T @ J)                    # least-norm τ of J_Bᵀ τ = b
+    split = J @ np.linalg.pinv(J.T @ J)  # least-norm τ of J_Bᵀ τ = b
 
     def ka(direction) -> np.ndarray:
         nu_dot = np.asarray(direction, dtype=float)
         tau = split @ (dyn.reduced_mass @ nu_dot)
-        surface = radius * (J @ nu_dot)                    # R φ̈ [m/s²]
+        surface = radius * (J @ nu_dot)  # R φ̈ [m/s²]
         with np.errstate(divide="ignore", invalid="ignore"):
             out = volts_per_torque * tau / surface
         return np.where(np.abs(surface) > 1e-12 * np.abs(surface).max(), out, np.nan)

@@ -74,8 +74,10 @@ def roadrunner_parameters(robot: RobotSpec, counts_per_rev: float, units: str = 
     # cot δ; exactly 1 for the usual 45° (cos and sin of π/4 differ in the last bit).
     lateral = 1.0 if abs(delta - math.pi / 4) < 1e-15 else math.cos(delta) / math.sin(delta)
     if not lateral > 0:
-        raise ConfigError(f"robot {robot.name!r}: Road Runner needs 0° < δ1 < 90° (a "
-                          f"positive lateralMultiplier), got {math.degrees(delta):.6g}°")
+        raise ConfigError(
+            f"robot {robot.name!r}: Road Runner needs 0° < δ1 < 90° (a "
+            f"positive lateralMultiplier), got {math.degrees(delta):.6g}°"
+        )
     motor = robot.motor_of(0)
     ratio = motor.gear_ratio if motor is not None else 1.0
     ticks_per_wheel_rev = counts_per_rev * ratio
@@ -96,7 +98,7 @@ def roadrunner_parameters(robot: RobotSpec, counts_per_rev: float, units: str = 
         # V per (unit/s) of surface speed, times unit per tick: V per tick/s.
         out["kS"] = m["kS"]
         out["kV"] = m["kV"] * unit * in_per_tick
-        out["kA"] = m["kA"] * unit * in_per_tick
+        out["kA"] = m["kA"][0] * unit * in_per_tick  # G central: one kA for every wheel
         out["maxWheelVel"] = m["free_speed"] / unit
     return out
 
@@ -163,10 +165,10 @@ def read_roadrunner(text: str, *, ticks_per_wheel_rev: float, units: str = "in",
     unit = LENGTH_UNITS[units]
     in_per_tick = values["inPerTick"]
     lateral = in_per_tick / values["lateralInPerTick"]
-    track = values["trackWidthTicks"] * in_per_tick * unit          # T [m]
+    track = values["trackWidthTicks"] * in_per_tick * unit  # T [m]
     radius = in_per_tick * ticks_per_wheel_rev / (2 * math.pi) * unit
     delta = math.atan2(1.0, lateral)
-    half = track / (lateral + 1.0)                                   # l = d: T = l (L + 1)
+    half = track / (lateral + 1.0)  # l = d: T = l (L + 1)
     wheels = tuple(
         WheelSpec(name=n, x=sx * half, y=sy * half, radius=radius, roller_angle=s * delta)
         for n, sx, sy, s in (("front_left", 1, 1, 1), ("front_right", 1, -1, -1),

@@ -71,12 +71,11 @@ def ros2_mecanum_parameters(robot: RobotSpec, base_frame=(0.0, 0.0, 0.0)) -> dic
     """
     lay = mecanum_layout(robot, "mecanum_drive_controller")
     bx, by, bt = (float(v) for v in base_frame)
-    cx, cy = (lay.l1 - lay.l2) / 2, (lay.d1 - lay.d2) / 2       # the wheels' centre C from G
+    cx, cy = (lay.l1 - lay.l2) / 2, (lay.d1 - lay.d2) / 2  # the wheels' centre C from G
     return {
         "joints": {role: robot.wheels[i].name for role, i in _ORDER},
         "wheels_radius": lay.radius,
-        "sum_of_robot_center_projection_on_X_Y_axis": (lay.l1 + lay.l2) / 2
-        + (lay.d1 + lay.d2) / 2,
+        "sum_of_robot_center_projection_on_X_Y_axis": (lay.l1 + lay.l2) / 2 + (lay.d1 + lay.d2) / 2,
         "base_frame_offset": {"x": bx - cx, "y": by - cy, "theta": bt},
     }
 
@@ -92,7 +91,8 @@ def to_ros2_mecanum(robot: RobotSpec, base_frame=(0.0, 0.0, 0.0), *,
     """
     p = ros2_mecanum_parameters(robot, base_frame)
     off = p["base_frame_offset"]
-    lines = _header(robot, "mecanum_drive_controller") + [
+    lines = [
+        *_header(robot, "mecanum_drive_controller"),
         "# base_frame_offset is the pose of base_frame_id in the wheels' centre frame (the",
         "# controller's code; mecanum's docs/conventions.md), here with base_frame_id at",
         f"# ({yaml_num(base_frame[0])}, {yaml_num(base_frame[1])}) m from the centre of mass G.",
@@ -125,7 +125,8 @@ def to_ros2_omni(robot: RobotSpec, *, controller: str = "omni_wheel_drive_contro
     lay = omni_layout(robot)
     names = [robot.wheels[i].name for i in lay.order]
     inverted = [n for n, s in zip(names, lay.signs, strict=True) if s < 0]
-    lines = _header(robot, "omni_wheel_drive_controller") + [
+    lines = [
+        *_header(robot, "omni_wheel_drive_controller"),
         "# The controller's positive wheel rate rolls a wheel along the clockwise tangent",
         "# (heading = polar angle - 90 deg).",
     ]
@@ -187,8 +188,10 @@ def read_ros2_mecanum(text: str, *, controller: str | None = None, name: str = "
     except (KeyError, TypeError) as exc:
         raise ConfigError(f"ROS 2 mecanum_drive_controller parameters: {exc} missing") from None
     if abs(float(off.get("theta", 0.0))) > 0:
-        raise ConfigError("ROS 2 mecanum_drive_controller parameters: a rotated base frame "
-                          "(base_frame_offset.theta ≠ 0) has no mecanum robot file")
+        raise ConfigError(
+            "ROS 2 mecanum_drive_controller parameters: a rotated base frame "
+            "(base_frame_offset.theta ≠ 0) has no mecanum robot file"
+        )
     ox, oy = float(off.get("x", 0.0)), float(off.get("y", 0.0))
     half = k / 2
     wheels = {}

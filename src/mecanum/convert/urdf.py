@@ -24,6 +24,7 @@ link's origin. Positions, the chassis' J_Gzz about G and each wheel's J_w33 and 
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 from dataclasses import dataclass, field
@@ -97,12 +98,20 @@ def to_urdf(robot: RobotSpec, *, rollers: int = ROLLERS) -> str:
     body_links = [yd.Link(name="base_link")]
     if robot.body is not None:
         j = robot.body.inertia
-        body_links[0] = yd.Link(name="base_link", inertial=yd.Inertial(
-            origin=np.eye(4), mass=robot.body.mass, inertia=np.diag([j / 2, j / 2, j])))
+        body_links[0] = yd.Link(
+            name="base_link",
+            inertial=yd.Inertial(
+                origin=np.eye(4), mass=robot.body.mass, inertia=np.diag([j / 2, j / 2, j])
+            ),
+        )
     span = max(max(abs(w.x), abs(w.y)) for w in robot.wheels)
-    body_links[0].visuals.append(yd.Visual(
-        name="chassis", origin=_frame((0, 0, max(w.radius for w in robot.wheels))),
-        geometry=yd.Geometry(box=yd.Box(size=np.array([2 * span, 2 * span, 0.02 * span])))))
+    body_links[0].visuals.append(
+        yd.Visual(
+            name="chassis",
+            origin=_frame((0, 0, max(w.radius for w in robot.wheels))),
+            geometry=yd.Geometry(box=yd.Box(size=np.array([2 * span, 2 * span, 0.02 * span]))),
+        )
+    )
     all_links, joints = list(body_links), []
     for w, link in zip(robot.wheels, links, strict=True):
         width = 0.5 * w.radius
@@ -110,17 +119,31 @@ def to_urdf(robot: RobotSpec, *, rollers: int = ROLLERS) -> str:
         along_axle = _frame((0, 0, 0), _rot_x(math.pi / 2))
         inertial = None
         if w.mass > 0 or w.inertia_axle > 0 or w.inertia_vertical > 0:
-            inertial = yd.Inertial(origin=np.eye(4), mass=w.mass, inertia=np.diag(
-                [w.inertia_vertical, w.inertia_axle, w.inertia_vertical]))
-        all_links.append(yd.Link(
-            name=link, inertial=inertial,
-            visuals=[yd.Visual(name=f"{w.name}_visual", origin=along_axle, geometry=cyl)],
-            collisions=[yd.Collision(name=f"{w.name}_collision", origin=along_axle,
-                                     geometry=cyl)]))
-        joints.append(yd.Joint(
-            name=w.name, type="continuous", parent="base_link", child=link,
-            origin=_frame((w.x, w.y, w.radius), _rot_z(w.heading)),
-            axis=np.array([0.0, 1.0, 0.0])))
+            inertial = yd.Inertial(
+                origin=np.eye(4),
+                mass=w.mass,
+                inertia=np.diag([w.inertia_vertical, w.inertia_axle, w.inertia_vertical]),
+            )
+        all_links.append(
+            yd.Link(
+                name=link,
+                inertial=inertial,
+                visuals=[yd.Visual(name=f"{w.name}_visual", origin=along_axle, geometry=cyl)],
+                collisions=[
+                    yd.Collision(name=f"{w.name}_collision", origin=along_axle, geometry=cyl)
+                ],
+            )
+        )
+        joints.append(
+            yd.Joint(
+                name=w.name,
+                type="continuous",
+                parent="base_link",
+                child=link,
+                origin=_frame((w.x, w.y, w.radius), _rot_z(w.heading)),
+                axis=np.array([0.0, 1.0, 0.0]),
+            )
+        )
         r_roller = 0.2 * w.radius
         rho = w.radius - r_roller
         s = np.array([math.sin(w.roller_angle), -math.cos(w.roller_angle), 0.0])
@@ -131,13 +154,30 @@ def to_urdf(robot: RobotSpec, *, rollers: int = ROLLERS) -> str:
             # the roller's frame: z along its axis, x outwards
             frame = np.column_stack([radial, np.cross(axis, radial), axis])
             roller = f"{w.name}_roller_{k + 1}"
-            all_links.append(yd.Link(name=f"{roller}_link", visuals=[yd.Visual(
-                name=f"{roller}_visual", origin=np.eye(4),
-                geometry=yd.Geometry(cylinder=yd.Cylinder(radius=r_roller,
-                                                          length=0.6 * w.radius)))]))
-            joints.append(yd.Joint(
-                name=roller, type="continuous", parent=link, child=f"{roller}_link",
-                origin=_frame(rho * radial, frame), axis=np.array([0.0, 0.0, 1.0])))
+            all_links.append(
+                yd.Link(
+                    name=f"{roller}_link",
+                    visuals=[
+                        yd.Visual(
+                            name=f"{roller}_visual",
+                            origin=np.eye(4),
+                            geometry=yd.Geometry(
+                                cylinder=yd.Cylinder(radius=r_roller, length=0.6 * w.radius)
+                            ),
+                        )
+                    ],
+                )
+            )
+            joints.append(
+                yd.Joint(
+                    name=roller,
+                    type="continuous",
+                    parent=link,
+                    child=f"{roller}_link",
+                    origin=_frame(rho * radial, frame),
+                    axis=np.array([0.0, 0.0, 1.0]),
+                )
+            )
     urdf = yd.URDF(robot=yd.Robot(name=robot.name, links=all_links, joints=joints),
                    build_scene_graph=False, load_meshes=False)  # fmt: skip
     from lxml import etree  # yourdfpy's XML library
@@ -151,8 +191,9 @@ def to_urdf(robot: RobotSpec, *, rollers: int = ROLLERS) -> str:
         "base_link at the centre of mass G on the ground; one continuous joint per wheel, "
         "named as the wheel, axis +y = the axle (positive rolls the wheel forward); rollers "
         "on each wheel say its roller angle "))  # fmt: skip
-    return etree.tostring(root, xml_declaration=True, pretty_print=True,
-                          encoding="utf-8").decode("utf-8")
+    return etree.tostring(root, xml_declaration=True, pretty_print=True, encoding="utf-8").decode(
+        "utf-8"
+    )
 
 
 @dataclass(frozen=True)
@@ -234,19 +275,25 @@ def from_urdf(source: str | os.PathLike, *, roller_angles_deg=None, wheel_radius
     """
     yd = _yourdfpy()
     where = str(source)
+    if not os.path.isfile(where):
+        raise ConfigError(f"{where}: no such file")
+    # yourdfpy logs what it could not parse before it tries again; the error says it once.
+    log = logging.getLogger("yourdfpy")
+    level = log.level
+    log.setLevel(logging.CRITICAL)
     try:
         urdf = yd.URDF.load(where, build_scene_graph=False, load_meshes=False,
                             load_collision_meshes=False)  # fmt: skip
-    except FileNotFoundError:
-        raise InputError(f"{where}: no such file", kind="input") from None
     except Exception as exc:  # yourdfpy raises its own errors and lxml's
-        raise InputError(f"{where}: not a URDF yourdfpy can read: {exc}", kind="input") from None
+        raise ConfigError(f"{where}: not a URDF yourdfpy can read: {exc}") from None
+    finally:
+        log.setLevel(level)
     joints = list(urdf.robot.joints)
     link_map = {link.name: link for link in urdf.robot.links}
     children = {j.child for j in joints}
     roots = [link.name for link in urdf.robot.links if link.name not in children]
     if not roots:
-        raise InputError(f"{where}: no root link (every link is a joint's child)", kind="input")
+        raise ConfigError(f"{where}: no root link (every link is a joint's child)")
     T = {roots[0]: np.eye(4)}
     pending = list(joints)
     while pending:
@@ -267,12 +314,14 @@ def from_urdf(source: str | os.PathLike, *, roller_angles_deg=None, wheel_radius
     wheel_links = {j.child for j, _ in candidates}
     wheels = [(j, a) for j, a in candidates if j.parent not in wheel_links]
     if not wheels:
-        raise InputError(
-            f"{where}: no wheel joints (continuous or revolute joints with a horizontal "
-            "axis); mecanum needs at least 3", kind="input")  # fmt: skip
+        raise ConfigError(
+            f"{where}: no wheel joints (continuous or revolute joints with a "
+            "horizontal axis); mecanum needs at least 3"
+        )
     if roller_angles_deg is not None and len(roller_angles_deg) != len(wheels):
-        raise InputError(f"{where}: {len(roller_angles_deg)} roller angles given for "
-                         f"{len(wheels)} wheel joints", kind="input")  # fmt: skip
+        raise ConfigError(
+            f"{where}: {len(roller_angles_deg)} roller angles given for {len(wheels)} wheel joints"
+        )
     subtree: dict[str, list[str]] = {}
     for j, _ in wheels:
         members, frontier = [j.child], [j.child]
@@ -294,8 +343,10 @@ def from_urdf(source: str | os.PathLike, *, roller_angles_deg=None, wheel_radius
     else:
         com = T[roots[0]][:3, 3].copy()
         body = None
-        warnings.append(f"{where}: no inertials on the chassis links: G is taken at the "
-                        f"origin of {roots[0]!r} and the robot file has no [body]")
+        warnings.append(
+            f"{where}: no inertials on the chassis links: G is taken at the "
+            f"origin of {roots[0]!r} and the robot file has no [body]"
+        )
     specs = []
     for index, (j, axle) in enumerate(wheels):
         Tw = T[j.child]
@@ -313,8 +364,10 @@ def from_urdf(source: str | os.PathLike, *, roller_angles_deg=None, wheel_radius
         else:
             delta = _roller_angle(joints, j, T, centre, axle, e1)
             if delta is None:
-                problems.append(f"{where}: wheel joint {j.name!r} has no roller joints to "
-                                "take the roller angle from; give the roller angles")
+                problems.append(
+                    f"{where}: wheel joint {j.name!r} has no roller joints to "
+                    "take the roller angle from; give the roller angles"
+                )
                 continue
         mass = j33 = j22 = 0.0
         parts = [p for p in (_inertia_in_base(link_map[n], T[n]) for n in subtree[j.name])
@@ -329,15 +382,18 @@ def from_urdf(source: str | os.PathLike, *, roller_angles_deg=None, wheel_radius
             radius=float(radius), roller_angle=delta, heading=heading, mass=mass,
             inertia_axle=max(j33, 0.0), inertia_vertical=max(j22, 0.0)))  # fmt: skip
     if problems:
-        raise InputError(problems=problems, kind="input")
+        raise ConfigError(problems=problems)
     order = _wheel_order(specs)
     specs = [specs[i] for i in order]
     try:
-        robot = RobotSpec(name=name or urdf.robot.name or "urdf", wheels=tuple(specs),
-                          body=body, description=f"imported from {os.path.basename(where)}")
+        robot = RobotSpec(
+            name=name or urdf.robot.name or "urdf",
+            wheels=tuple(specs),
+            body=body,
+            description=f"imported from {os.path.basename(where)}",
+        )
     except ConfigError as exc:
-        raise InputError(problems=[f"{where}: {p}" for p in exc.problems],
-                         kind="input") from None  # fmt: skip
+        raise ConfigError(problems=[f"{where}: {p}" for p in exc.problems]) from None
     return UrdfImport(robot=robot, joints=tuple(s.name for s in specs),
                       centre_of_mass=com[:2].copy(), warnings=tuple(warnings))  # fmt: skip
 
@@ -350,7 +406,7 @@ def _roller_angle(joints, wheel_joint, T, centre, axle, e1) -> float | None:
         Tr = T[k.child]
         axis = Tr[:3, :3] @ (np.array([1.0, 0, 0]) if k.axis is None else k.axis)
         p = Tr[:3, 3] - centre
-        p = p - axle * (p @ axle)                       # in the wheel's plane
+        p = p - axle * (p @ axle)  # in the wheel's plane
         if np.linalg.norm(p) < 1e-12:
             continue
         # the turn about the axle that takes p to straight down (−z)

@@ -26,17 +26,25 @@ _JAVA = ("kFrontLeft", "kFrontRight", "kRearLeft", "kRearRight")
 _CORNER = ("front_left", "front_right", "rear_left", "rear_right")
 
 
-def _motor_lines(robot: RobotSpec) -> dict[str, float] | None:
-    """Gear ratio, free speed and gains when every wheel has the same motor and the body."""
+def _motor_lines(robot: RobotSpec) -> dict | None:
+    """Gear ratio, free speed and gains when every wheel has the same motor and radius and the
+    robot has a body; ``kA`` is one per wheel (they differ when G is off the wheels' centre),
+    the others single numbers."""
     from mecanum.convert.feedforward import feedforward_gains
 
     motors = {robot.motor_of(i) for i in range(robot.n_wheels)}
-    if None in motors or len(motors) != 1 or robot.body is None:
+    radii = {w.radius for w in robot.wheels}
+    if None in motors or len(motors) != 1 or len(radii) != 1 or robot.body is None:
         return None
-    gains = feedforward_gains(robot).common()
-    if gains is None:
-        return None
-    return {"gear_ratio": next(iter(motors)).gear_ratio, **gains}
+    g = feedforward_gains(robot)
+    return {
+        "gear_ratio": next(iter(motors)).gear_ratio,
+        "nominal_voltage": float(g.nominal_voltage[0]),
+        "free_speed": float(g.free_speed[0]),
+        "kS": float(g.kS[0]),
+        "kV": float(g.kV[0]),
+        "kA": tuple(float(a) for a in g.kA),
+    }
 
 
 def _header(robot: RobotSpec, comment: str) -> list[str]:
@@ -53,12 +61,15 @@ def _header(robot: RobotSpec, comment: str) -> list[str]:
 
 def _feedforward_comment(comment: str, m: dict[str, float] | None) -> list[str]:
     if m is None:
-        return [f"{comment} No motor constants: a feedforward needs the same motor on every",
-                f"{comment} wheel and the robot's [body] (mass, inertia) in the robot file."]
+        return [
+            f"{comment} No motor constants: a feedforward needs the same motor and radius on",
+            f"{comment} every wheel and the robot's [body] (mass, inertia) in the robot file.",
+        ]
     return [
         f"{comment} Feedforward from the model (mecanum.convert.feedforward): kV = k_e N / R,",
-        f"{comment} kA for driving forward from the mass and inertia; kS = 0 because the model",
-        f"{comment} has no static friction: measure the voltage at which a wheel starts to turn.",
+        f"{comment} kA for driving forward from the mass and inertia (one per wheel when G is",
+        f"{comment} off the wheels' centre); kS = 0 because the model has no static friction:",
+        f"{comment} measure the voltage at which a wheel starts to turn.",
     ]
 
 
@@ -96,9 +107,17 @@ def to_wpilib_python(robot: RobotSpec) -> str:
             f"MAX_WHEEL_SPEED_M_S = {num(m['free_speed'])}  # free speed at the wheel surface",
             f"KS_V = {num(m['kS'])}",
             f"KV_V_S_PER_M = {num(m['kV'])}",
-            f"KA_V_S2_PER_M = {num(m['kA'])}",
-            "FEEDFORWARD = SimpleMotorFeedforwardMeters(KS_V, KV_V_S_PER_M, KA_V_S2_PER_M)",
         ]
+        ka = m["kA"]
+        if len(set(ka)) == 1:
+            lines += [f"KA_V_S2_PER_M = {num(ka[0])}",
+                      "FEEDFORWARD = SimpleMotorFeedforwardMeters(KS_V, KV_V_S_PER_M, "
+                      "KA_V_S2_PER_M)"]  # fmt: skip
+        else:
+            for name, a in zip(_NAMES, ka, strict=True):
+                lines += [f"{name}_KA_V_S2_PER_M = {num(a)}",
+                          f"{name}_FEEDFORWARD = SimpleMotorFeedforwardMeters(KS_V, "
+                          f"KV_V_S_PER_M, {name}_KA_V_S2_PER_M)"]  # fmt: skip
     return "\n".join(lines) + "\n"
 
 
@@ -138,14 +157,20 @@ def to_wpilib_java(robot: RobotSpec, class_name: str = "MecanumConstants") -> st
             f"  public static final double kGearRatio = {num(m['gear_ratio'])};"
             " // motor turns per wheel turn",
             f"  public static final double kNominalVoltage = {num(m['nominal_voltage'])};",
-            f"  public static final double kMaxWheelSpeedMetersPerSecond = "
-            f"{num(m['free_speed'])};",
+            f"  public static final double kMaxWheelSpeedMetersPerSecond = {num(m['free_speed'])};",
             f"  public static final double kS = {num(m['kS'])}; // V",
             f"  public static final double kV = {num(m['kV'])}; // V·s/m",
-            f"  public static final double kA = {num(m['kA'])}; // V·s²/m",
-            "  public static final SimpleMotorFeedforward kFeedforward =",
-            "      new SimpleMotorFeedforward(kS, kV, kA);",
         ]
+        ka = m["kA"]
+        if len(set(ka)) == 1:
+            lines += [f"  public static final double kA = {num(ka[0])}; // V·s²/m",
+                      "  public static final SimpleMotorFeedforward kFeedforward =",
+                      "      new SimpleMotorFeedforward(kS, kV, kA);"]  # fmt: skip
+        else:
+            for name, a in zip(_JAVA, ka, strict=True):
+                lines += [f"  public static final double {name}kA = {num(a)}; // V·s²/m",
+                          f"  public static final SimpleMotorFeedforward {name}Feedforward =",
+                          f"      new SimpleMotorFeedforward(kS, kV, {name}kA);"]  # fmt: skip
     lines.append("}")
     return "\n".join(lines) + "\n"
 

@@ -106,7 +106,7 @@ class ExportJob(RobotJob):
 
 @dataclass(frozen=True, kw_only=True)
 class ImportJob(Job):
-    """A URDF's wheel joints as a robot file (``mecanum import``; :func:`mecanum.convert.from_urdf`).
+    """A URDF's wheel joints as a robot file (``mecanum import``; ``convert.from_urdf``).
 
     Parameters
     ----------
