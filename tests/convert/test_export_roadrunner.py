@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 import pytest
+from convert_support import assert_rates_equal, asymmetric_mecanum
 
-from conftest import assert_rates_equal, asymmetric_mecanum
 from mecanum.convert import read_roadrunner, roadrunner_parameters, to_roadrunner
 from mecanum.convert.roadrunner import LENGTH_UNITS
 from mecanum.errors import ConfigError

@@ -14,8 +14,8 @@ import math
 import numpy as np
 import pytest
 import yaml
+from convert_support import assert_rates_equal, asymmetric_mecanum
 
-from conftest import assert_rates_equal, asymmetric_mecanum
 from mecanum.convert import read_ros2_mecanum, read_ros2_omni, to_ros2_mecanum, to_ros2_omni
 from mecanum.errors import ConfigError
 from mecanum.geometry import RobotSpec, WheelSpec, kiwi, preset, x_drive

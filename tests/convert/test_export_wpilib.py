@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from convert_support import assert_rates_equal, asymmetric_mecanum
 
-from conftest import assert_rates_equal, asymmetric_mecanum
 from mecanum.convert import read_wpilib_java, read_wpilib_python, to_wpilib_java, to_wpilib_python
 from mecanum.errors import ConfigError
 from mecanum.geometry import preset

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from convert_support import asymmetric_mecanum
 
-from conftest import asymmetric_mecanum
 from mecanum.convert import feedforward_gains
 from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from convert_support import assert_rates_equal, asymmetric_mecanum
 
-from conftest import assert_rates_equal, asymmetric_mecanum
 from mecanum.convert import from_urdf, to_urdf
 from mecanum.errors import InputError
 from mecanum.geometry import preset, preset_names

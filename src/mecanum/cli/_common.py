@@ -23,6 +23,7 @@ from mecanum.cli._options import (
     add_robot,
     add_solver,
     add_times,
+    add_wheel_speeds,
     flags,
 )
 from mecanum.cli._parser import (
@@ -81,6 +82,7 @@ __all__ = [
     "add_robot",
     "add_solver",
     "add_times",
+    "add_wheel_speeds",
     "at_most",
     "flags",
     "fmt",

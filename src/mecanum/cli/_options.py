@@ -21,6 +21,7 @@ __all__ = [
     "add_robot",
     "add_solver",
     "add_times",
+    "add_wheel_speeds",
     "flags",
 ]
 
@@ -93,6 +94,15 @@ def add_out(f: Flags, *, required: bool = True, help: str = "output CSV file") -
         "--out", required=required, metavar="F.csv", help=f"{help}; its JSON sidecar is F.csv.json"
     )
     add_force(f)
+
+
+def add_wheel_speeds(f: Flags) -> None:
+    """``--wheel-speeds``: surface speed and rpm columns after the wheel rates."""
+    f.switch(
+        "--wheel-speeds",
+        help="add each wheel's surface speed v{i}_m_s [m/s] and rpm{i}, and with motors "
+        "motor_rpm{i}, after the wheel rates (docs/formats.md)",
+    )
 
 
 def add_force(f: Flags) -> None:

@@ -314,6 +314,8 @@ class Translation:
         job = self.check(build)
         result = job.run(naming=Naming(self.names, self.texts()))
         keep_result(self.args, result.value)
+        if getattr(self.args, "wheel_speeds", False) and result.columns:
+            result = _with_wheel_speeds(result)
         return result
 
 
@@ -335,6 +337,21 @@ def write_csv(out: Path, result, args: argparse.Namespace) -> Path:
     except OSError as exc:
         raise UsageError(f"--out {out}: cannot write: {exc.strerror or exc}") from exc
     return out
+
+
+def _with_wheel_speeds(result):
+    """The result with its robot's wheel surface speeds and rpm after the wheel rates
+    (``--wheel-speeds``, :func:`mecanum._columns.with_wheel_speeds`); the sidecar says so."""
+    import dataclasses
+
+    from mecanum._columns import with_wheel_speeds
+
+    robot = result.job.robot
+    motors = [robot.motor_of(i) for i in range(robot.n_wheels)]
+    ratios = None if None in motors else [m.gear_ratio for m in motors]
+    columns = with_wheel_speeds(result.columns, [w.radius for w in robot.wheels], ratios)
+    sidecar = {**result.sidecar, "wheel_speed_columns": True}
+    return dataclasses.replace(result, columns=columns, sidecar=sidecar)
 
 
 def wrote(out: Path, result) -> str:

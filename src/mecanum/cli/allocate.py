@@ -22,6 +22,7 @@ from mecanum.cli._common import (
     add_out,
     add_robot,
     add_times,
+    add_wheel_speeds,
     flags,
     write_csv,
     wrote,
@@ -106,6 +107,7 @@ def add_parser(commands: Commands) -> None:
         "tracking error",
     )
     add_out(f)
+    add_wheel_speeds(f)
     f.parser.set_defaults(handler=run_allocate)
 
 

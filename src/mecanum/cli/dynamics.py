@@ -27,6 +27,7 @@ from mecanum.cli._common import (
     add_robot,
     add_solver,
     add_times,
+    add_wheel_speeds,
     flags,
     write_csv,
     wrote,
@@ -66,6 +67,7 @@ def add_parser(commands: Commands) -> None:
         "default the robot file's friction_coefficient (none: no check)",
     )
     add_out(f)
+    add_wheel_speeds(f)
     f.parser.set_defaults(handler=run_simulate)
 
     f = commands.add(

@@ -21,6 +21,7 @@ from mecanum.cli._common import (
     add_robot,
     add_solver,
     add_times,
+    add_wheel_speeds,
     flags,
     write_csv,
     wrote,
@@ -54,6 +55,7 @@ def add_parser(commands: Commands) -> None:
     add_initial_pose(f)
     add_solver(f)
     add_out(f)
+    add_wheel_speeds(f)
     f.parser.set_defaults(handler=run_forward)
 
     f = commands.add(
@@ -69,6 +71,7 @@ def add_parser(commands: Commands) -> None:
     add_times(f)
     add_solver(f)
     add_out(f)
+    add_wheel_speeds(f)
     f.parser.set_defaults(handler=run_inverse)
 
     f = commands.add(

@@ -32,6 +32,7 @@ from mecanum.cli._common import (
     add_out,
     add_robot,
     add_solver,
+    add_wheel_speeds,
     flags,
     write_csv,
     wrote,
@@ -162,6 +163,7 @@ def add_parser(commands: Commands) -> None:
     add_initial_velocity(f)
     add_solver(f)
     add_out(f, required=False, help="output CSV file (a run needs it)")
+    add_wheel_speeds(f)
     f.parser.set_defaults(handler=run_trailer)
 
 
