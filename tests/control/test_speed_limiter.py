@@ -112,6 +112,10 @@ def test_a_run_of_commands_reaches_the_target_at_the_acceleration_limit():
          "max_deceleration"),
         ({"min_jerk": 1.0, "max_jerk": -1.0}, "min_jerk"),
         ({"max_velocity": math.nan}, "finite"),
+        ({"max_acceleration": 1.0, "max_deceleration": 2.0}, "max_deceleration must be <= 0"),
+        ({"max_acceleration": -1.0}, "max_acceleration must be >= 0"),
+        ({"max_acceleration": 1.0, "max_deceleration_reverse": -2.0},
+         "max_deceleration_reverse must be >= 0"),
         ({"max_jerk": math.inf}, "finite"),
     ],
 )  # fmt: skip

@@ -83,6 +83,15 @@ class SpeedLimiter:
                 problems.append(f"{name} must be a finite number or None, got {v!r}")
         if problems:
             raise ConfigError(problems=problems)
+        # The signs of ros2_controllers' parameter checks: a deceleration given as a positive
+        # number would otherwise force the command to grow while it should slow down.
+        for name, sign in (("max_acceleration", 1), ("max_acceleration_reverse", -1),
+                           ("max_deceleration", -1), ("max_deceleration_reverse", 1)):  # fmt: skip
+            v = getattr(self, name)
+            if v is not None and sign * v < 0:
+                problems.append(f"{name} must be {'>=' if sign > 0 else '<='} 0, got {v!r}")
+        if problems:
+            raise ConfigError(problems=problems)
         lo, hi = self._velocity()
         if hi is not None and lo > hi:
             problems.append(f"min_velocity ({lo}) must be <= max_velocity ({hi})")
