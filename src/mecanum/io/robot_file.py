@@ -100,9 +100,11 @@ _MOTOR_DATASHEET = _required("motor", "datasheet")
 _MOTOR_ELECTRICAL = _required("motor", "electrical")
 _MOTOR_ELECTRICAL_OPTIONAL = _optional("motor", "electrical_optional")
 _MOTOR_OPTIONAL = _optional("motor", "optional")
+_MOTOR_KEYS = tuple(robot_file_keys("motor"))
 # ``preset`` names a motor of the catalog (mecanum.motor.catalog) instead of giving its
-# values: it sets no field of MotorSpec, so it is not in ROBOT_KEYS (the spec fields' table).
-_MOTOR_KEYS = (*robot_file_keys("motor"), "preset")
+# values: it sets no field of MotorSpec, so it is not in ROBOT_KEYS (the spec fields' table),
+# and the list of known keys in messages stays that of the values.
+_MOTOR_PRESET = "preset"
 _TOP_KEYS = tuple(robot_file_keys(""))
 _DEGREE_KEYS = {k.key for k in ROBOT_KEYS if k.unit == "deg"}
 
@@ -364,8 +366,8 @@ def _motor(raw: Any, where: str, report) -> MotorSpec | None:
     if not isinstance(raw, Mapping):
         report(f"{where}motor must be a table ([motor]), got {_show(raw)}")
         return None
-    _unknown_keys(raw, _MOTOR_KEYS, f"{where}motor: unknown key", report)
-    if "preset" in raw:
+    _unknown_motor_keys(raw, where, report)
+    if _MOTOR_PRESET in raw:
         return _motor_preset(raw, where, report)
     sheet = [k for k in _MOTOR_DATASHEET if k in raw]
     elec = [k for k in (*_MOTOR_ELECTRICAL, *_MOTOR_ELECTRICAL_OPTIONAL) if k in raw]
@@ -404,13 +406,30 @@ def _motor(raw: Any, where: str, report) -> MotorSpec | None:
     return _build(MotorSpec, kwargs, bad, report, f"{where}motor.")
 
 
+def _unknown_motor_keys(raw: Mapping[str, Any], where: str, report) -> None:
+    """Unknown keys of a motor table; a near miss of ``preset`` is pointed to it."""
+    import difflib
+
+    others = {}
+    for key, value in raw.items():
+        if key == _MOTOR_PRESET:
+            continue
+        if (key not in _MOTOR_KEYS and not difflib.get_close_matches(key, _MOTOR_KEYS, n=1)
+                and difflib.get_close_matches(key, [_MOTOR_PRESET], n=1)):  # fmt: skip
+            report(f"{where}motor: unknown key {key!r} (did you mean {_MOTOR_PRESET!r}? known: "
+                   f"{_MOTOR_PRESET}, {', '.join(_MOTOR_KEYS)})")  # fmt: skip
+            continue
+        others[key] = value
+    _unknown_keys(others, _MOTOR_KEYS, f"{where}motor: unknown key", report)
+
+
 def _motor_preset(raw: Mapping[str, Any], where: str, report) -> MotorSpec | None:
     """A motor of the catalog (``preset = "neo"``), its optional keys replacing the preset's."""
     import dataclasses
 
     from mecanum.motor.catalog import MOTOR_PRESETS, unknown_preset_message
 
-    name = raw["preset"]
+    name = raw[_MOTOR_PRESET]
     values = [k for k in (*_MOTOR_VOLTAGE, *_MOTOR_DATASHEET, *_MOTOR_ELECTRICAL,
                           *_MOTOR_ELECTRICAL_OPTIONAL) if k in raw]  # fmt: skip
     ok = True
