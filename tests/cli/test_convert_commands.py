@@ -80,7 +80,7 @@ def test_roadrunner_and_ros2_exports(capsys):
         (("import", "--from", "urdf", "missing.urdf", "--out", "{tmp}/r.toml"),
          "--from urdf missing.urdf: no such file", 1),
         (("import", "--from", "sdf", "{urdf}", "--out", "{tmp}/r.toml"),
-         "--from must be urdf, got sdf", 1),
+         "--from must be one of wpilib, roadrunner, ros2-mecanum, ros2-omni, urdf, got sdf", 1),
         (("import", "--from", "urdf", "{urdf}", "--out", "{tmp}/r.toml", "--motor", "neo2"),
          "--motor: unknown motor preset 'neo2' (did you mean 'neo'?)", 1),
         (("import", "--from", "urdf", "{bare}", "--out", "{tmp}/r.toml"),
@@ -110,3 +110,42 @@ def test_export_refuses_to_replace_a_file(capsys, tmp_path):
     code, _, err = run(capsys, "export", "--to", "urdf", "--out", str(path))
     assert code == 2 and "exists" in err and path.read_text() == "keep"
     assert run(capsys, "export", "--to", "urdf", "--out", str(path), "--force")[0] == 0
+
+
+@pytest.mark.parametrize(
+    ("export", "import_"),
+    [
+        (("--to", "wpilib"), ("--from", "wpilib")),
+        (("--to", "wpilib", "--lang", "java"), ("--from", "wpilib")),
+        (("--to", "roadrunner", "--counts-per-rev", "42"),
+         ("--from", "roadrunner", "--counts-per-rev", "42", "--gear-ratio", "12")),
+        (("--to", "ros2-mecanum"), ("--from", "ros2-mecanum")),
+    ],
+)  # fmt: skip
+def test_exported_parameters_import_back(capsys, tmp_path, export, import_):
+    """export → import through files: the same wheel rates (kinematics; no masses)."""
+    params, toml = tmp_path / "params.txt", tmp_path / "back.toml"
+    assert run(capsys, "export", *export, "--robot", "competition", "--out", str(params))[0] == 0
+    fmt, *rest = import_[1:]
+    code, _, err = run(capsys, "import", "--from", fmt, str(params), *rest, "--out", str(toml))
+    assert code == 0, err
+    back, robot = load_robot(str(toml)), preset("competition")
+    twists = np.random.default_rng(2).normal(size=(50, 3))
+    np.testing.assert_allclose(
+        KinematicModel(back).inverse(twists),
+        KinematicModel(robot).inverse(twists),
+        rtol=1e-12,
+        atol=1e-12,
+    )
+
+
+def test_import_options_of_other_formats_are_refused(capsys, tmp_path):
+    params = tmp_path / "in" / "p.yaml"
+    params.parent.mkdir()
+    params.write_text("x: 1\n")
+    assert_input_error(capsys, tmp_path, "import", "--from", "ros2-omni", str(params), "--out",
+                       str(tmp_path / "r.toml"), "--roller-angles", "45",
+                       expect="--roller-angles applies to --from urdf only")  # fmt: skip
+    assert_input_error(capsys, tmp_path, "import", "--from", "ros2-omni", str(params), "--out",
+                       str(tmp_path / "r.toml"),
+                       expect="no 'x: ros__parameters:' table")  # fmt: skip

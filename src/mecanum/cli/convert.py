@@ -54,13 +54,19 @@ def add_parser(commands: Commands) -> None:
 
     f = commands.add(
         "import",
-        "read a URDF's wheel joints into a robot file",
+        "read a URDF (or an exported parameter file) into a robot file",
         "Read the wheel joints of a URDF (continuous joints with a horizontal axis), their "
         "radii, roller angles (from the roller joints on each wheel) and the links' inertials "
-        "into a mecanum robot file (docs/formats.md).",
+        "into a mecanum robot file (docs/formats.md); or read back the kinematics of WPILib "
+        "constants, Road Runner parameters or ros2_controllers YAML.",
     )
     f.many("--from", required=True, dest="source", metavar="FORMAT FILE",
-           help="the format (urdf) and the file")  # fmt: skip
+           help="the format (urdf, wpilib, roadrunner, ros2-mecanum, ros2-omni) and the "
+           "file")  # fmt: skip
+    f.one("--counts-per-rev", metavar="N",
+          help="roadrunner: drive-encoder ticks per motor revolution (required)")  # fmt: skip
+    f.one("--units", default="in", choices=("in", "m", "mm", "cm"),
+          help="roadrunner: the length unit of the parameters; default in")  # fmt: skip
     f.one("--out", required=True, metavar="F.toml", help="the robot file to write")
     add_force(f)
     f.many("--roller-angles", metavar="DEG",
@@ -69,7 +75,11 @@ def add_parser(commands: Commands) -> None:
     f.one("--wheel-radius", metavar="R",
           help="wheel radius [m] for wheel links without a cylinder or sphere")  # fmt: skip
     f.one("--motor", metavar="PRESET", help="a motor preset for [motor] (e.g. neo)")
-    f.one("--gear-ratio", metavar="N", help="the motor's gear ratio (with --motor)")
+    f.one(
+        "--gear-ratio",
+        metavar="N",
+        help="the motor's gear ratio (with --motor; roadrunner: motor turns per wheel turn)",
+    )
     f.one("--name", metavar="NAME", help="the robot's name; default the URDF's")
     f.parser.set_defaults(handler=run_import)
 
@@ -77,7 +87,7 @@ def add_parser(commands: Commands) -> None:
 _EXPORT = flags("robot", "target", "counts_per_rev", "units", "base_frame", target="--to",
                 language="--lang")  # fmt: skip
 _IMPORT = flags("roller_angles", "wheel_radius", "motor", "gear_ratio", "name",
-                fmt="--from", source="--from")  # fmt: skip
+                "counts_per_rev", "units", fmt="--from", source="--from")  # fmt: skip
 
 
 def _write(path, text: str, flag: str) -> None:
@@ -119,7 +129,7 @@ def run_export(args: argparse.Namespace) -> int:
 
 
 def run_import(args: argparse.Namespace) -> int:
-    """``mecanum import``: a URDF's wheel joints as a robot file."""
+    """``mecanum import``: a URDF's wheel joints (or an exported parameter file) as a robot."""
     from mecanum.jobs import ImportJob
 
     cli = Translation(args, _IMPORT)
@@ -135,12 +145,13 @@ def run_import(args: argparse.Namespace) -> int:
         if not Path(source).is_file():
             cli.problems.append(f"--from {fmt} {source}: no such file")
     out = out_path(args.out, "--out", cli.problems, force=args.force, sidecar=False)
+    counts = cli.number("counts_per_rev")
     angles = cli.numbers("roller_angles", " [deg]")
     radius = cli.number("wheel_radius", " [m]")
     ratio = cli.number("gear_ratio")
     result = cli.run(lambda: ImportJob(
-        source=source, fmt=fmt, roller_angles=angles, wheel_radius=radius, motor=args.motor,
-        gear_ratio=ratio, name=args.name))  # fmt: skip
+        source=source, fmt=fmt, counts_per_rev=counts, units=args.units, roller_angles=angles,
+        wheel_radius=radius, motor=args.motor, gear_ratio=ratio, name=args.name))  # fmt: skip
     for line in result.warnings:
         print(f"mecanum: warning: {line}", file=sys.stderr)
     _write(out, result.files["robot"].decode("utf-8"), "--out")

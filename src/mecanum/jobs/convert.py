@@ -12,6 +12,8 @@ __all__ = ["ExportJob", "ImportJob"]
 
 _TARGETS = ("wpilib", "roadrunner", "ros2-mecanum", "ros2-omni", "urdf")
 _UNITS = ("in", "m", "mm", "cm")
+#: The options of ``ImportJob`` that apply to a URDF only.
+_URDF_ONLY = ("roller_angles", "wheel_radius")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -106,14 +108,25 @@ class ExportJob(RobotJob):
 
 @dataclass(frozen=True, kw_only=True)
 class ImportJob(Job):
-    """A URDF's wheel joints as a robot file (``mecanum import``; ``convert.from_urdf``).
+    """Another tool's file as a robot file (``mecanum import``).
+
+    A URDF's wheel joints (``convert.from_urdf``), or the parameters an export writes, read
+    back: WPILib constants (Python or Java), Road Runner ``MecanumDrive.Params``,
+    ros2_controllers ``mecanum_drive_controller`` or ``omni_wheel_drive_controller`` YAML
+    (kinematics only: those formats carry no masses).
 
     Parameters
     ----------
     source : str
-        The URDF file.
+        The file.
     fmt : str, default "urdf"
-        The format of ``source``.
+        The format of ``source``: ``urdf``, ``wpilib``, ``roadrunner``, ``ros2-mecanum``,
+        ``ros2-omni``.
+    counts_per_rev : float or None
+        roadrunner: encoder ticks per motor revolution (with ``gear_ratio``, default 1, the
+        ticks per wheel turn), required.
+    units : str, default "in"
+        roadrunner: the length unit of the parameters.
     roller_angles : tuple of float or None
         δ per wheel [deg], in wheel order, for a URDF without roller joints.
     wheel_radius : float or None
@@ -134,6 +147,8 @@ class ImportJob(Job):
 
     source: str
     fmt: str = "urdf"
+    counts_per_rev: float | None = None
+    units: str = "in"
     roller_angles: tuple[float, ...] | None = None
     wheel_radius: float | None = None
     motor: str | None = None
@@ -143,8 +158,30 @@ class ImportJob(Job):
     def problems(self) -> list[Problem]:
         """Format, numbers and motor; the file itself is read when the job runs."""
         found = []
-        if self.fmt != "urdf":
-            found.append(Problem.about("{fmt} must be urdf, got {fmt!v}", self))
+        if self.fmt not in _TARGETS:
+            found.append(Problem.about(f"{{fmt}} must be one of {', '.join(_TARGETS)}, got "
+                                       "{fmt!v}", self))  # fmt: skip
+        elif self.fmt != "urdf":
+            for name in _URDF_ONLY:
+                if getattr(self, name) is not None:
+                    found.append(Problem.about(f"{{{name}}} applies to {{fmt}} urdf only"))
+        if self.fmt == "roadrunner":
+            c = self.counts_per_rev
+            if c is None:
+                found.append(Problem.about(
+                    "{fmt} roadrunner needs {counts_per_rev} N, the drive encoder's ticks per "
+                    "motor revolution"))  # fmt: skip
+            elif math.isfinite(c) and not c > 0:
+                found.append(Problem.about("{counts_per_rev} must be > 0, got "
+                                           "{counts_per_rev!v}", self))  # fmt: skip
+            if self.units not in _UNITS:
+                found.append(Problem.about(f"{{units}} must be one of {', '.join(_UNITS)}, got "
+                                           "{units!v}", self))  # fmt: skip
+        elif self.fmt in _TARGETS:
+            if self.counts_per_rev is not None:
+                found.append(Problem.about("{counts_per_rev} applies to {fmt} roadrunner only"))
+            if self.units != "in":
+                found.append(Problem.about("{units} applies to {fmt} roadrunner only"))
         if self.roller_angles is not None:
             for i, a in enumerate(self.roller_angles):
                 if math.isfinite(a) and abs(math.sin(math.radians(a))) < 1e-9:
@@ -162,7 +199,7 @@ class ImportJob(Job):
                 found.append(Problem(f"{{motor}}: {literal(unknown_preset_message(self.motor))}",
                                      ("motor",)))  # fmt: skip
         if self.gear_ratio is not None:
-            if self.motor is None:
+            if self.motor is None and self.fmt != "roadrunner":
                 found.append(Problem.about("{gear_ratio} needs {motor}"))
             elif math.isfinite(self.gear_ratio) and not self.gear_ratio > 0:
                 found.append(Problem.about("{gear_ratio} must be > 0, got {gear_ratio!v}", self))
@@ -174,8 +211,11 @@ class ImportJob(Job):
         from mecanum.convert import from_urdf
         from mecanum.io.robot_file import robot_to_toml
 
-        imported = from_urdf(self.source, roller_angles_deg=self.roller_angles,
-                             wheel_radius=self.wheel_radius, name=self.name)  # fmt: skip
+        if self.fmt == "urdf":
+            imported = from_urdf(self.source, roller_angles_deg=self.roller_angles,
+                                 wheel_radius=self.wheel_radius, name=self.name)  # fmt: skip
+        else:
+            imported = self._read_parameters()
         robot = imported.robot
         if self.motor is not None:
             from mecanum.motor.catalog import motor_preset
@@ -189,8 +229,46 @@ class ImportJob(Job):
         cx, cy = imported.centre_of_mass
         summary = (
             f"robot {robot.name!r}: {robot.n_wheels} wheels from joints "
-            f"{', '.join(imported.joints)}; G at ({cx:.6g}, {cy:.6g}) m in the URDF's base "
-            f"frame" + ("" if robot.body is None else f"; chassis {robot.body.mass:.6g} kg"),
+            f"{', '.join(imported.joints)}; G at ({cx:.6g}, {cy:.6g}) m in the {self.fmt} "
+            f"base frame" + ("" if robot.body is None else f"; chassis {robot.body.mass:.6g} kg"),
         )
         return JobResult(job=self, value=imported, summary=summary, warnings=imported.warnings,
                          files={"robot": text.encode("utf-8")})  # fmt: skip
+
+    def _read_parameters(self):
+        """The robot of an exported parameter file (kinematics only), as an ``UrdfImport``."""
+        import dataclasses
+        from pathlib import Path
+
+        import numpy as np
+
+        from mecanum import convert
+        from mecanum.errors import ConfigError
+
+        path = Path(self.source)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ConfigError(f"{path}: cannot read: {exc}") from None
+        name = self.name or path.stem
+        try:
+            if self.fmt == "wpilib":
+                java = "MecanumDriveKinematics(" in text and "new Translation2d" in text
+                robot = (convert.read_wpilib_java if java else convert.read_wpilib_python)(
+                    text, name=name
+                )
+            elif self.fmt == "roadrunner":
+                ratio = 1.0 if self.gear_ratio is None else self.gear_ratio
+                robot = convert.read_roadrunner(
+                    text, ticks_per_wheel_rev=self.counts_per_rev * ratio, units=self.units,
+                    name=name)  # fmt: skip
+            elif self.fmt == "ros2-mecanum":
+                robot = convert.read_ros2_mecanum(text, name=name)
+            else:
+                robot = convert.read_ros2_omni(text, name=name)
+        except (ConfigError, SyntaxError, ValueError) as exc:
+            lines = exc.problems if isinstance(exc, ConfigError) else (str(exc),)
+            raise ConfigError(problems=[f"{path}: {p}" for p in lines]) from None
+        robot = dataclasses.replace(robot, description=f"imported from {path.name}")
+        return convert.UrdfImport(robot=robot, joints=tuple(w.name for w in robot.wheels),
+                                  centre_of_mass=np.zeros(2))  # fmt: skip
