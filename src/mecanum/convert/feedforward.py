@@ -28,7 +28,7 @@ from mecanum.errors import ConfigError
 from mecanum.geometry import RobotSpec
 from mecanum.motor import DriveFriction
 
-__all__ = ["FeedforwardGains", "feedforward_gains"]
+__all__ = ["FeedforwardGains", "drive_feedforward", "feedforward_gains"]
 
 
 @dataclass(frozen=True, slots=True)
@@ -131,3 +131,33 @@ def feedforward_gains(robot: RobotSpec, friction: DriveFriction | None = None) -
         kA_turn=ka([0.0, 0.0, 1.0]),
         free_speed=np.array([m.nominal_voltage for m in motors]) / ke / n_ratio * radius,
         nominal_voltage=np.array([m.nominal_voltage for m in motors]))  # fmt: skip
+
+
+def drive_feedforward(robot: RobotSpec) -> dict | None:
+    """The drive's constants as the exports write them, or None when they are not one drive.
+
+    Parameters
+    ----------
+    robot : RobotSpec
+
+    Returns
+    -------
+    dict or None
+        ``gear_ratio``, ``nominal_voltage`` [V], ``free_speed`` [m/s at the wheel surface],
+        ``kS`` [V], ``kV`` [V·s/m] as single numbers and ``kA`` [V·s²/m] one per wheel (they
+        differ when G is off the wheels' centre); None unless every wheel has the same motor
+        and radius and the robot has a ``[body]``.
+    """
+    motors = {robot.motor_of(i) for i in range(robot.n_wheels)}
+    radii = {w.radius for w in robot.wheels}
+    if None in motors or len(motors) != 1 or len(radii) != 1 or robot.body is None:
+        return None
+    g = feedforward_gains(robot)
+    return {
+        "gear_ratio": next(iter(motors)).gear_ratio,
+        "nominal_voltage": float(g.nominal_voltage[0]),
+        "free_speed": float(g.free_speed[0]),
+        "kS": float(g.kS[0]),
+        "kV": float(g.kV[0]),
+        "kA": tuple(float(a) for a in g.kA),
+    }

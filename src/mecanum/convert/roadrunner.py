@@ -26,6 +26,7 @@ import re
 
 from mecanum.convert._layout import mecanum_layout
 from mecanum.convert._text import num
+from mecanum.convert.feedforward import drive_feedforward
 from mecanum.errors import ConfigError
 from mecanum.geometry import RobotSpec, WheelSpec
 
@@ -91,9 +92,7 @@ def roadrunner_parameters(robot: RobotSpec, counts_per_rev: float, units: str = 
         "trackWidth": track,
         "ticksPerWheelRev": ticks_per_wheel_rev,
     }
-    from mecanum.convert.wpilib import _motor_lines
-
-    m = _motor_lines(robot)
+    m = drive_feedforward(robot)
     if m is not None:
         # V per (unit/s) of surface speed, times unit per tick: V per tick/s.
         out["kS"] = m["kS"]

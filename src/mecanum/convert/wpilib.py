@@ -16,6 +16,7 @@ import re
 
 from mecanum.convert._layout import mecanum_layout
 from mecanum.convert._text import num
+from mecanum.convert.feedforward import drive_feedforward
 from mecanum.errors import ConfigError
 from mecanum.geometry import RobotSpec, WheelSpec
 
@@ -24,27 +25,6 @@ __all__ = ["read_wpilib_java", "read_wpilib_python", "to_wpilib_java", "to_wpili
 _NAMES = ("FRONT_LEFT", "FRONT_RIGHT", "REAR_LEFT", "REAR_RIGHT")
 _JAVA = ("kFrontLeft", "kFrontRight", "kRearLeft", "kRearRight")
 _CORNER = ("front_left", "front_right", "rear_left", "rear_right")
-
-
-def _motor_lines(robot: RobotSpec) -> dict | None:
-    """Gear ratio, free speed and gains when every wheel has the same motor and radius and the
-    robot has a body; ``kA`` is one per wheel (they differ when G is off the wheels' centre),
-    the others single numbers."""
-    from mecanum.convert.feedforward import feedforward_gains
-
-    motors = {robot.motor_of(i) for i in range(robot.n_wheels)}
-    radii = {w.radius for w in robot.wheels}
-    if None in motors or len(motors) != 1 or len(radii) != 1 or robot.body is None:
-        return None
-    g = feedforward_gains(robot)
-    return {
-        "gear_ratio": next(iter(motors)).gear_ratio,
-        "nominal_voltage": float(g.nominal_voltage[0]),
-        "free_speed": float(g.free_speed[0]),
-        "kS": float(g.kS[0]),
-        "kV": float(g.kV[0]),
-        "kA": tuple(float(a) for a in g.kA),
-    }
 
 
 def _header(robot: RobotSpec, comment: str) -> list[str]:
@@ -82,7 +62,7 @@ def to_wpilib_python(robot: RobotSpec) -> str:
         When the robot is not four Mecanum wheels in the thesis pattern (every reason).
     """
     layout = mecanum_layout(robot, "WPILib", rectangle=False, equal_radii=False)
-    m = _motor_lines(robot)
+    m = drive_feedforward(robot)
     lines = ['"""' + _header(robot, "")[0].strip(), *(x.strip() for x in _header(robot, "")[1:])]
     lines[-1] += '\n"""'
     lines += ["", "from wpimath.geometry import Translation2d",
@@ -132,7 +112,7 @@ def to_wpilib_java(robot: RobotSpec, class_name: str = "MecanumConstants") -> st
     if not re.fullmatch(r"[A-Za-z_$][A-Za-z0-9_$]*", class_name):
         raise ConfigError(f"class name {class_name!r} is not a Java identifier")
     layout = mecanum_layout(robot, "WPILib", rectangle=False, equal_radii=False)
-    m = _motor_lines(robot)
+    m = drive_feedforward(robot)
     lines = ["import edu.wpi.first.math.geometry.Translation2d;",
              "import edu.wpi.first.math.kinematics.MecanumDriveKinematics;"]  # fmt: skip
     if m is not None:
