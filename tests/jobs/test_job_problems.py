@@ -15,8 +15,10 @@ from mecanum.jobs import (
     JOBS,
     AllocateJob,
     EquationsJob,
+    ExportJob,
     FollowJob,
     ForwardJob,
+    ImportJob,
     InverseJob,
     JobInputError,
     LayoutJob,
@@ -182,6 +184,15 @@ def _jobs(thesis):
             ["model must be 'dynamic' or 'testbed' here", "rate must be > 0",
              "feedforward must be one of"],
         ),
+        (
+            ExportJob(robot=thesis, target="roadrunner", counts_per_rev=0.0, units="ft"),
+            ["counts_per_rev must be > 0", "units must be one of"],
+        ),
+        (
+            ImportJob(source="r.urdf", fmt="sdf", motor="noe", wheel_radius=-1.0),
+            ["fmt must be one of", "wheel_radius must be > 0",
+             "motor: unknown motor preset 'noe'"],
+        ),
     ]  # fmt: skip
 
 
@@ -190,7 +201,7 @@ def test_every_kind_of_job_is_covered(thesis):
     assert covered == set(JOBS.values())
 
 
-@pytest.mark.parametrize("i", range(16))
+@pytest.mark.parametrize("i", range(18))
 def test_every_job_reports_its_problems_together(thesis, i):
     job, pieces = _jobs(thesis)[i]
     found = [str(p) for p in job.problems()]

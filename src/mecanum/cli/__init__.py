@@ -43,6 +43,7 @@ from collections.abc import Callable, Sequence
 from mecanum.cli import (
     allocate,
     bench,
+    convert,
     demo,
     dynamics,
     follow,
@@ -89,6 +90,7 @@ _COMMAND_MODULES = (
     report,
     serve,
     bench,
+    convert,
 )
 
 

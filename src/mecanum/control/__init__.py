@@ -1,4 +1,5 @@
-"""Following a plan: the tracking controller, the plant it is tested on, the trailer steering.
+"""Driving a robot: following a plan (the tracking controller, the plant it is tested on, the
+trailer steering) and limiting the commands sent.
 
 =================  ====================================================================
  module             its one job
@@ -10,6 +11,7 @@
  ``testbed_loop``   the same on the MuJoCo roller testbed: :func:`follow_on_testbed`
  ``trailer_path``   an axle path made drivable (flatness), or refused: :func:`plan_trailer_path`
  ``trailer_follow`` the axle steered along it, closed loop: :class:`TrailerSteering`
+ ``limiter``        one axis' speed, acceleration and jerk limits: :class:`SpeedLimiter`
 =================  ====================================================================
 """
 
@@ -17,6 +19,7 @@ from __future__ import annotations
 
 from mecanum.control.closed_loop import FollowRun, follow, tracking_figures
 from mecanum.control.follower import FollowerGains, TrajectoryFollower, scale_to_limit
+from mecanum.control.limiter import SpeedLimiter
 from mecanum.control.plant import ModelError, SensorNoise, SlipPlant, perturbed
 from mecanum.control.reference import REQUIRED_COLUMNS, PlannedTrajectory, ReferenceSample
 from mecanum.control.testbed_loop import follow_on_testbed
@@ -38,6 +41,7 @@ __all__ = [
     "ReferenceSample",
     "SensorNoise",
     "SlipPlant",
+    "SpeedLimiter",
     "TrailerFollowRun",
     "TrailerPathRefused",
     "TrailerPlan",

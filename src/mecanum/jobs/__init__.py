@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from mecanum.jobs.allocation import AllocateJob
 from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
+from mecanum.jobs.convert import ExportJob, ImportJob
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.follow import FollowJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
@@ -31,8 +32,10 @@ __all__ = [
     "JOBS",
     "AllocateJob",
     "EquationsJob",
+    "ExportJob",
     "FollowJob",
     "ForwardJob",
+    "ImportJob",
     "InverseJob",
     "Job",
     "JobInputError",
@@ -71,6 +74,8 @@ JOBS: dict[str, type[Job]] = {
         MountingJob,
         TestbedJob,
         FollowJob,
+        ExportJob,
+        ImportJob,
     )
 }
 
