@@ -1,0 +1,21 @@
+"""Estimation: odometry, a pose estimator for late and bad fixes, and slip per wheel.
+
+* :class:`Odometry` — stateful dead reckoning from encoder angles, with a gyro when there
+  is one (WPILib's ``MecanumDriveOdometry`` semantics);
+* :class:`PoseEstimator` — odometry fused with absolute fixes that arrive late, with the
+  semantics of WPILib's ``MecanumDrivePoseEstimator``, plus (opt-in) outlier gating and
+  slip-aware odometry;
+* :class:`SlipDetector` — which wheel slips, when and how much, from the parity of the
+  wheel angles and a gyro.
+
+The derivation is ``docs/theory/estimation.md``; the public names are those of
+``API-drive.md`` ("Estimation"). numpy and scipy only; the per-update work is plain floats.
+"""
+
+from __future__ import annotations
+
+from mecanum.estimation.odometry import Odometry
+from mecanum.estimation.pose_estimator import HISTORY, PoseEstimator
+from mecanum.estimation.slip import SlipDetector, SlipResult
+
+__all__ = ["HISTORY", "Odometry", "PoseEstimator", "SlipDetector", "SlipResult"]

@@ -1,0 +1,356 @@
+"""Odometry fused with late absolute pose fixes, with WPILib's semantics: :class:`PoseEstimator`."""
+
+from __future__ import annotations
+
+import bisect
+import math
+
+import numpy as np
+
+from mecanum.errors import DomainError, ShapeError
+from mecanum.estimation._plain import (
+    Pose,
+    compose,
+    exp_step,
+    gyro_float,
+    interpolate,
+    log_between,
+    pose_tuple,
+    relative,
+    wheel_tuple,
+)
+from mecanum.estimation.odometry import Odometry
+from mecanum.geometry import RobotSpec  # noqa: F401  (annotations)
+
+__all__ = ["HISTORY", "PoseEstimator"]
+
+#: How long odometry samples are kept for late fixes [s] (WPILib's buffer duration).
+HISTORY = 1.5
+#: Compact the history lists when this many dropped entries have piled up at their front.
+_COMPACT = 512
+
+
+def _stds(name: str, value) -> tuple[float, float, float]:
+    try:
+        s = tuple(float(v) for v in value)
+    except (TypeError, ValueError):
+        raise ShapeError(f"{name} must be 3 numbers (x [m], y [m], psi [rad]), got {value!r}") from None
+    if len(s) != 3:
+        raise ShapeError(f"{name} must be 3 numbers (x [m], y [m], psi [rad]), got {len(s)}")
+    if not all(math.isfinite(v) and v >= 0 for v in s):
+        raise DomainError(f"{name} must be finite and >= 0, got {s}")
+    return s
+
+
+class PoseEstimator:
+    """The pose of G from odometry fused with absolute pose fixes that arrive late.
+
+    The semantics of WPILib's ``MecanumDrivePoseEstimator``, so that its tests port
+    unchanged (``docs/theory/estimation.md``, (E2)–(E5)): odometry (:class:`Odometry`,
+    wheels and optionally a gyro) is kept for the last :data:`HISTORY` seconds; a fix
+    valid at an earlier time t is compared with the estimate at t (interpolated along the
+    constant twist between the odometry samples around t), the SE(2) log from that
+    estimate to the fix is scaled per axis by the gain σ_state / (σ_state + σ_measurement)
+    (axes of the estimate's body frame), and the estimate since t is the odometry since t
+    replayed from the corrected pose. Fixes after t are dropped; several at the same t all
+    count.
+
+    Parameters
+    ----------
+    robot : RobotSpec
+    wheel_angles : array_like, shape (n,)
+        Encoder angles φ_i [rad] at the start.
+    pose : Pose2d or 3 floats, default (0, 0, 0)
+        The pose of G at the start (x [m], y [m], ψ [rad]).
+    gyro_angle : float, optional
+        The gyro's yaw angle [rad] at the start; given here, required at every update.
+    state_std : 3 floats, default (0.1, 0.1, 0.1)
+        How far the odometry is trusted, σ of x, y [m] and ψ [rad] (WPILib's).
+    measurement_std : 3 floats, default (0.9, 0.9, 0.9)
+        σ of a fix's x, y [m] and ψ [rad].
+
+    Other Parameters
+    ----------------
+    gate : float, optional
+        What mecanum adds against bad fixes, off by default (WPILib's behaviour): a fix
+        whose log from the estimate exceeds ``gate`` combined standard deviations
+        √(σ_state² + σ_measurement²) on any axis is rejected (not applied, counted in
+        :attr:`rejected`). After ``gate_release`` rejections in a row the gate is
+        suspended until a fix passes it again, so that an estimate that is itself wrong
+        (a bad initial pose, a kidnapped robot) is still corrected.
+    gate_release : int, default 5
+        See ``gate``.
+    slip : SlipDetector or bool, optional
+        What mecanum adds against wheel slip, off by default: a
+        :class:`~mecanum.estimation.SlipDetector` (``True``: one with its defaults, on
+        this estimator's wheel angles and gyro) run at every update. While it names a
+        slipping wheel the odometry is fitted to the other wheels ((K6) with the
+        rest); while it sees slip it cannot assign to one wheel, the state standard
+        deviations used for the gain are multiplied by ``slip_inflation`` (the process
+        noise grows, so fixes pull harder). On slip-free data both leave WPILib's
+        results unchanged.
+    slip_inflation : float, default 4
+        See ``slip``.
+
+    Raises
+    ------
+    ShapeError, DomainError, InputError
+        Wheel arrays of the wrong length, non-finite values, negative standard
+        deviations, time that does not increase, a gyro given at some calls only.
+
+    Examples
+    --------
+    >>> from mecanum.geometry import preset
+    >>> est = PoseEstimator(preset("thesis"), [0.0] * 4, state_std=(0.1, 0.1, 0.1),
+    ...                     measurement_std=(0.1, 0.1, 0.1))
+    >>> est.update(0.0, [0.0] * 4).round(12) + 0.0
+    array([0., 0., 0.])
+    >>> est.update(1.0, [10.0] * 4).round(12) + 0.0      # 0.1 m ahead by odometry
+    array([0.1, 0. , 0. ])
+    >>> est.add_measurement((0.3, 0.0, 0.0), 1.0)        # gain 1/2 on each axis
+    True
+    >>> est.pose.round(12) + 0.0
+    array([0.2, 0. , 0. ])
+    """
+
+    def __init__(
+        self,
+        robot: RobotSpec,
+        wheel_angles,
+        pose=(0.0, 0.0, 0.0),
+        gyro_angle=None,
+        state_std=(0.1, 0.1, 0.1),
+        measurement_std=(0.9, 0.9, 0.9),
+        *,
+        gate: float | None = None,
+        gate_release: int = 5,
+        slip=None,
+        slip_inflation: float = 4.0,
+    ) -> None:
+        self._odo = Odometry(robot, wheel_angles, pose, gyro_angle)
+        self.robot = robot
+        self.n_wheels = robot.n_wheels
+        self._state_std = _stds("state_std", state_std)
+        self._meas_std = _stds("measurement_std", measurement_std)
+        if gate is not None and not (math.isfinite(float(gate)) and float(gate) > 0):
+            raise DomainError(f"gate must be > 0 standard deviations, got {gate!r}")
+        self.gate = None if gate is None else float(gate)
+        if int(gate_release) < 1:
+            raise DomainError(f"gate_release must be >= 1, got {gate_release!r}")
+        self.gate_release = int(gate_release)
+        if not (math.isfinite(slip_inflation) and slip_inflation >= 1):
+            raise DomainError(f"slip_inflation must be >= 1, got {slip_inflation!r}")
+        self.slip_inflation = float(slip_inflation)
+        if slip is True:
+            from mecanum.estimation.slip import SlipDetector
+
+            slip = SlipDetector(robot, wheel_angles, gyro_angle)
+        self.slip_detector = slip or None
+        self.last_slip = None
+        #: Fixes rejected by the gate, and accepted ones, since construction.
+        self.rejected = 0
+        self.accepted = 0
+        self._clear(self._odo._pose)
+
+    # -- state -------------------------------------------------------------------------------
+    def _clear(self, pose: Pose) -> None:
+        self._times: list[float] = []
+        self._poses: list[Pose] = []
+        self._start = 0  # index of the oldest kept sample
+        self._fixes: list[tuple[float, Pose, Pose]] = []  # (t, corrected pose, odometry pose)
+        self._estimate: Pose = pose
+        self._in_a_row = 0
+        self._suspended = False
+        self._inflated = False
+
+    def reset(self, pose, wheel_angles, gyro_angle=None) -> None:
+        """Start again from ``pose``: clears the history and the fixes (time may restart)."""
+        self._odo.reset(pose, wheel_angles, gyro_angle)
+        if self.slip_detector is not None:
+            self.slip_detector.reset(wheel_angles, gyro_angle)
+        self._clear(self._odo._pose)
+
+    @property
+    def pose(self) -> np.ndarray:
+        """The fused pose now (x [m], y [m], ψ [rad]), shape (3,)."""
+        return np.array(self._estimate)
+
+    @property
+    def odometry_pose(self) -> np.ndarray:
+        """The odometry alone (no fixes), shape (3,)."""
+        return np.array(self._odo._pose)
+
+    @property
+    def measurement_std(self) -> tuple[float, float, float]:
+        """σ of a fix (x [m], y [m], ψ [rad]) used from now on."""
+        return self._meas_std
+
+    def _gain(self) -> tuple[float, float, float]:
+        k = []
+        scale = self.slip_inflation if self._inflated else 1.0
+        for s, m in zip(self._state_std, self._meas_std, strict=True):
+            q, r = (s * scale) ** 2, m * m
+            k.append(0.0 if q == 0.0 else q / (q + math.sqrt(q * r)))
+        return k[0], k[1], k[2]
+
+    # -- odometry ----------------------------------------------------------------------------
+    def update(self, t: float, wheel_angles, gyro_angle=None) -> np.ndarray:
+        """Advance the odometry to time t [s]; return the fused pose now, shape (3,).
+
+        Parameters
+        ----------
+        t : float
+            Time [s], greater than at the previous update (since construction or reset).
+        wheel_angles : array_like, shape (n,)
+            Encoder angles φ_i [rad].
+        gyro_angle : float, optional
+            The gyro's yaw angle [rad]; required when one was given at construction.
+        """
+        t = float(t)
+        if not math.isfinite(t):
+            raise DomainError(f"t must be finite, got {t}")
+        if self._times and not t > self._times[-1]:
+            raise DomainError(
+                f"t must increase from one update to the next: t = {t!r} s after "
+                f"{self._times[-1]!r} s (reset the estimator to restart time)"
+            )
+        phi = wheel_tuple("wheel_angles", wheel_angles, self.n_wheels)
+        gyro = gyro_float("gyro_angle", gyro_angle)
+        return np.array(self._update(t, phi, gyro))
+
+    def _update(self, t: float, phi: tuple[float, ...], gyro: float | None) -> Pose:
+        known = None
+        if self.slip_detector is not None:
+            found = self.slip_detector._update(t, phi, gyro)
+            self.last_slip = found
+            self._inflated = found.detected and not found.isolated
+            if found.isolated:
+                known = found.known
+        odom = self._odo.advance(phi, gyro, known)
+        times, poses = self._times, self._poses
+        times.append(t)
+        poses.append(odom)
+        start = self._start
+        while t - times[start] >= HISTORY:
+            start += 1
+        if start >= _COMPACT:
+            del times[:start], poses[:start]
+            start = 0
+        self._start = start
+        if self._fixes:
+            _, corrected, at = self._fixes[-1]
+            self._estimate = compose(corrected, relative(odom, at))
+        else:
+            self._estimate = odom
+        return self._estimate
+
+    def _odometry_at(self, t: float) -> Pose:
+        times, start = self._times, self._start
+        if t <= times[start]:
+            return self._poses[start]
+        if t >= times[-1]:
+            return self._poses[-1]
+        k = bisect.bisect_left(times, t, start)
+        t0, t1 = times[k - 1], times[k]
+        if t1 == t:
+            return self._poses[k]
+        return interpolate(self._poses[k - 1], self._poses[k], (t - t0) / (t1 - t0))
+
+    def sample_at(self, t: float) -> np.ndarray | None:
+        """The fused estimate at time t [s], shape (3,); None when there is no history.
+
+        Outside the kept history the oldest / newest sample is returned.
+        """
+        p = self._sample(float(t))
+        return None if p is None else np.array(p)
+
+    def _sample(self, t: float) -> Pose | None:
+        if not self._times:
+            return None
+        t = min(max(t, self._times[self._start]), self._times[-1])
+        odom = self._odometry_at(t)
+        fixes = self._fixes
+        if not fixes or t < fixes[0][0]:
+            return odom
+        k = bisect.bisect_right([f[0] for f in fixes], t) - 1
+        _, corrected, at = fixes[k]
+        return compose(corrected, relative(odom, at))
+
+    # -- fixes -------------------------------------------------------------------------------
+    def add_measurement(self, pose, t: float, std=None) -> bool:
+        """Fuse a measured pose valid at the earlier time t [s]; return whether it was used.
+
+        Parameters
+        ----------
+        pose : Pose2d or 3 floats
+            The measured pose of G (x [m], y [m], ψ [rad]); headings compare modulo 2π.
+        t : float
+            When it was valid [s], on the clock of :meth:`update`.
+        std : 3 floats, optional
+            σ of x, y [m], ψ [rad]; replaces ``measurement_std`` from this fix on.
+
+        Returns
+        -------
+        bool
+            False when the fix is older than the history (t < newest update − 1.5 s), when
+            there is no odometry yet, or when the gate rejected it.
+        """
+        fix = pose_tuple("pose", pose)
+        t = float(t)
+        if not math.isfinite(t):
+            raise DomainError(f"t must be finite, got {t}")
+        if std is not None:
+            self._meas_std = _stds("std", std)
+        times = self._times
+        if not times or times[-1] - HISTORY > t:
+            return False
+        self._clean_fixes()
+        odom = self._odometry_at(min(max(t, times[self._start]), times[-1]))
+        estimate = self._sample(t)
+        twist = log_between(estimate, fix)
+        if self.gate is not None and not self._passes(twist):
+            return False
+        kx, ky, kt = self._gain()
+        corrected = exp_step(*estimate, kx * twist[0], ky * twist[1], kt * twist[2])
+        fixes = self._fixes
+        while fixes and fixes[-1][0] > t:
+            fixes.pop()
+        if fixes and fixes[-1][0] == t:
+            fixes.pop()
+        fixes.append((t, corrected, odom))
+        self._estimate = compose(corrected, relative(self._odo._pose, odom))
+        self.accepted += 1
+        return True
+
+    def _passes(self, twist: Pose) -> bool:
+        scale = self.slip_inflation if self._inflated else 1.0
+        worst = 0.0
+        for v, s, m in zip(twist, self._state_std, self._meas_std, strict=True):
+            sigma = math.hypot(s * scale, m)
+            worst = max(worst, math.inf if sigma == 0 and v else abs(v) / (sigma or 1.0))
+        if worst <= self.gate:
+            self._in_a_row = 0
+            self._suspended = False
+            return True
+        if self._suspended:
+            return True
+        self._in_a_row += 1
+        self.rejected += 1
+        if self._in_a_row >= self.gate_release:
+            self._suspended = True
+            self._in_a_row = 0
+        return False
+
+    def _clean_fixes(self) -> None:
+        """Drop the fixes no sample of the history needs any more (WPILib's clean-up)."""
+        fixes = self._fixes
+        if not fixes:
+            return
+        oldest = self._times[self._start]
+        if oldest < fixes[0][0]:
+            return
+        k = bisect.bisect_right([f[0] for f in fixes], oldest) - 1
+        if k > 0:
+            del fixes[:k]
+
+
