@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -44,8 +45,9 @@ class Odometry:
     exact SE(2) exponential ((K11), ``docs/theory/estimation.md`` (E1)). With a gyro the
     heading change is the gyro's instead of the wheels' Δψ, and the heading is
     ψ₀ + (gyro − gyro₀), ψ₀ and gyro₀ those of the construction or the last
-    :meth:`reset` — WPILib's ``MecanumDriveOdometry`` semantics. The heading is continuous
-    (not wrapped).
+    :meth:`reset` — WPILib's ``MecanumDriveOdometry`` semantics; the turn of a step is
+    the gyro's change modulo 2π, so a gyro that wraps its angle works too (the heading
+    then wraps with it).
 
     Raises
     ------
@@ -134,7 +136,9 @@ class Odometry:
             new = exp_step(x, y, psi, dx, dy, dth)
         else:
             heading = self._psi0 + (gyro - self._gyro0)
-            dth = heading - psi
+            # The turn of this step modulo 2π (as WPILib's Rotation2d difference): a gyro
+            # that wraps its angle still gives the step its true, small turn.
+            dth = math.remainder(heading - psi, 2.0 * math.pi)
             nx, ny, _ = exp_step(x, y, psi, dx, dy, dth)
             new = (nx, ny, heading)
         self._phi = phi
