@@ -7,7 +7,7 @@ import math
 
 import numpy as np
 
-from mecanum.errors import DomainError, ShapeError
+from mecanum.errors import DomainError, InputError, ShapeError
 from mecanum.estimation._plain import (
     Pose,
     compose,
@@ -91,6 +91,11 @@ class PoseEstimator:
         results unchanged.
     slip_inflation : float, default 4
         See ``slip``.
+    correction : {"log", "transform"}, default "log"
+        What the gain scales: the SE(2) log from the estimate to the fix (``"log"``,
+        WPILib up to 2024 and ``API-drive.md``), or the pose difference
+        estimate⁻¹ ∘ fix, its translation and its wrapped turn (``"transform"``, WPILib
+        2025 and later). The two agree when the fix has the estimate's heading.
 
     Raises
     ------
@@ -126,7 +131,11 @@ class PoseEstimator:
         gate_release: int = 5,
         slip=None,
         slip_inflation: float = 4.0,
+        correction: str = "log",
     ) -> None:
+        if correction not in ("log", "transform"):
+            raise InputError(f"correction must be 'log' or 'transform', got {correction!r}")
+        self.correction = correction
         self._odo = Odometry(robot, wheel_angles, pose, gyro_angle)
         self.robot = robot
         self.n_wheels = robot.n_wheels
@@ -307,11 +316,18 @@ class PoseEstimator:
         self._clean_fixes()
         odom = self._odometry_at(min(max(t, times[self._start]), times[-1]))
         estimate = self._sample(t)
-        twist = log_between(estimate, fix)
+        if self.correction == "log":
+            twist = log_between(estimate, fix)
+        else:
+            dx, dy, dth = relative(fix, estimate)
+            twist = (dx, dy, math.remainder(dth, 2.0 * math.pi))
         if self.gate is not None and not self._passes(twist):
             return False
         kx, ky, kt = self._gain()
-        corrected = exp_step(*estimate, kx * twist[0], ky * twist[1], kt * twist[2])
+        if self.correction == "log":
+            corrected = exp_step(*estimate, kx * twist[0], ky * twist[1], kt * twist[2])
+        else:
+            corrected = compose(estimate, (kx * twist[0], ky * twist[1], kt * twist[2]))
         fixes = self._fixes
         while fixes and fixes[-1][0] > t:
             fixes.pop()
