@@ -102,7 +102,7 @@ class WheelSolvers:
 def wheel_tuple(name: str, values, n: int) -> tuple[float, ...]:
     """``values`` as n finite floats, or a ShapeError / DomainError naming ``name``."""
     try:
-        out = tuple(float(v) for v in values)
+        out = tuple(map(float, values))
     except TypeError:
         raise ShapeError(f"{name} must be {n} wheel angles [rad], got {values!r}") from None
     except ValueError as exc:

@@ -126,13 +126,13 @@ class Odometry:
             )
         rows = self._solvers.all if known is None else self._solvers.rows(known)
         prev = self._phi
-        d = [a - b for a, b in zip(phi, prev, strict=True)]
+        d = list(map(float.__sub__, phi, prev))
         r0, r1, r2 = rows
-        dx = sum(p * v for p, v in zip(r0, d, strict=True))
-        dy = sum(p * v for p, v in zip(r1, d, strict=True))
+        dx = sum(map(float.__mul__, r0, d))
+        dy = sum(map(float.__mul__, r1, d))
         x, y, psi = self._pose
         if gyro is None:
-            dth = sum(p * v for p, v in zip(r2, d, strict=True))
+            dth = sum(map(float.__mul__, r2, d))
             new = exp_step(x, y, psi, dx, dy, dth)
         else:
             heading = self._psi0 + (gyro - self._gyro0)

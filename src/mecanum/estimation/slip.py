@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import bisect
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -26,8 +26,7 @@ _EXPLAINED = 0.8
 _MARGIN = 0.1
 
 
-@dataclass(frozen=True, slots=True)
-class SlipResult:
+class SlipResult(NamedTuple):
     """What :meth:`SlipDetector.update` found at one time.
 
     Attributes
@@ -179,6 +178,11 @@ class SlipDetector:
         norms = np.linalg.norm(sigs, axis=0)
         self._sig = tuple(tuple(float(v) for v in sigs[:, i]) for i in range(n))
         self._sig_norm2 = tuple(float(v * v) for v in norms)
+        # unit signatures (zero for a wheel the parity space does not see)
+        self._unit = tuple(
+            tuple(float(v) / float(norms[i]) if norms[i] > 0 else 0.0 for v in sigs[:, i])
+            for i in range(n)
+        )
         groups = []
         for i in range(n):
             g = []
@@ -259,18 +263,17 @@ class SlipDetector:
         limit = t - self.window
         while times[w0 + 1] <= limit:
             w0 += 1
-        keep = t - 3.0 * self.window  # two windows back are needed to name a wheel
-        drop = 0
-        while times[drop + 1] <= keep:
-            drop += 1
-        if drop > 256:
-            del times[:drop], rows[:drop]
-            w0 -= drop
+        if w0 > 512:  # keep two windows before the window's start (to name a wheel)
+            keep = times[w0] - 2.5 * self.window
+            drop = bisect.bisect_left(times, keep, 0, w0) - 1
+            if drop > 0:
+                del times[:drop], rows[:drop]
+                w0 -= drop
         self._w0 = w0
         base = rows[w0]
-        z = [a - b for a, b in zip(row, base, strict=True)]
-        p = [sum(c * v for c, v in zip(r, z, strict=True)) for r in self._nw]
-        stat = 0.5 * sum(v * v for v in p)
+        z = list(map(float.__sub__, row, base))
+        p = [sum(map(float.__mul__, r, z)) for r in self._nw]
+        stat = 0.5 * sum(map(float.__mul__, p, p))
         n = self.n_wheels
         if stat <= self.threshold:
             if self._onset is not None:
@@ -283,11 +286,10 @@ class SlipDetector:
             self.episodes.append([t, None])
         # The wheel that explains the parity vector best, and those it cannot be told from.
         best, energy = 0, -1.0
-        for i in range(n):
-            if self._sig_norm2[i] > 0:
-                e = sum(a * b for a, b in zip(self._sig[i], p, strict=True)) ** 2 / self._sig_norm2[i]
-                if e > energy:
-                    best, energy = i, e
+        for i, u in enumerate(self._unit):
+            e = sum(map(float.__mul__, u, p)) ** 2
+            if e > energy:
+                best, energy = i, e
         group = self._groups[best]
         share = energy / (2.0 * stat)
         wheel = None
@@ -304,7 +306,7 @@ class SlipDetector:
         rate = ratio = 0.0
         if wheel is not None:
             s = self._sig[wheel]
-            f = sum(a * b for a, b in zip(s, p, strict=True)) / self._sig_norm2[wheel]
+            f = sum(map(float.__mul__, s, p)) / self._sig_norm2[wheel]
             span = t - times[w0]
             rate = f / span
             rolling = (z[wheel] - f) / span

@@ -1,0 +1,289 @@
+"""Estimation on a realistic run: odometry, WPILib's pose estimator and ours, slip detection.
+
+The run of issue 16: the 40 kg ``competition`` robot drives a 19 s, 37 m figure-eight while
+turning; its encoders count 504 per wheel revolution (a NEO's 42 through 12:1), wheel 2 spins
+30 % fast for 1.5 s and wheel 3 skids 40 % slow for 1 s, a gyro reads the heading with
+1 mrad noise and 1 mrad/s bias, and absolute fixes (σ 3 cm, 0.02 rad) valid at 10 Hz arrive
+120 ms late, 5 % of them 0.5 m off. :func:`drive_run` builds it (seeded, used by the tests
+too), :func:`estimate` runs the estimators over it, :func:`slip_trials` measures detection
+delay, the wheel named and false alarms.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mecanum.benchmarks import Result, Row, benchmark
+from mecanum.geometry import RobotSpec, preset
+
+__all__ = [
+    "DriveLog",
+    "FigureEight",
+    "Slip",
+    "drive_run",
+    "estimate",
+    "slip_trials",
+]
+
+#: Encoder counts per wheel revolution: a REV NEO's 42 hall counts through 12:1.
+COUNTS_PER_REV = 504
+#: The estimators' settings on the run (shared by ours and WPILib's).
+STATE_STD = (0.003, 0.003, 0.002)
+MEASUREMENT_STD = (0.03, 0.03, 0.02)
+
+
+class FigureEight:
+    """A figure-eight x = A sin u, y = B sin 2u with the heading ψ = C sin u, from rest to rest.
+
+    The phase u advances at a rate that rises from 0 over ``ramp`` seconds (a smoothstep),
+    holds, and falls back to 0 at ``duration``, so that u goes from 0 to 2π.
+    """
+
+    def __init__(self, a=6.0, b=3.05, c=0.6, duration=19.0, ramp=1.5):
+        self.a, self.b, self.c, self.duration, self.ramp = a, b, c, duration, ramp
+        # ∫ h = duration − ramp for the smoothstep ramps at both ends
+        self.rate = 2 * math.pi / (duration - ramp)
+
+    def _phase(self, t):
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
+        r, d = self.ramp, self.duration
+
+        def up(s):  # ∫0^s of the smoothstep 3τ² − 2τ³ (τ = s / r), and its value
+            tau = np.clip(s / r, 0.0, 1.0)
+            return r * (tau**3 - tau**4 / 2), 3 * tau**2 - 2 * tau**3
+
+        i_up, h_up = up(t)
+        i_down, h_down = up(d - t)
+        # u = rate·(∫ h): ramps in, holds at 1, ramps out (symmetric)
+        full = np.where(t < r, i_up, r / 2 + (t - r))
+        end = r / 2 + (d - 2 * r) + r / 2
+        u_int = np.where(t > d - r, end - i_down, full)
+        h = np.where(t < r, h_up, np.where(t > d - r, h_down, 1.0))
+        return self.rate * u_int, self.rate * h
+
+    def pose(self, t):
+        u, _ = self._phase(t)
+        return np.stack([self.a * np.sin(u), self.b * np.sin(2 * u), self.c * np.sin(u)], -1)
+
+    def velocity(self, t):
+        u, du = self._phase(t)
+        return np.stack(
+            [self.a * np.cos(u) * du, 2 * self.b * np.cos(2 * u) * du, self.c * np.cos(u) * du], -1
+        )
+
+
+@dataclass(frozen=True)
+class Slip:
+    """A slip episode: wheel (0-based) turns ``ratio`` faster than it rolls, t0..t1 [s]."""
+
+    wheel: int
+    t0: float
+    t1: float
+    ratio: float
+    ramp: float = 0.01
+
+
+@dataclass
+class DriveLog:
+    """A synthetic log: truth and what the sensors said."""
+
+    t: np.ndarray  # (N,)
+    truth: np.ndarray  # (N, 3)
+    phi: np.ndarray  # (N, n) encoder readings [rad], quantised
+    gyro: np.ndarray  # (N,) [rad]
+    fixes: list = field(default_factory=list)  # (t valid, t arrival, (x, y, psi), outlier)
+    slips: tuple = ()
+    path_length: float = 0.0
+
+
+DEFAULT_SLIPS = (Slip(1, 6.0, 7.5, 0.30), Slip(2, 12.0, 13.0, -0.40))
+
+
+def drive_run(
+    seed: int = 0,
+    *,
+    robot: RobotSpec | None = None,
+    slips=DEFAULT_SLIPS,
+    outliers: float = 0.05,
+    rate: float = 200.0,
+    trajectory=None,
+    gyro_noise: float = 1e-3,
+    gyro_bias: float = 1e-3,
+    fix_std=(0.03, 0.03, 0.02),
+    fix_rate: float = 10.0,
+    latency: float = 0.12,
+    outlier_offset: float = 0.5,
+) -> DriveLog:
+    """The seeded run: the truth of a kinematic run, and the sensors' defects added to it.
+
+    The truth is a kinematic run ((K5): the trajectory's exact wheel rates, integrated); a
+    slipping wheel's encoder adds
+    ``ratio`` times its rolling rate (ramped in and out over ``ramp``); every encoder
+    counts ``COUNTS_PER_REV`` per revolution (floor, from a random phase).
+    """
+    from mecanum.kinematics import KinematicModel
+
+    robot = robot or preset("competition")
+    traj = trajectory or FigureEight()
+    rng = np.random.default_rng(seed)
+    dt = 1.0 / rate
+    # The truth: the kinematic run's exact wheel rates (K5) on a grid 10 times finer,
+    # integrated by the trapezoidal rule (error about h^2/12 T max|d3phi/dt3|, below 1e-5
+    # rad: a thousandth of a count), then sampled at the log's rate.
+    fine = 10
+    tf = np.linspace(0.0, traj.duration, int(round(traj.duration * rate)) * fine + 1)
+    pose_f = traj.pose(tf)
+    rates_f = KinematicModel.of(robot).inverse_world(traj.velocity(tf), pose_f[:, 2])
+    h = tf[1] - tf[0]
+    phi_f = np.concatenate([np.zeros((1, robot.n_wheels)),
+                            np.cumsum(0.5 * (rates_f[1:] + rates_f[:-1]) * h, axis=0)])  # fmt: skip
+    t, truth, phi, rates = tf[::fine], pose_f[::fine], phi_f[::fine].copy(), rates_f[::fine]
+    for s in slips:
+        w = np.clip(np.minimum(t - s.t0, s.t1 - t) / s.ramp, 0.0, 1.0)  # 0..1 in the episode
+        extra = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] * rates[1:, s.wheel]
+                                                     + w[:-1] * rates[:-1, s.wheel]) * dt)])
+        phi[:, s.wheel] += s.ratio * extra
+    res = 2 * math.pi / COUNTS_PER_REV
+    offset = rng.uniform(0, res, phi.shape[1])
+    counts = np.floor((phi + offset) / res)
+    gyro = truth[:, 2] + gyro_bias * t + rng.normal(0, gyro_noise, t.size) + rng.uniform(-3, 3)
+    fixes = []
+    every = int(round(rate / fix_rate))
+    for k in range(0, t.size, every):
+        noise = rng.normal(0, 1, 3) * fix_std
+        bad = rng.uniform() < outliers
+        if bad:
+            a = rng.uniform(0, 2 * math.pi)
+            noise[:2] += outlier_offset * np.array([math.cos(a), math.sin(a)])
+        fixes.append((t[k], t[k] + latency, tuple(truth[k] + noise), bad))
+    length = float(np.sum(np.hypot(*np.diff(truth[:, :2], axis=0).T)))
+    return DriveLog(t, truth, counts * res, gyro, fixes, tuple(slips), length)
+
+
+def _errors(poses: np.ndarray, truth: np.ndarray) -> dict[str, float]:
+    e = np.hypot(*(poses[:, :2] - truth[:, :2]).T)
+    return {"rms_m": float(np.sqrt(np.mean(e**2))), "max_m": float(e.max())}
+
+
+def estimate(log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry", "ours", "wpilib")):
+    """Run the estimators over ``log``; per estimator its errors and µs per update.
+
+    ``odometry``: wheels and gyro alone (:class:`~mecanum.estimation.Odometry`); ``ours``:
+    :class:`~mecanum.estimation.PoseEstimator` with the gate (4 σ) and the slip detector;
+    ``plain``: ours with WPILib's behaviour (no gate, no slip); ``wpilib``: robotpy-wpimath's
+    ``MecanumDrivePoseEstimator`` (skipped when it is not installed). The same settings
+    (:data:`STATE_STD`, :data:`MEASUREMENT_STD`) for all estimators; fixes are added when
+    they arrive, stamped with the time they were valid.
+    """
+    from mecanum.estimation import Odometry, PoseEstimator, SlipDetector
+
+    robot = robot or preset("competition")
+    out: dict[str, dict] = {}
+    t, phi, gyro = log.t, log.phi, log.gyro
+    rows = [tuple(map(float, r)) for r in phi]
+    gy = [float(g) for g in gyro]
+    ts = [float(v) for v in t]
+    arrivals = [(f[1], f[0], f[2]) for f in log.fixes]
+
+    def fused(est_update, est_add):
+        poses = np.empty((t.size, 3))
+        j = 0
+        start = time.perf_counter()
+        for k in range(t.size):
+            while j < len(arrivals) and arrivals[j][0] <= ts[k]:
+                est_add(arrivals[j][2], arrivals[j][1])
+                j += 1
+            poses[k] = est_update(ts[k], rows[k], gy[k])
+        return poses, (time.perf_counter() - start) / t.size * 1e6
+
+    if "odometry" in which:
+        odo = Odometry(robot, rows[0], log.truth[0], gy[0])
+        poses = np.empty((t.size, 3))
+        poses[0] = log.truth[0]
+        start = time.perf_counter()
+        for k in range(1, t.size):
+            poses[k] = odo.update(rows[k], gy[k])
+        cost = (time.perf_counter() - start) / (t.size - 1) * 1e6
+        out["odometry"] = {**_errors(poses, log.truth), "us_per_update": cost}
+    for name, options in (("ours", dict(gate=4.0, slip=True)), ("plain", {})):
+        if name not in which:
+            continue
+        if options.get("slip"):
+            options["slip"] = SlipDetector(robot, rows[0], gy[0], counts_per_rev=COUNTS_PER_REV)
+        est = PoseEstimator(robot, rows[0], log.truth[0], gy[0], STATE_STD, MEASUREMENT_STD,
+                            **options)  # fmt: skip
+        poses, cost = fused(est.update, est.add_measurement)
+        out[name] = {**_errors(poses, log.truth), "us_per_update": cost,
+                     "rejected": est.rejected}  # fmt: skip
+    if "wpilib" in which:
+        try:
+            from wpimath.estimator import MecanumDrivePoseEstimator
+            from wpimath.geometry import Pose2d, Rotation2d, Translation2d
+            from wpimath.kinematics import MecanumDriveKinematics, MecanumDriveWheelPositions
+        except ImportError:
+            out["wpilib"] = None
+            return out
+        wheels = robot.wheels
+        kin = MecanumDriveKinematics(*(Translation2d(w.x, w.y) for w in wheels))
+        r = [w.radius for w in wheels]
+
+        def positions(row):
+            p = MecanumDriveWheelPositions()
+            p.frontLeft, p.frontRight, p.rearLeft, p.rearRight = (a * b for a, b in zip(row, r))
+            return p
+
+        g0 = gy[0]
+        est = MecanumDrivePoseEstimator(kin, Rotation2d(0.0), positions(rows[0]),
+                                        Pose2d(*log.truth[0]), STATE_STD, MEASUREMENT_STD)  # fmt: skip
+
+        def update(tk, row, g):
+            p = est.updateWithTime(tk, Rotation2d(g - g0), positions(row))
+            return p.X(), p.Y(), p.rotation().radians()
+
+        poses, cost = fused(update, lambda pose, tk: est.addVisionMeasurement(Pose2d(*pose), tk))
+        poses[:, 2] = np.unwrap(poses[:, 2])
+        out["wpilib"] = {**_errors(poses, log.truth), "us_per_update": cost}
+    return out
+
+
+def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None):
+    """Detection delay and the wheel named for n one-wheel slips of ±``ratio``.
+
+    Each trial drives the figure-eight with one wheel slipping from a random time in its
+    fast part (|v| > 1 m/s) for 0.3 s; the detector runs from 0.3 s before. Returns the
+    delays [s] (NaN when missed within 0.1 s), whether the named wheel was right, and the
+    false alarms in the slip-free lead-in.
+    """
+    from mecanum.estimation import SlipDetector
+
+    robot = robot or preset("competition")
+    rng = np.random.default_rng(seed)
+    traj = FigureEight()
+    delays, right, alarms = [], [], 0
+    base = drive_run(seed, robot=robot, slips=(), outliers=0.0)
+    speed = np.hypot(*base.truth[:, :2].T * 0)  # placeholder shape
+    speed = np.hypot(*traj.velocity(base.t)[:, :2].T)
+    fast = np.flatnonzero(speed > 1.0)
+    for k in range(n):
+        start = base.t[rng.choice(fast[(base.t[fast] > 1.0) & (base.t[fast] < 18.0)])]
+        wheel = int(rng.integers(robot.n_wheels))
+        sign = 1.0 if k % 2 == 0 else -1.0
+        log = drive_run(seed + 1 + k, robot=robot, slips=(Slip(wheel, start, start + 0.3, sign * ratio),),
+                        outliers=0.0)  # fmt: skip
+        k0 = int(np.searchsorted(log.t, start - 0.3))
+        k1 = int(np.searchsorted(log.t, start + 0.1))
+        det = SlipDetector(robot, log.phi[k0], log.gyro[k0], counts_per_rev=COUNTS_PER_REV)
+        found = None
+        for k in range(k0 + 1, k1):
+            res = det._update(float(log.t[k]), tuple(map(float, log.phi[k])), float(log.gyro[k]))
+            if res.detected and log.t[k] < start:
+                alarms += 1
+            if res.detected and log.t[k] >= start and found is None and res.wheels:
+                found = (log.t[k] - start, res.wheels[0] - 1 == wheel)
+        delays.append(math.nan if found is None else found[0])
+        right.append(False if found is None else found[1])
+    return np.array(delays), np.array(right), alarms
