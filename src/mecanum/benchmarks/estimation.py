@@ -250,11 +250,12 @@ def estimate(log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry"
     return out
 
 
-def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None):
+def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None, min_rate=10.0):
     """Detection delay and the wheel named for n one-wheel slips of ±``ratio``.
 
-    Each trial drives the figure-eight with one wheel slipping from a random time in its
-    fast part (|v| > 1 m/s) for 0.3 s; the detector runs from 0.3 s before. Returns the
+    Each trial drives the figure-eight with one wheel slipping for 0.3 s from a random time
+    at which that wheel turns at more than ``min_rate`` [rad/s] (0.76 m/s at its rim for
+    the competition robot); the detector runs from 0.3 s before. Returns the
     delays [s] (NaN when missed within 0.1 s), whether the named wheel was right, and the
     false alarms in the slip-free lead-in.
     """
@@ -264,13 +265,16 @@ def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None):
     rng = np.random.default_rng(seed)
     traj = FigureEight()
     delays, right, alarms = [], [], 0
+    from mecanum.kinematics import KinematicModel
+
     base = drive_run(seed, robot=robot, slips=(), outliers=0.0)
-    speed = np.hypot(*base.truth[:, :2].T * 0)  # placeholder shape
-    speed = np.hypot(*traj.velocity(base.t)[:, :2].T)
-    fast = np.flatnonzero(speed > 1.0)
+    rates = KinematicModel.of(robot).inverse_world(traj.velocity(base.t), base.truth[:, 2])
+    inside = (base.t > 1.0) & (base.t < 18.0)
     for k in range(n):
-        start = base.t[rng.choice(fast[(base.t[fast] > 1.0) & (base.t[fast] < 18.0)])]
         wheel = int(rng.integers(robot.n_wheels))
+        # a wheel that turns: a slip of a wheel standing still is no slip
+        turning = np.flatnonzero(inside & (np.abs(rates[:, wheel]) > min_rate))
+        start = float(base.t[rng.choice(turning)])
         sign = 1.0 if k % 2 == 0 else -1.0
         log = drive_run(seed + 1 + k, robot=robot, slips=(Slip(wheel, start, start + 0.3, sign * ratio),),
                         outliers=0.0)  # fmt: skip

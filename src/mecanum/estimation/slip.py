@@ -316,32 +316,28 @@ class SlipDetector:
         return SlipResult(t, True, named, cand, stat, self.threshold, rate, ratio, self._onset, n)
 
     def _smoothest(self, group, t: float, w0: int) -> tuple[int | None, float]:
-        """Of wheels with parallel signatures, the one whose hypothesis keeps the motion smooth.
+        """Of wheels with parallel signatures, the one whose own reading has the kink.
 
-        For each candidate, the body displacement from the other wheels over the last
-        window and the one before; the candidate whose two displacements differ least
-        (the ground motion changes smoothly, a slipping wheel's reading jumps) is named,
-        with the ratio of the runner-up's change to its own as the margin.
+        The ground motion is smooth, so a rolling wheel's angle follows a smooth curve;
+        a wheel that starts to slip turns faster or slower from the onset on. For each
+        candidate, a quadratic in time is fitted to its angles over the history before
+        the current window and extrapolated over the window; the candidate whose readings
+        leave the extrapolation most is named, with the ratio of its departure to the
+        runner-up's as the margin (``docs/theory/estimation.md``, (E9)).
         """
         times, rows = self._times, self._rows
-        k1 = bisect.bisect_left(times, times[w0] - (t - times[w0]))
-        if k1 >= w0:
+        k0 = bisect.bisect_left(times, times[w0] - 4.0 * self.window)
+        if w0 - k0 < 4:
             return None, 0.0
-        now, mid, old = rows[-1], rows[w0], rows[k1]
-        a = [x - y for x, y in zip(now[: self.n_wheels], mid, strict=False)]
-        b = [x - y for x, y in zip(mid[: self.n_wheels], old, strict=False)]
-        scale = (1.0, 1.0, self.model.length_scale)
-        changes = []
+        tt = np.asarray(times[k0:], dtype=float) - t
+        angles = np.asarray([r[: self.n_wheels] for r in rows[k0:]], dtype=float)
+        before = w0 - k0 + 1
+        departures = []
         for c in group:
-            others = tuple(i for i in range(self.n_wheels) if i != c)
-            try:
-                P = self.model.solver(others)
-            except Exception:  # the other wheels cannot determine the motion
-                return None, 0.0
-            d = [x - y for x, y in zip(a, b, strict=True)]
-            nu = P @ np.asarray([d[i] for i in others])
-            changes.append((float(np.linalg.norm(nu * scale)), c))
-        changes.sort()
-        if len(changes) < 2 or changes[0][0] == 0:
-            return changes[0][1], math.inf
-        return changes[0][1], changes[1][0] / changes[0][0]
+            coef = np.polyfit(tt[:before], angles[:before, c], 2)
+            miss = angles[before:, c] - np.polyval(coef, tt[before:])
+            departures.append((float(np.sum(miss * miss)), c))
+        departures.sort(reverse=True)
+        if departures[1][0] == 0:
+            return departures[0][1], math.inf
+        return departures[0][1], departures[0][0] / departures[1][0]
