@@ -11,6 +11,7 @@ delay, the wheel named and false alarms.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass, field
@@ -40,13 +41,13 @@ class FigureEight:
     """A figure-eight x = A sin u, y = B sin 2u with the heading ψ = C sin u, from rest to rest.
 
     The phase u advances at a rate that rises from 0 over ``ramp`` seconds (a smoothstep),
-    holds, and falls back to 0 at ``duration``, so that u goes from 0 to 2π.
+    holds, and falls back to 0 at ``duration``, so that u goes from 0 to 2π ``loops``.
     """
 
-    def __init__(self, a=6.0, b=3.05, c=0.6, duration=19.0, ramp=1.5):
+    def __init__(self, a=6.0, b=3.05, c=0.6, duration=19.0, ramp=1.5, loops=1):
         self.a, self.b, self.c, self.duration, self.ramp = a, b, c, duration, ramp
         # ∫ h = duration − ramp for the smoothstep ramps at both ends
-        self.rate = 2 * math.pi / (duration - ramp)
+        self.rate = 2 * math.pi * loops / (duration - ramp)
 
     def _phase(self, t):
         t = np.clip(np.asarray(t, dtype=float), 0.0, self.duration)
@@ -98,6 +99,31 @@ class DriveLog:
     fixes: list = field(default_factory=list)  # (t valid, t arrival, (x, y, psi), outlier)
     slips: tuple = ()
     path_length: float = 0.0
+    angles: np.ndarray | None = None  # (N, n) the wheels' true rolling angles [rad]
+    rates: np.ndarray | None = None  # (N, n) their rates [rad/s]
+    phase: np.ndarray | None = None  # (n,) the counters' phase [rad]
+
+    def with_slips(self, slips) -> DriveLog:
+        """The same drive with other slip episodes (the other sensors unchanged)."""
+        phi = encoder_readings(self.t, self.angles, self.rates, self.phase, slips)
+        return dataclasses.replace(self, phi=phi, slips=tuple(slips))
+
+
+def encoder_readings(t, angles, rates, phase, slips) -> np.ndarray:
+    """Counter readings [rad] of wheels rolling by ``angles``, with slip episodes added.
+
+    A slipping wheel turns by ``ratio`` times its rolling rate more than it rolls (ramped
+    in and out over the episode's ``ramp``); every encoder counts :data:`COUNTS_PER_REV`
+    per revolution (floor, from its ``phase``).
+    """
+    phi = angles.copy()
+    for s in slips:
+        w = np.clip(np.minimum(t - s.t0, s.t1 - t) / s.ramp, 0.0, 1.0)  # 0..1 in the episode
+        r = w * rates[:, s.wheel]
+        step = 0.5 * (r[1:] + r[:-1]) * np.diff(t)
+        phi[:, s.wheel] += s.ratio * np.concatenate([[0.0], np.cumsum(step)])
+    res = 2 * math.pi / COUNTS_PER_REV
+    return np.floor((phi + phase) / res) * res
 
 
 DEFAULT_SLIPS = (Slip(1, 6.0, 7.5, 0.30), Slip(2, 12.0, 13.0, -0.40))
@@ -117,24 +143,27 @@ def drive_run(
     fix_rate: float = 10.0,
     latency: float = 0.12,
     outlier_offset: float = 0.5,
+    fine: int = 10,
 ) -> DriveLog:
     """The seeded run: the truth of a kinematic run, and the sensors' defects added to it.
 
-    The truth is a kinematic run ((K5): the trajectory's exact wheel rates, integrated); a
-    slipping wheel's encoder adds
-    ``ratio`` times its rolling rate (ramped in and out over ``ramp``); every encoder
-    counts ``COUNTS_PER_REV`` per revolution (floor, from a random phase).
+    The truth is a kinematic run ((K5): the trajectory's exact wheel rates, integrated);
+    the encoders are :func:`encoder_readings` with ``slips``; the gyro reads the heading
+    plus ``gyro_bias`` t, white noise of σ ``gyro_noise`` and an arbitrary offset; a fix
+    every 1 / ``fix_rate`` s is the true pose plus noise of σ ``fix_std``, valid then and
+    arriving ``latency`` later; a share ``outliers`` of them is ``outlier_offset`` off in
+    a random direction. The wheel angles are integrated on a grid ``fine`` times finer
+    than the log's.
     """
     from mecanum.kinematics import KinematicModel
 
     robot = robot or preset("competition")
     traj = trajectory or FigureEight()
     rng = np.random.default_rng(seed)
-    dt = 1.0 / rate
-    # The truth: the kinematic run's exact wheel rates (K5) on a grid 10 times finer,
+    # The truth: the kinematic run's exact wheel rates (K5) on a grid `fine` times finer,
     # integrated by the trapezoidal rule (error about h^2/12 T max|d3phi/dt3|, below 1e-5
-    # rad: a thousandth of a count), then sampled at the log's rate.
-    fine = 10
+    # rad for fine = 10 on the 19 s run: a thousandth of a count), then sampled at the
+    # log's rate.
     tf = np.linspace(0.0, traj.duration, int(round(traj.duration * rate)) * fine + 1)
     pose_f = traj.pose(tf)
     rates_f = KinematicModel.of(robot).inverse_world(traj.velocity(tf), pose_f[:, 2])
@@ -142,14 +171,8 @@ def drive_run(
     phi_f = np.concatenate([np.zeros((1, robot.n_wheels)),
                             np.cumsum(0.5 * (rates_f[1:] + rates_f[:-1]) * h, axis=0)])  # fmt: skip
     t, truth, phi, rates = tf[::fine], pose_f[::fine], phi_f[::fine].copy(), rates_f[::fine]
-    for s in slips:
-        w = np.clip(np.minimum(t - s.t0, s.t1 - t) / s.ramp, 0.0, 1.0)  # 0..1 in the episode
-        extra = np.concatenate([[0.0], np.cumsum(0.5 * (w[1:] * rates[1:, s.wheel]
-                                                     + w[:-1] * rates[:-1, s.wheel]) * dt)])
-        phi[:, s.wheel] += s.ratio * extra
-    res = 2 * math.pi / COUNTS_PER_REV
-    offset = rng.uniform(0, res, phi.shape[1])
-    counts = np.floor((phi + offset) / res)
+    phase = rng.uniform(0, 2 * math.pi / COUNTS_PER_REV, robot.n_wheels)
+    counts = encoder_readings(t, phi, rates, phase, slips)
     gyro = truth[:, 2] + gyro_bias * t + rng.normal(0, gyro_noise, t.size) + rng.uniform(-3, 3)
     fixes = []
     every = int(round(rate / fix_rate))
@@ -161,7 +184,7 @@ def drive_run(
             noise[:2] += outlier_offset * np.array([math.cos(a), math.sin(a)])
         fixes.append((t[k], t[k] + latency, tuple(truth[k] + noise), bad))
     length = float(np.sum(np.hypot(*np.diff(truth[:, :2], axis=0).T)))
-    return DriveLog(t, truth, counts * res, gyro, fixes, tuple(slips), length)
+    return DriveLog(t, truth, counts, gyro, fixes, tuple(slips), length, phi, rates, phase)
 
 
 def _errors(poses: np.ndarray, truth: np.ndarray) -> dict[str, float]:
@@ -174,7 +197,8 @@ def estimate(log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry"
 
     ``odometry``: wheels and gyro alone (:class:`~mecanum.estimation.Odometry`); ``ours``:
     :class:`~mecanum.estimation.PoseEstimator` with the gate (4 σ) and the slip detector;
-    ``plain``: ours with WPILib's behaviour (no gate, no slip); ``wpilib``: robotpy-wpimath's
+    ``plain``: ours with WPILib 2025+'s behaviour (no gate, no slip, the transform
+    correction), equal to WPILib's to round-off; ``wpilib``: robotpy-wpimath's
     ``MecanumDrivePoseEstimator`` (skipped when it is not installed). The same settings
     (:data:`STATE_STD`, :data:`MEASUREMENT_STD`) for all estimators; fixes are added when
     they arrive, stamped with the time they were valid.
@@ -209,7 +233,8 @@ def estimate(log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry"
             poses[k] = odo.update(rows[k], gy[k])
         cost = (time.perf_counter() - start) / (t.size - 1) * 1e6
         out["odometry"] = {**_errors(poses, log.truth), "us_per_update": cost}
-    for name, options in (("ours", dict(gate=4.0, slip=True)), ("plain", {})):
+    for name, options in (("ours", dict(gate=4.0, slip=True)),
+                          ("plain", dict(correction="transform"))):  # fmt: skip
         if name not in which:
             continue
         if options.get("slip"):
@@ -263,12 +288,9 @@ def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None, mi
 
     robot = robot or preset("competition")
     rng = np.random.default_rng(seed)
-    traj = FigureEight()
     delays, right, alarms = [], [], 0
-    from mecanum.kinematics import KinematicModel
-
     base = drive_run(seed, robot=robot, slips=(), outliers=0.0)
-    rates = KinematicModel.of(robot).inverse_world(traj.velocity(base.t), base.truth[:, 2])
+    rates = base.rates
     inside = (base.t > 1.0) & (base.t < 18.0)
     for k in range(n):
         wheel = int(rng.integers(robot.n_wheels))
@@ -276,18 +298,17 @@ def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None, mi
         turning = np.flatnonzero(inside & (np.abs(rates[:, wheel]) > min_rate))
         start = float(base.t[rng.choice(turning)])
         sign = 1.0 if k % 2 == 0 else -1.0
-        log = drive_run(seed + 1 + k, robot=robot, slips=(Slip(wheel, start, start + 0.3, sign * ratio),),
-                        outliers=0.0)  # fmt: skip
+        log = base.with_slips((Slip(wheel, start, start + 0.3, sign * ratio),))
         k0 = int(np.searchsorted(log.t, start - 0.3))
         k1 = int(np.searchsorted(log.t, start + 0.1))
         det = SlipDetector(robot, log.phi[k0], log.gyro[k0], counts_per_rev=COUNTS_PER_REV)
         found = None
-        for k in range(k0 + 1, k1):
-            res = det._update(float(log.t[k]), tuple(map(float, log.phi[k])), float(log.gyro[k]))
-            if res.detected and log.t[k] < start:
+        for j in range(k0 + 1, k1):
+            res = det._update(float(log.t[j]), tuple(map(float, log.phi[j])), float(log.gyro[j]))
+            if res.detected and log.t[j] < start:
                 alarms += 1
-            if res.detected and log.t[k] >= start and found is None and res.wheels:
-                found = (log.t[k] - start, res.wheels[0] - 1 == wheel)
+            if res.detected and log.t[j] >= start and found is None and res.wheels:
+                found = (log.t[j] - start, res.wheels[0] - 1 == wheel)
         delays.append(math.nan if found is None else found[0])
         right.append(False if found is None else found[1])
     return np.array(delays), np.array(right), alarms

@@ -251,6 +251,46 @@ class SlipDetector:
             )
         return self._update(t, phi, gyro)
 
+    def statistics(self, t, wheel_angles, gyro_angle=None) -> np.ndarray:
+        """The detection statistic along a whole log at once, shape (N − 1,).
+
+        What :attr:`SlipResult.statistic` would be at samples 1..N − 1 of a detector built
+        with sample 0 and updated with the others (batch equals loop); compare with
+        :attr:`threshold`. The detector's own state is not used or changed.
+
+        Parameters
+        ----------
+        t : array_like, shape (N,)
+            Times [s], strictly increasing.
+        wheel_angles : array_like, shape (N, n)
+            Encoder angles [rad].
+        gyro_angle : array_like, shape (N,), optional
+            Gyro angles [rad]; required when the detector was built with a gyro.
+        """
+        tt = np.asarray(t, dtype=float)
+        phi = np.asarray(wheel_angles, dtype=float)
+        if tt.ndim != 1 or tt.size < 2 or phi.shape != (tt.size, self.n_wheels):
+            raise InputError(
+                f"statistics needs t (N,) and wheel_angles (N, {self.n_wheels}) with N >= 2, "
+                f"got {tt.shape} and {phi.shape}"
+            )
+        if not np.all(np.diff(tt) > 0):
+            raise DomainError("statistics: t must increase strictly")
+        if (gyro_angle is None) == self._with_gyro:
+            raise InputError(
+                "statistics: the detector was built with a gyro; give gyro_angle"
+                if self._with_gyro
+                else "statistics: the detector was built without a gyro"
+            )
+        rows = phi if gyro_angle is None else np.column_stack([phi, np.asarray(gyro_angle, float)])
+        # The loop's history: row 0 stands one window before the first update.
+        stamps = np.concatenate([[tt[1] - self.window], tt[1:]])
+        hist = rows
+        w0 = np.searchsorted(stamps, tt[1:] - self.window, side="right") - 1
+        z = hist[1:] - hist[np.maximum(w0, 0)]
+        p = z @ np.asarray(self._nw).T
+        return 0.5 * np.sum(p * p, axis=-1)
+
     def _update(self, t: float, phi: tuple[float, ...], gyro: float | None) -> SlipResult:
         row = (*phi, gyro) if self._with_gyro else phi
         times, rows = self._times, self._rows
