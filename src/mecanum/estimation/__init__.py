@@ -6,7 +6,8 @@
   semantics of WPILib's ``MecanumDrivePoseEstimator``, plus (opt-in) outlier gating and
   slip-aware odometry;
 * :class:`SlipDetector` — which wheel slips, when and how much, from the parity of the
-  wheel angles and a gyro.
+  wheel angles and a gyro;
+* :func:`estimate_log` — all three along a logged run (``mecanum odometry``).
 
 The derivation is ``docs/theory/estimation.md``; the public names are those of
 ``API-drive.md`` ("Estimation"). numpy and scipy only; the per-update work is plain floats.
@@ -14,8 +15,17 @@ The derivation is ``docs/theory/estimation.md``; the public names are those of
 
 from __future__ import annotations
 
+from mecanum.estimation.log_run import LogEstimate, estimate_log
 from mecanum.estimation.odometry import Odometry
 from mecanum.estimation.pose_estimator import HISTORY, PoseEstimator
 from mecanum.estimation.slip import SlipDetector, SlipResult
 
-__all__ = ["HISTORY", "Odometry", "PoseEstimator", "SlipDetector", "SlipResult"]
+__all__ = [
+    "HISTORY",
+    "LogEstimate",
+    "Odometry",
+    "PoseEstimator",
+    "SlipDetector",
+    "SlipResult",
+    "estimate_log",
+]

@@ -21,6 +21,7 @@ from mecanum.jobs.allocation import AllocateJob
 from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
+from mecanum.jobs.odometry import OdometryJob
 from mecanum.jobs.output import write_result
 from mecanum.jobs.studies import RollerStudyJob
 from mecanum.jobs.trailer import TowingJob, TrailerAnalysisJob, TrailerJob
@@ -38,6 +39,7 @@ __all__ = [
     "LayoutJob",
     "MountingJob",
     "Naming",
+    "OdometryJob",
     "Problem",
     "RollerStudyJob",
     "SimulateJob",
@@ -68,6 +70,7 @@ JOBS: dict[str, type[Job]] = {
         VerifyJob,
         MountingJob,
         TestbedJob,
+        OdometryJob,
     )
 }
 
