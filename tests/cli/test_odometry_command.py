@@ -6,8 +6,8 @@ import json
 
 import numpy as np
 import pytest
-from cli_support import assert_input_error, run
 
+from cli_support import assert_input_error, run
 from mecanum.benchmarks.estimation import drive_run
 from mecanum.io.results import read_timeseries_csv, write_timeseries_csv
 
@@ -94,8 +94,21 @@ def test_a_ros2_bag(capsys, drive, tmp_path):
     k = slice(0, 800)  # 4 s are enough for the bag path
     run_ = MeasuredRun(t=drive.t[k], phi=drive.phi[k], yaw_rate=np.gradient(drive.gyro, drive.t)[k])
     bag = write_rosbag(tmp_path / "bag", run_, joints=["fl", "fr", "rl", "rr"])
-    code, stdout, err = run(capsys, "odometry", "--robot", "competition", "--log", str(bag),
-                            "--joints", "fl", "fr", "rl", "rr", "--out", str(tmp_path / "o.csv"))
+    code, stdout, err = run(
+        capsys,
+        "odometry",
+        "--robot",
+        "competition",
+        "--log",
+        str(bag),
+        "--joints",
+        "fl",
+        "fr",
+        "rl",
+        "rr",
+        "--out",
+        str(tmp_path / "o.csv"),
+    )
     assert code == 0, err
     assert "yaw rate integrated" in stdout
 
@@ -120,11 +133,15 @@ def test_bad_input(capsys, files, tmp_path, extra, expect):
 def test_bad_logs(capsys, tmp_path):
     bad = tmp_path / "in"
     bad.mkdir()
-    (bad / "back.csv").write_text("t_s,phi1_rad,phi2_rad,phi3_rad,phi4_rad\n0,0,0,0,0\n0.1,1,1,1,1\n0.05,2,2,2,2\n")
+    (bad / "back.csv").write_text(
+        "t_s,phi1_rad,phi2_rad,phi3_rad,phi4_rad\n0,0,0,0,0\n0.1,1,1,1,1\n0.05,2,2,2,2\n"
+    )
     assert_input_error(capsys, tmp_path, "odometry", "--robot", "competition", "--log",
                        str(bad / "back.csv"), "--out", str(tmp_path / "o.csv"),
                        expect="does not increase")  # fmt: skip
-    (bad / "five.csv").write_text("t_s,phi1_rad,phi2_rad,phi3_rad,phi4_rad,phi5_rad\n0,0,0,0,0,0\n1,1,1,1,1,1\n")
+    (bad / "five.csv").write_text(
+        "t_s,phi1_rad,phi2_rad,phi3_rad,phi4_rad,phi5_rad\n0,0,0,0,0,0\n1,1,1,1,1,1\n"
+    )
     assert_input_error(capsys, tmp_path, "odometry", "--robot", "competition", "--log",
                        str(bad / "five.csv"), "--out", str(tmp_path / "o.csv"),
                        expect="the robot has 4 wheels")  # fmt: skip

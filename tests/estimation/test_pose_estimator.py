@@ -1,4 +1,4 @@
-"""PoseEstimator: WPILib's MecanumDrivePoseEstimator tests ported, WPILib as the oracle, the gate."""
+"""PoseEstimator: WPILib's MecanumDrivePoseEstimator tests ported, WPILib the oracle, the gate."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from numpy.testing import assert_allclose
 from wpilib_robots import wpilib_robot
 from wpimath.estimator import MecanumDrivePoseEstimator
 from wpimath.geometry import Pose2d as WPose2d
-from wpimath.geometry import Rotation2d, Transform2d, Translation2d
+from wpimath.geometry import Rotation2d, Translation2d
 from wpimath.kinematics import MecanumDriveKinematics, MecanumDriveWheelPositions
 from wpimath.trajectory import TrajectoryConfig, TrajectoryGenerator
 

@@ -164,7 +164,7 @@ def drive_run(
     # integrated by the trapezoidal rule (error about h^2/12 T max|d3phi/dt3|, below 1e-5
     # rad for fine = 10 on the 19 s run: a thousandth of a count), then sampled at the
     # log's rate.
-    tf = np.linspace(0.0, traj.duration, int(round(traj.duration * rate)) * fine + 1)
+    tf = np.linspace(0.0, traj.duration, round(traj.duration * rate) * fine + 1)
     pose_f = traj.pose(tf)
     rates_f = KinematicModel.of(robot).inverse_world(traj.velocity(tf), pose_f[:, 2])
     h = tf[1] - tf[0]
@@ -175,7 +175,7 @@ def drive_run(
     counts = encoder_readings(t, phi, rates, phase, slips)
     gyro = truth[:, 2] + gyro_bias * t + rng.normal(0, gyro_noise, t.size) + rng.uniform(-3, 3)
     fixes = []
-    every = int(round(rate / fix_rate))
+    every = round(rate / fix_rate)
     for k in range(0, t.size, every):
         noise = rng.normal(0, 1, 3) * fix_std
         bad = rng.uniform() < outliers
@@ -192,7 +192,9 @@ def _errors(poses: np.ndarray, truth: np.ndarray) -> dict[str, float]:
     return {"rms_m": float(np.sqrt(np.mean(e**2))), "max_m": float(e.max())}
 
 
-def estimate(log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry", "ours", "wpilib")):
+def estimate(
+    log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry", "ours", "wpilib")
+):
     """Run the estimators over ``log``; per estimator its errors and µs per update.
 
     ``odometry``: wheels and gyro alone (:class:`~mecanum.estimation.Odometry`); ``ours``:
@@ -258,12 +260,20 @@ def estimate(log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry"
 
         def positions(row):
             p = MecanumDriveWheelPositions()
-            p.frontLeft, p.frontRight, p.rearLeft, p.rearRight = (a * b for a, b in zip(row, r))
+            p.frontLeft, p.frontRight, p.rearLeft, p.rearRight = (
+                a * b for a, b in zip(row, r, strict=True)
+            )
             return p
 
         g0 = gy[0]
-        est = MecanumDrivePoseEstimator(kin, Rotation2d(0.0), positions(rows[0]),
-                                        Pose2d(*log.truth[0]), STATE_STD, MEASUREMENT_STD)  # fmt: skip
+        est = MecanumDrivePoseEstimator(
+            kin,
+            Rotation2d(0.0),
+            positions(rows[0]),
+            Pose2d(*log.truth[0]),
+            STATE_STD,
+            MEASUREMENT_STD,
+        )
 
         def update(tk, row, g):
             p = est.updateWithTime(tk, Rotation2d(g - g0), positions(row))
@@ -312,3 +322,127 @@ def slip_trials(n: int = 100, seed: int = 1, ratio: float = 0.25, robot=None, mi
         delays.append(math.nan if found is None else found[0])
         right.append(False if found is None else found[1])
     return np.array(delays), np.array(right), alarms
+
+
+def _median(values) -> float:
+    return float(np.median(np.asarray(values, dtype=float)))
+
+
+@benchmark
+def estimation_accuracy(quick: bool) -> Result:
+    """The issue's run: position errors and update cost, ours beside WPILib's estimator."""
+    seeds = range(2) if quick else range(8)
+    repeat = 3 if quick else 7
+    table: dict[str, dict[str, list]] = {}
+    for seed in seeds:
+        for outliers in (0.0, 0.05):
+            got = estimate(drive_run(seed, outliers=outliers))
+            for name, value in got.items():
+                if value is None:
+                    continue
+                key = f"{name}{'_outliers' if outliers else ''}"
+                for metric in ("rms_m", "max_m"):
+                    table.setdefault(key, {}).setdefault(metric, []).append(value[metric])
+    log = drive_run(0)
+    cost = {"ours": math.inf, "wpilib": math.inf}
+    have_wpilib = "wpilib" in table
+    for _ in range(repeat):  # interleaved: a burst of load hits both alike
+        for name in cost:
+            if name == "wpilib" and not have_wpilib:
+                continue
+            cost[name] = min(cost[name], estimate(log, which=(name,))[name]["us_per_update"])
+    rows, metrics = [], {}
+    labels = {
+        "odometry": "wheels + gyro (Odometry)",
+        "wpilib": "WPILib MecanumDrivePoseEstimator",
+        "ours": "mecanum PoseEstimator (gate, slip-aware)",
+    }
+    for key in ("odometry", "wpilib", "ours"):
+        for suffix, what in (("", "no outliers"), ("_outliers", "5 % outliers")):
+            values = table.get(key + suffix)
+            if values is None:
+                metrics[f"{key}{suffix}_rms_m"] = metrics[f"{key}{suffix}_max_m"] = None
+                continue
+            rms, worst = _median(values["rms_m"]), max(values["max_m"])
+            metrics[f"{key}{suffix}_rms_m"] = rms
+            metrics[f"{key}{suffix}_max_m"] = worst
+            metrics[f"{key}{suffix}_worst_rms_m"] = max(values["rms_m"])
+            rows.append(
+                Row(
+                    f"{labels[key]}, {what}: RMS (median of seeds)",
+                    rms * 100,
+                    "cm",
+                    f"worst seed {max(values['rms_m']) * 100:.2f} cm; max {worst * 100:.2f} cm",
+                )
+            )
+    metrics["estimator_update_us"] = cost["ours"]
+    metrics["wpilib_update_us"] = cost["wpilib"] if have_wpilib else None
+    metrics["update_over_wpilib"] = cost["ours"] / cost["wpilib"] if have_wpilib else None
+    rows.append(Row("PoseEstimator.update (+ its fixes), per update", cost["ours"], "µs"))
+    if have_wpilib:
+        rows.append(
+            Row(
+                "WPILib updateWithTime (+ addVisionMeasurement), per update",
+                cost["wpilib"],
+                "µs",
+                f"ours {cost['ours'] / cost['wpilib']:.2f}×",
+            )
+        )
+    notes = [
+        f"The run of issue 16 ({len(seeds)} seeds): the competition robot, 19 s and "
+        f"{log.path_length:.1f} m, 504 counts per wheel revolution, wheel 2 spinning 30 % for "
+        "1.5 s and wheel 3 skidding 40 % for 1 s, a gyro with 1 mrad noise and 1 mrad/s "
+        "bias, fixes (σ 3 cm, 0.02 rad) at 10 Hz arriving 120 ms late, 0.5 m outliers.",
+        f"Both estimators with state σ {STATE_STD} and fix σ {MEASUREMENT_STD}; ours with "
+        "gate=4 and slip=SlipDetector(counts_per_rev=504). Cost: the whole run per update, "
+        "the fixes included, the least of the interleaved repeats.",
+    ]
+    return Result("estimation.accuracy", "Pose estimation on the issue's run", rows, metrics, notes)
+
+
+@benchmark
+def slip_detection(quick: bool) -> Result:
+    """One-wheel ±25 % slips: detection delay, the wheel named, false alarms."""
+    from mecanum.estimation import SlipDetector
+
+    trials = 40 if quick else 200
+    minutes = 10 if quick else 60
+    delays, right, _ = slip_trials(trials, seed=5)
+    duration = 60.0 * minutes
+    drive = drive_run(21, slips=(), outliers=0.0, fine=1,
+                      trajectory=FigureEight(duration=duration, loops=duration / 20.0))  # fmt: skip
+    det = SlipDetector(preset("competition"), drive.phi[0], drive.gyro[0],
+                       counts_per_rev=COUNTS_PER_REV)  # fmt: skip
+    stat = det.statistics(drive.t, drive.phi, drive.gyro)
+    alarms = int(np.sum((stat[1:] > det.threshold) & (stat[:-1] <= det.threshold)))
+    found = ~np.isnan(delays)
+    metrics = {
+        "slip_detected_share": float(found.mean()),
+        "slip_delay_median_s": float(np.nanmedian(delays)) if found.any() else None,
+        "slip_delay_max_s": float(np.nanmax(delays)) if found.any() else None,
+        "slip_wheel_named_share": float(right.mean()),
+        "slip_false_alarms_per_minute": alarms / minutes,
+    }
+    rows = [
+        Row(
+            "±25 % slips detected (within 0.1 s)",
+            float(100 * found.mean()),
+            "%",
+            f"{trials} trials",
+        ),
+        Row("detection delay, median", 1e3 * (metrics["slip_delay_median_s"] or math.nan), "ms"),
+        Row("detection delay, max", 1e3 * (metrics["slip_delay_max_s"] or math.nan), "ms"),
+        Row("slipping wheel named correctly", float(100 * right.mean()), "%"),
+        Row(
+            "false alarms on slip-free driving",
+            alarms / minutes,
+            "per minute",
+            f"{alarms} in {minutes} min",
+        ),
+    ]
+    notes = [
+        "SlipDetector(competition, gyro, counts_per_rev=504), window 40 ms, designed for 0.1 "
+        "false alarms a minute. Each trial: one wheel turning at > 10 rad/s slips by +25 % "
+        "or −25 % for 0.3 s on the figure-eight run (10 ms onset)."
+    ]
+    return Result("estimation.slip", "Slip detection per wheel", rows, metrics, notes)

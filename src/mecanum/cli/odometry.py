@@ -54,7 +54,11 @@ def add_parser(commands: Commands) -> None:
     f.one("--x0", metavar="X0", help="start x [m]; default the log's ground truth, else 0")
     f.one("--y0", metavar="Y0", help="start y [m]; default the log's ground truth, else 0")
     f.one("--psi0", metavar="PSI0", help="start heading [rad]; default the log's, else 0")
-    f.many("--state-std", metavar="S", help="odometry σ: X [m] Y [m] PSI [rad]; default 0.01 0.01 0.005")
+    f.many(
+        "--state-std",
+        metavar="S",
+        help="odometry σ: X [m] Y [m] PSI [rad]; default 0.01 0.01 0.005",
+    )
     f.many("--fix-std", metavar="S", help="fix σ: X [m] Y [m] PSI [rad]; default 0.05 0.05 0.05")
     f.one("--gate", metavar="SIGMA", help="reject fixes beyond SIGMA σ; default 4")
     f.switch("--no-gate", help="use every fix (WPILib's behaviour)")

@@ -136,7 +136,9 @@ def pose_tuple(name: str, pose) -> Pose:
     try:
         p = tuple(float(v) for v in pose)
     except (TypeError, ValueError):
-        raise ShapeError(f"{name} must be a Pose2d or 3 numbers (x, y, psi), got {pose!r}") from None
+        raise ShapeError(
+            f"{name} must be a Pose2d or 3 numbers (x, y, psi), got {pose!r}"
+        ) from None
     if len(p) != 3:
         raise ShapeError(f"{name} must be 3 numbers (x, y, psi), got {len(p)}")
     if not all(map(math.isfinite, p)):

@@ -20,7 +20,7 @@ from mecanum.estimation._plain import (
     wheel_tuple,
 )
 from mecanum.estimation.odometry import Odometry
-from mecanum.geometry import RobotSpec  # noqa: F401  (annotations)
+from mecanum.geometry import RobotSpec
 
 __all__ = ["HISTORY", "PoseEstimator"]
 
@@ -34,7 +34,9 @@ def _stds(name: str, value) -> tuple[float, float, float]:
     try:
         s = tuple(float(v) for v in value)
     except (TypeError, ValueError):
-        raise ShapeError(f"{name} must be 3 numbers (x [m], y [m], psi [rad]), got {value!r}") from None
+        raise ShapeError(
+            f"{name} must be 3 numbers (x [m], y [m], psi [rad]), got {value!r}"
+        ) from None
     if len(s) != 3:
         raise ShapeError(f"{name} must be 3 numbers (x [m], y [m], psi [rad]), got {len(s)}")
     if not all(math.isfinite(v) and v >= 0 for v in s):
@@ -368,5 +370,3 @@ class PoseEstimator:
         k = bisect.bisect_right([f[0] for f in fixes], oldest) - 1
         if k > 0:
             del fixes[:k]
-
-

@@ -151,10 +151,14 @@ class SlipDetector:
                             ("false_alarms_per_minute", false_alarms_per_minute)):  # fmt: skip
             if not (math.isfinite(value) and value > 0):
                 raise DomainError(f"{name} must be > 0, got {value!r}")
-        if counts_per_rev is not None and not (math.isfinite(counts_per_rev) and counts_per_rev > 0):
+        if counts_per_rev is not None and not (
+            math.isfinite(counts_per_rev) and counts_per_rev > 0
+        ):
             raise DomainError(f"counts_per_rev must be > 0, got {counts_per_rev!r}")
         if angle_std is None:
-            angle_std = 1e-3 if counts_per_rev is None else 2 * math.pi / counts_per_rev / math.sqrt(12)
+            angle_std = (
+                1e-3 if counts_per_rev is None else 2 * math.pi / counts_per_rev / math.sqrt(12)
+            )
         if not (math.isfinite(angle_std) and angle_std > 0):
             raise DomainError(f"angle_std must be > 0 rad, got {angle_std!r}")
         self.window = float(window)

@@ -41,7 +41,9 @@ def gyro_angles(path: str | os.PathLike, run: MeasuredRun) -> tuple[np.ndarray |
     if p.is_file() and p.suffix.lower() not in (".mcap", ".db3"):
         names = [c for c in run.meta.get("ignored_columns", ()) if c in _GYRO]
         if len(names) > 1:
-            raise DataFormatError(f"{path}: columns {' and '.join(names)} both give the gyro angle; keep one")
+            raise DataFormatError(
+                f"{path}: columns {' and '.join(names)} both give the gyro angle; keep one"
+            )
         if names:
             data = read_timeseries_csv(p)
             angle = data[names[0]] * _GYRO[names[0]]
@@ -84,17 +86,19 @@ def read_fixes(path: str | os.PathLike) -> np.ndarray:
         )
     stds = [c for c in _STD if c in data]
     if stds and len(stds) < 3:
-        problems.append(
-            f"{source}: give all of {', '.join(_STD)} or none (got {', '.join(stds)})"
-        )
+        problems.append(f"{source}: give all of {', '.join(_STD)} or none (got {', '.join(stds)})")
     if problems:
         raise DataFormatError("\n".join(problems))
-    columns = list(FIX_COLUMNS) + ([_ARRIVAL] if _ARRIVAL in data else []) + (list(_STD) if stds else [])
+    columns = (
+        list(FIX_COLUMNS) + ([_ARRIVAL] if _ARRIVAL in data else []) + (list(_STD) if stds else [])
+    )
     table = np.column_stack([data[c] for c in columns])
     for j, c in enumerate(columns):
         bad = np.flatnonzero(~np.isfinite(table[:, j]))
         if bad.size:
-            problems.append(f"{source}: line {bad[0] + 2} (row {bad[0] + 1}), column {c!r}: not finite")
+            problems.append(
+                f"{source}: line {bad[0] + 2} (row {bad[0] + 1}), column {c!r}: not finite"
+            )
         if c in _STD and np.any(table[:, j] <= 0):
             k = int(np.argmax(table[:, j] <= 0))
             problems.append(f"{source}: line {k + 2} (row {k + 1}), column {c!r}: must be > 0")

@@ -26,7 +26,8 @@ class OdometryJob(RobotJob):
         or rates. A ground-truth pose in it, if any, gives the start pose and the errors.
     log_source : str, default ""
     gyro : ndarray (N,) or None
-        The gyro's yaw angle [rad] on the log's samples (:func:`mecanum.io.encoder_log.gyro_angles`).
+        The gyro's yaw angle [rad] on the log's samples
+        (:func:`mecanum.io.encoder_log.gyro_angles`).
     gyro_source : str, default ""
     fixes : ndarray (k, 4 | 5 | 8) or None
         Absolute fixes (:func:`mecanum.io.encoder_log.read_fixes`).
@@ -73,13 +74,20 @@ class OdometryJob(RobotJob):
             found.append(
                 Problem.about(
                     "{log}: the log has {n} wheels, robot {name} has {m}",
-                    n=self.log.n_wheels, name=repr(self.robot.name), m=self.robot.n_wheels,
-                )  # fmt: skip
+                    n=self.log.n_wheels,
+                    name=repr(self.robot.name),
+                    m=self.robot.n_wheels,
+                )
             )
         for name in ("state_std", "fix_std"):
             values = getattr(self, name)
             if len(values) != 3:
-                found.append(Problem.about(f"{{{name}}} takes 3 values (x [m], y [m], psi [rad]), got {{{name}!v}}", self))
+                found.append(
+                    Problem.about(
+                        f"{{{name}}} takes 3 values (x [m], y [m], psi [rad]), got {{{name}!v}}",
+                        self,
+                    )
+                )
             elif not all(finite(v) and v > 0 for v in values):
                 found.append(Problem.about(f"{{{name}}} must be > 0, got {{{name}!v}}", self))
         for name in ("encoder_std", "gyro_std", "gate"):
