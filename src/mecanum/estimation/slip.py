@@ -122,12 +122,13 @@ class SlipDetector:
     >>> from mecanum.geometry import preset
     >>> det = SlipDetector(preset("competition"), [0.0] * 4, 0.0, counts_per_rev=504)
     >>> phi = [0.0] * 4
-    >>> for k in range(1, 21):                 # 1 m/s ahead; wheel 2 spins 30 % fast
+    >>> for k in range(1, 61):      # 1 m/s ahead; from 0.2 s on wheel 2 spins 30 % fast
     ...     t = 0.005 * k
-    ...     phi = [t / 0.0762 * (1.3 if i == 1 else 1.0) for i in range(4)]
+    ...     rates = [1 / 0.0762 * (1.3 if i == 1 and t > 0.2 else 1.0) for i in range(4)]
+    ...     phi = [p + r * 0.005 for p, r in zip(phi, rates)]
     ...     result = det.update(t, phi, 0.0)
-    >>> result.detected, result.wheels, round(result.slip_ratio, 2)
-    (True, (2,), 0.3)
+    >>> result.detected, result.wheels, round(result.slip_ratio, 2), round(result.onset, 3)
+    (True, (2,), 0.3, 0.215)
     """
 
     def __init__(
@@ -340,6 +341,8 @@ class SlipDetector:
         if share >= _EXPLAINED:
             if len(group) == 1:
                 wheel = best
+            elif len(group) > 2:
+                wheel = None  # one relation for many wheels: not named (E9 is for pairs)
             elif t - self._onset <= self.window:
                 choice, margin = self._smoothest(group, t, w0)
                 if choice is not None and margin >= self._margin:

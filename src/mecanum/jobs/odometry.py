@@ -174,9 +174,12 @@ class OdometryJob(RobotJob):
         if self.slip:
             if episodes:
                 named = sorted({int(w) for w in result.slip_wheel if w})
+                shown = ", ".join(
+                    f"{fmt(a)}–{'end' if b is None else fmt(b)} s" for a, b in episodes[:5]
+                )
                 summary.append(
-                    f"slip: {len(episodes)} episode(s), "
-                    + ", ".join(f"{fmt(a)}–{'end' if b is None else fmt(b)} s" for a, b in episodes)
+                    f"slip: {len(episodes)} episode(s), {shown}"
+                    + (", ..." if len(episodes) > 5 else "")
                     + (f"; wheel(s) {', '.join(map(str, named))} named" if named else "")
                 )
             else:
