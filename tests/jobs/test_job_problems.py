@@ -21,6 +21,7 @@ from mecanum.jobs import (
     LayoutJob,
     MountingJob,
     Naming,
+    OdometryJob,
     Problem,
     RollerStudyJob,
     SimulateJob,
@@ -175,6 +176,10 @@ def _jobs(thesis):
             LayoutJob(robot=None),
             ["robot: no robot"],
         ),
+        (
+            OdometryJob(robot=thesis, log=None, state_std=(0.1, -1.0, 0.1), gate=0.0),
+            ["log: no log", "state_std must be > 0", "gate must be > 0"],
+        ),
     ]  # fmt: skip
 
 
@@ -183,7 +188,7 @@ def test_every_kind_of_job_is_covered(thesis):
     assert covered == set(JOBS.values())
 
 
-@pytest.mark.parametrize("i", range(15))
+@pytest.mark.parametrize("i", range(16))
 def test_every_job_reports_its_problems_together(thesis, i):
     job, pieces = _jobs(thesis)[i]
     found = [str(p) for p in job.problems()]

@@ -13,7 +13,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from mecanum.errors import DomainError, InputError, ShapeError
+from mecanum.errors import DomainError, InputError, ShapeError, SingularConfigurationError
 from mecanum.kinematics import KinematicModel
 
 Pose = tuple[float, float, float]
@@ -87,6 +87,16 @@ class WheelSolvers:
         self.n = model.n_wheels
         self._rows: dict[tuple[int, ...], tuple[tuple[float, ...], ...]] = {}
         self.all = self.rows(tuple(range(self.n)))
+
+    def solvable(self, known: tuple[int, ...]) -> bool:
+        """Whether these wheels determine the motion ((K6) is not singular)."""
+        if known in self._rows:
+            return True
+        try:
+            self.rows(known)
+        except SingularConfigurationError:
+            return False
+        return True
 
     def rows(self, known: tuple[int, ...]) -> tuple[tuple[float, ...], ...]:
         cached = self._rows.get(known)

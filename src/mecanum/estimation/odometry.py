@@ -80,7 +80,6 @@ class Odometry:
         self._pose: Pose = pose_tuple("pose", pose)
         self._gyro0 = gyro_float("gyro_angle", gyro_angle)
         self._psi0 = self._pose[2]
-        self.increment: Pose = (0.0, 0.0, 0.0)
 
     def reset(self, pose, wheel_angles, gyro_angle=None) -> None:
         """Start again from ``pose`` with these wheel angles (and gyro angle)."""
@@ -143,14 +142,4 @@ class Odometry:
             new = (nx, ny, heading)
         self._phi = phi
         self._pose = new
-        self.increment = (dx, dy, dth)
         return new
-
-    def shift(self, pose: Pose) -> None:
-        """Move the current pose to ``pose`` without touching the sensors' references.
-
-        The heading offset is moved with it, so that a gyro keeps driving the heading
-        from the new value (what an estimator's correction needs).
-        """
-        self._psi0 += pose[2] - self._pose[2]
-        self._pose = pose

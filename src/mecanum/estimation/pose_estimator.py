@@ -235,7 +235,7 @@ class PoseEstimator:
             found = self.slip_detector._update(t, phi, gyro)
             self.last_slip = found
             self._inflated = found.detected and not found.isolated
-            if found.isolated:
+            if found.isolated and self._odo._solvers.solvable(found.known):
                 known = found.known
         odom = self._odo.advance(phi, gyro, known)
         times, poses = self._times, self._poses
