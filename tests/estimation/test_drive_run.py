@@ -34,13 +34,15 @@ def test_the_run_is_the_issues(runs):
 
 def test_ours_meets_the_targets_and_wpilib_is_reproduced(runs):
     log, clean = runs
-    got = estimate(log, which=("odometry", "ours", "plain", "wpilib"))
-    assert got["ours"]["rms_m"] <= RMS_OUTLIERS and got["ours"]["max_m"] <= MAX_OUTLIERS
+    got = estimate(log, which=("odometry", "ours", "kalman", "plain", "wpilib"))
+    for name in ("ours", "kalman"):
+        assert got[name]["rms_m"] <= RMS_OUTLIERS and got[name]["max_m"] <= MAX_OUTLIERS
     assert got["ours"]["rejected"] >= sum(f[3] for f in log.fixes) - 1
     # WPILib's estimator, and ours with its behaviour, on the same data: the same answer
     assert got["plain"]["rms_m"] == pytest.approx(got["wpilib"]["rms_m"], rel=1e-6)
     assert got["wpilib"]["rms_m"] > 2 * got["ours"]["rms_m"]
     # wheels and gyro alone drift by decimetres (the slips)
     assert got["odometry"]["rms_m"] > 0.1
-    clean_got = estimate(clean, which=("ours",))
-    assert clean_got["ours"]["rms_m"] <= RMS_CLEAN and clean_got["ours"]["max_m"] <= MAX_CLEAN
+    clean_got = estimate(clean, which=("ours", "kalman"))
+    for name in ("ours", "kalman"):
+        assert clean_got[name]["rms_m"] <= RMS_CLEAN and clean_got[name]["max_m"] <= MAX_CLEAN

@@ -35,6 +35,10 @@ COUNTS_PER_REV = 504
 #: The estimators' settings on the run (shared by ours and WPILib's).
 STATE_STD = (0.003, 0.003, 0.002)
 MEASUREMENT_STD = (0.03, 0.03, 0.02)
+#: The Kalman form's process noise (per √m and per √s of translation, per √s of heading)
+#: and the σ of its start pose.
+PROCESS_STD = (0.002, 0.001, 0.003)
+KALMAN_START_STD = (0.01, 0.01, 0.01)
 
 
 class FigureEight:
@@ -193,7 +197,7 @@ def _errors(poses: np.ndarray, truth: np.ndarray) -> dict[str, float]:
 
 
 def estimate(
-    log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry", "ours", "wpilib")
+    log: DriveLog, robot: RobotSpec | None = None, *, which=("odometry", "ours", "kalman", "wpilib")
 ):
     """Run the estimators over ``log``; per estimator its errors and µs per update.
 
@@ -235,14 +239,18 @@ def estimate(
             poses[k] = odo.update(rows[k], gy[k])
         cost = (time.perf_counter() - start) / (t.size - 1) * 1e6
         out["odometry"] = {**_errors(poses, log.truth), "us_per_update": cost}
-    for name, options in (("ours", dict(gate=4.0, slip=True)),
-                          ("plain", dict(correction="transform"))):  # fmt: skip
+    variants = (
+        ("ours", dict(gate=4.0, slip=True)),
+        ("kalman", dict(gate=4.0, slip=True, process_std=PROCESS_STD)),
+        ("plain", dict(correction="transform")),
+    )
+    for name, options in variants:
         if name not in which:
             continue
         if options.get("slip"):
             options["slip"] = SlipDetector(robot, rows[0], gy[0], counts_per_rev=COUNTS_PER_REV)
-        est = PoseEstimator(robot, rows[0], log.truth[0], gy[0], STATE_STD, MEASUREMENT_STD,
-                            **options)  # fmt: skip
+        state = KALMAN_START_STD if "process_std" in options else STATE_STD
+        est = PoseEstimator(robot, rows[0], log.truth[0], gy[0], state, MEASUREMENT_STD, **options)
         poses, cost = fused(est.update, est.add_measurement)
         out[name] = {**_errors(poses, log.truth), "us_per_update": cost,
                      "rejected": est.rejected}  # fmt: skip
@@ -344,7 +352,7 @@ def estimation_accuracy(quick: bool) -> Result:
                 for metric in ("rms_m", "max_m"):
                     table.setdefault(key, {}).setdefault(metric, []).append(value[metric])
     log = drive_run(0)
-    cost = {"ours": math.inf, "wpilib": math.inf}
+    cost = {"ours": math.inf, "kalman": math.inf, "wpilib": math.inf}
     have_wpilib = "wpilib" in table
     for _ in range(repeat):  # interleaved: a burst of load hits both alike
         for name in cost:
@@ -355,9 +363,10 @@ def estimation_accuracy(quick: bool) -> Result:
     labels = {
         "odometry": "wheels + gyro (Odometry)",
         "wpilib": "WPILib MecanumDrivePoseEstimator",
-        "ours": "mecanum PoseEstimator (gate, slip-aware)",
+        "ours": "mecanum PoseEstimator (WPILib's gain, gate, slip-aware)",
+        "kalman": "mecanum PoseEstimator (Kalman form, gate, slip-aware)",
     }
-    for key in ("odometry", "wpilib", "ours"):
+    for key in ("odometry", "wpilib", "ours", "kalman"):
         for suffix, what in (("", "no outliers"), ("_outliers", "5 % outliers")):
             values = table.get(key + suffix)
             if values is None:
@@ -376,26 +385,35 @@ def estimation_accuracy(quick: bool) -> Result:
                 )
             )
     metrics["estimator_update_us"] = cost["ours"]
+    metrics["kalman_update_us"] = cost["kalman"]
     metrics["wpilib_update_us"] = cost["wpilib"] if have_wpilib else None
-    metrics["update_over_wpilib"] = cost["ours"] / cost["wpilib"] if have_wpilib else None
-    rows.append(Row("PoseEstimator.update (+ its fixes), per update", cost["ours"], "µs"))
+    for name in ("ours", "kalman"):
+        label = "estimator" if name == "ours" else name
+        metrics[f"{label}_update_over_wpilib"] = (
+            cost[name] / cost["wpilib"] if have_wpilib else None
+        )
     if have_wpilib:
         rows.append(
             Row(
                 "WPILib updateWithTime (+ addVisionMeasurement), per update",
                 cost["wpilib"],
                 "µs",
-                f"ours {cost['ours'] / cost['wpilib']:.2f}×",
+                "1.00×",
             )
         )
+    for name, what in (("ours", "WPILib's gain"), ("kalman", "Kalman form")):
+        note = f"{cost[name] / cost['wpilib']:.2f}×" if have_wpilib else ""
+        rows.append(Row(f"PoseEstimator.update ({what}, + its fixes), per update", cost[name],
+                        "µs", note))  # fmt: skip
     notes = [
         f"The run of issue 16 ({len(seeds)} seeds): the competition robot, 19 s and "
         f"{log.path_length:.1f} m, 504 counts per wheel revolution, wheel 2 spinning 30 % for "
         "1.5 s and wheel 3 skidding 40 % for 1 s, a gyro with 1 mrad noise and 1 mrad/s "
         "bias, fixes (σ 3 cm, 0.02 rad) at 10 Hz arriving 120 ms late, 0.5 m outliers.",
-        f"Both estimators with state σ {STATE_STD} and fix σ {MEASUREMENT_STD}; ours with "
-        "gate=4 and slip=SlipDetector(counts_per_rev=504). Cost: the whole run per update, "
-        "the fixes included, the least of the interleaved repeats.",
+        f"WPILib's and ours with state σ {STATE_STD} and fix σ {MEASUREMENT_STD}; ours with "
+        "gate=4 and slip=SlipDetector(counts_per_rev=504); the Kalman form with process σ "
+        f"{PROCESS_STD} and start σ {KALMAN_START_STD}. Cost: the whole run per update, the "
+        "fixes included, the least of the interleaved repeats.",
     ]
     return Result("estimation.accuracy", "Pose estimation on the issue's run", rows, metrics, notes)
 

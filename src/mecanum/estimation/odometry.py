@@ -80,6 +80,8 @@ class Odometry:
         self._pose: Pose = pose_tuple("pose", pose)
         self._gyro0 = gyro_float("gyro_angle", gyro_angle)
         self._psi0 = self._pose[2]
+        #: The body increment (Δx_B [m], Δy_B [m], Δψ [rad]) of the last update.
+        self.increment: Pose = (0.0, 0.0, 0.0)
 
     def reset(self, pose, wheel_angles, gyro_angle=None) -> None:
         """Start again from ``pose`` with these wheel angles (and gyro angle)."""
@@ -142,4 +144,5 @@ class Odometry:
             new = (nx, ny, heading)
         self._phi = phi
         self._pose = new
+        self.increment = (dx, dy, dth)
         return new

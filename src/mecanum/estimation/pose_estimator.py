@@ -93,6 +93,14 @@ class PoseEstimator:
         results unchanged.
     slip_inflation : float, default 4
         See ``slip``.
+    process_std : 3 floats, optional
+        What mecanum adds for the best estimate, off by default: a Kalman filter instead
+        of WPILib's fixed gain (:class:`~mecanum.estimation.kalman.KalmanHistory`,
+        (E10)–(E12)). The odometry's process noise: σ of translation per √metre travelled
+        [m/√m], per √second [m/√s] and of heading per √second [rad/√s]; ``state_std`` is
+        then the σ of the start pose, the gate a Mahalanobis distance, and a position fix
+        corrects the heading too, through the covariance the motion builds up. While slip
+        is seen but not assigned, the process noise is multiplied by ``slip_inflation²``.
     correction : {"log", "transform"}, default "log"
         What the gain scales: the SE(2) log from the estimate to the fix (``"log"``,
         WPILib up to 2024 and ``API-drive.md``), or the pose difference
@@ -134,7 +142,9 @@ class PoseEstimator:
         slip=None,
         slip_inflation: float = 4.0,
         correction: str = "log",
+        process_std=None,
     ) -> None:
+        self._process = None if process_std is None else _stds("process_std", process_std)
         if correction not in ("log", "transform"):
             raise InputError(f"correction must be 'log' or 'transform', got {correction!r}")
         self.correction = correction
@@ -173,6 +183,11 @@ class PoseEstimator:
         self._in_a_row = 0
         self._suspended = False
         self._inflated = False
+        self._kf = None
+        if self._process is not None:
+            from mecanum.estimation.kalman import KalmanHistory
+
+            self._kf = KalmanHistory(pose, self._state_std, HISTORY)
 
     def reset(self, pose, wheel_angles, gyro_angle=None) -> None:
         """Start again from ``pose``: clears the history and the fixes (time may restart)."""
@@ -238,6 +253,16 @@ class PoseEstimator:
             if found.isolated and self._odo._solvers.solvable(found.known):
                 known = found.known
         odom = self._odo.advance(phi, gyro, known)
+        if self._kf is not None:
+            inc = self._odo.increment
+            dx, dy = inc[0], inc[1]
+            dt = t - self._times[-1] if self._times else 0.0
+            sd, st, sp = self._process
+            scale = self.slip_inflation**2 if self._inflated else 1.0
+            q = (scale * (sd * sd * math.hypot(dx, dy) + st * st * dt), scale * sp * sp * dt)
+            self._times[:] = [t]  # only the newest time is needed in this form
+            self._estimate = self._kf.advance(t, inc, q)
+            return self._estimate
         times, poses = self._times, self._poses
         times.append(t)
         poses.append(odom)
@@ -278,6 +303,8 @@ class PoseEstimator:
     def _sample(self, t: float) -> Pose | None:
         if not self._times:
             return None
+        if self._kf is not None:
+            return self._kf.sample(t)
         t = min(max(t, self._times[self._start]), self._times[-1])
         odom = self._odometry_at(t)
         fixes = self._fixes
@@ -315,6 +342,8 @@ class PoseEstimator:
         times = self._times
         if not times or times[-1] - HISTORY > t:
             return False
+        if self._kf is not None:
+            return self._add_kalman(fix, t)
         self._clean_fixes()
         odom = self._odometry_at(min(max(t, times[self._start]), times[-1]))
         estimate = self._sample(t)
@@ -339,6 +368,18 @@ class PoseEstimator:
         self._estimate = compose(corrected, relative(self._odo._pose, odom))
         self.accepted += 1
         return True
+
+    def _add_kalman(self, fix: Pose, t: float) -> bool:
+        r = tuple(m * m for m in self._meas_std)
+        release = self._in_a_row >= self.gate_release
+        if self._kf.add(t, fix, r, None if release else self.gate, reinit=release):
+            self._in_a_row = 0
+            self._estimate = self._kf.pose
+            self.accepted += 1
+            return True
+        self._in_a_row += 1
+        self.rejected += 1
+        return False
 
     def _passes(self, twist: Pose) -> bool:
         scale = self.slip_inflation if self._inflated else 1.0
