@@ -77,6 +77,21 @@ def test_fixes_fused_as_they_arrive(capsys, files, drive, tmp_path):
     assert rms <= RMS_TARGET and "x_odom_m" in cols
 
 
+def test_the_kalman_form(capsys, files, drive, tmp_path):
+    out = tmp_path / "k.csv"
+    code, stdout, err = run(
+        capsys, "odometry", "--robot", "competition", "--log", str(files / "full.csv"),
+        "--fixes", str(files / "fixes.csv"), "--state-std", "0.01", "0.01", "0.01",
+        "--fix-std", "0.03", "0.03", "0.02", "--process-std", "0.002", "0.001", "0.003",
+        "--out", str(out),
+    )  # fmt: skip
+    assert code == 0, err
+    rms, _ = errors(out, drive)
+    assert rms <= RMS_TARGET
+    sidecar = json.loads(out.with_name("k.csv.json").read_text())
+    assert sidecar["estimation"]["filter"] == "kalman"
+
+
 def test_a_yaw_rate_is_integrated_and_ground_truth_scores(capsys, files, tmp_path):
     code, stdout, err = run(capsys, "odometry", "--robot", "competition", "--log",
                             str(files / "imu.csv"), "--out", str(tmp_path / "a.csv"))  # fmt: skip
@@ -118,6 +133,7 @@ def test_a_ros2_bag(capsys, drive, tmp_path):
     [
         (("--fixes", "{d}/nothing.csv"), "--fixes {d}/nothing.csv: no such file"),
         (("--state-std", "1", "2"), "--state-std takes 3 values"),
+        (("--process-std", "1", "2"), "--process-std takes 3 values"),
         (("--fix-std", "0.1", "-1", "0.1"), "--fix-std must be > 0"),
         (("--gate", "2", "--no-gate"), "--gate and --no-gate exclude each other"),
         (("--encoder-std", "abc"), "--encoder-std must be a number [rad], got 'abc'"),

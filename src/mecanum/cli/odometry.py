@@ -22,7 +22,7 @@ __all__ = ["add_parser", "run_odometry"]
 
 _FLAGS = flags(
     "robot", "log", "fixes", "x0", "y0", "psi0", "state_std", "fix_std", "gate",
-    "encoder_std", "gyro_std",
+    "encoder_std", "gyro_std", "process_std",
 )  # fmt: skip
 
 
@@ -60,6 +60,12 @@ def add_parser(commands: Commands) -> None:
         help="odometry σ: X [m] Y [m] PSI [rad]; default 0.01 0.01 0.005",
     )
     f.many("--fix-std", metavar="S", help="fix σ: X [m] Y [m] PSI [rad]; default 0.05 0.05 0.05")
+    f.many(
+        "--process-std",
+        metavar="S",
+        help="the Kalman form: process noise per √m [m], per √s [m] and of the heading per "
+        "√s [rad] (--state-std is then the start pose's σ); default: WPILib's fixed gain",
+    )
     f.one("--gate", metavar="SIGMA", help="reject fixes beyond SIGMA σ; default 4")
     f.switch("--no-gate", help="use every fix (WPILib's behaviour)")
     f.switch("--no-gyro", help="ignore a gyro in the log (heading from the wheels)")
@@ -81,7 +87,7 @@ def run_odometry(args: argparse.Namespace) -> int:
     robot = cli.robot()
     start = {k: cli.number(k, " [rad]" if k == "psi0" else " [m]") for k in ("x0", "y0", "psi0")}
     stds = {}
-    for name in ("state_std", "fix_std"):
+    for name in ("state_std", "fix_std", "process_std"):
         values = cli.numbers(name)
         if values is not None:
             stds[name] = values

@@ -86,6 +86,7 @@ def estimate_log(
     slip: bool = True,
     encoder_std: float | None = None,
     gyro_std: float = 1e-3,
+    process_std=None,
 ) -> LogEstimate:
     """Dead reckoning (and with fixes, estimation) over a logged run.
 
@@ -113,6 +114,9 @@ def estimate_log(
         the angles (:func:`quantisation_std`), else 1e-3 rad.
     gyro_std : float, default 1e-3
         σ of one gyro reading [rad].
+    process_std : 3 floats, optional
+        The Kalman form of the estimator (:class:`PoseEstimator`); ``state_std`` is then
+        the σ of the start pose.
 
     Returns
     -------
@@ -142,8 +146,17 @@ def estimate_log(
             std = tuple(row[-3:]) if f.shape[1] == 8 else None
             plan.append((float(arrival), float(row[0]), tuple(row[1:4]), std))
         plan.sort(key=lambda p: p[0])
-    est = PoseEstimator(robot, rows[0], pose, g0, state_std, measurement_std, gate=gate,
-                        slip=detector)  # fmt: skip
+    est = PoseEstimator(
+        robot,
+        rows[0],
+        pose,
+        g0,
+        state_std,
+        measurement_std,
+        gate=gate,
+        slip=detector,
+        process_std=process_std,
+    )
     odo = Odometry(robot, rows[0], pose, g0)
     out = np.empty((tt.size, 3))
     alone = np.empty((tt.size, 3))

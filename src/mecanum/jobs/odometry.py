@@ -44,6 +44,9 @@ class OdometryJob(RobotJob):
         σ of one encoder reading [rad]; default the quantisation seen in the log.
     gyro_std : float, default 1e-3
         σ of one gyro reading [rad].
+    process_std : 3 floats, optional
+        The Kalman form: the odometry's process noise (m/√m, m/√s, rad/√s); ``state_std``
+        is then the σ of the start pose.
     """
 
     kind = "odometry"
@@ -64,6 +67,7 @@ class OdometryJob(RobotJob):
     slip: bool = True
     encoder_std: float | None = field(default=None, metadata={"unit": "rad"})
     gyro_std: float = field(default=1e-3, metadata={"unit": "rad"})
+    process_std: tuple[float, float, float] | None = None
 
     def problems(self) -> list[Problem]:
         """Standard deviations and the gate (and that the robot or the log is missing)."""
@@ -79,8 +83,10 @@ class OdometryJob(RobotJob):
                     m=self.robot.n_wheels,
                 )
             )
-        for name in ("state_std", "fix_std"):
+        for name in ("state_std", "fix_std", "process_std"):
             values = getattr(self, name)
+            if values is None:
+                continue
             if len(values) != 3:
                 found.append(
                     Problem.about(
@@ -120,6 +126,7 @@ class OdometryJob(RobotJob):
             slip=self.slip,
             encoder_std=self.encoder_std,
             gyro_std=self.gyro_std,
+            process_std=self.process_std,
         )
         columns: dict[str, Any] = {
             "t_s": result.t,
@@ -153,6 +160,8 @@ class OdometryJob(RobotJob):
                 "fixes_used": result.fixes_used,
                 "fixes_rejected": result.fixes_rejected,
                 "fixes_too_old": result.fixes_too_old,
+                "filter": "wpilib" if self.process_std is None else "kalman",
+                "process_std": None if self.process_std is None else list(self.process_std),
                 "state_std": list(self.state_std),
                 "fix_std": list(self.fix_std),
                 "gate_sigma": self.gate,
