@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import bisect
 import math
 
 import numpy as np
@@ -13,21 +12,19 @@ from mecanum.estimation._plain import (
     compose,
     exp_step,
     gyro_float,
-    interpolate,
     log_between,
     pose_tuple,
     relative,
     wheel_tuple,
 )
 from mecanum.estimation.odometry import Odometry
+from mecanum.estimation.wpilib_form import GainHistory
 from mecanum.geometry import RobotSpec
 
 __all__ = ["HISTORY", "PoseEstimator"]
 
 #: How long odometry samples are kept for late fixes [s] (WPILib's buffer duration).
 HISTORY = 1.5
-#: Compact the history lists when this many dropped entries have piled up at their front.
-_COMPACT = 512
 
 
 def _stds(name: str, value) -> tuple[float, float, float]:
@@ -175,15 +172,13 @@ class PoseEstimator:
 
     # -- state -------------------------------------------------------------------------------
     def _clear(self, pose: Pose) -> None:
-        self._times: list[float] = []
-        self._poses: list[Pose] = []
-        self._start = 0  # index of the oldest kept sample
-        self._fixes: list[tuple[float, Pose, Pose]] = []  # (t, corrected pose, odometry pose)
+        self._last_t: float | None = None
         self._estimate: Pose = pose
         self._in_a_row = 0
         self._suspended = False
         self._inflated = False
         self._kf = None
+        self._history = GainHistory(pose, HISTORY)
         if self._process is not None:
             from mecanum.estimation.kalman import KalmanHistory
 
@@ -235,10 +230,10 @@ class PoseEstimator:
         t = float(t)
         if not math.isfinite(t):
             raise DomainError(f"t must be finite, got {t}")
-        if self._times and not t > self._times[-1]:
+        if self._last_t is not None and not t > self._last_t:
             raise DomainError(
                 f"t must increase from one update to the next: t = {t!r} s after "
-                f"{self._times[-1]!r} s (reset the estimator to restart time)"
+                f"{self._last_t!r} s (reset the estimator to restart time)"
             )
         phi = wheel_tuple("wheel_angles", wheel_angles, self.n_wheels)
         gyro = gyro_float("gyro_angle", gyro_angle)
@@ -253,44 +248,17 @@ class PoseEstimator:
             if found.isolated and self._odo._solvers.solvable(found.known):
                 known = found.known
         odom = self._odo.advance(phi, gyro, known)
-        if self._kf is not None:
-            inc = self._odo.increment
-            dx, dy = inc[0], inc[1]
-            dt = t - self._times[-1] if self._times else 0.0
-            sd, st, sp = self._process
-            scale = self.slip_inflation**2 if self._inflated else 1.0
-            q = (scale * (sd * sd * math.hypot(dx, dy) + st * st * dt), scale * sp * sp * dt)
-            self._times[:] = [t]  # only the newest time is needed in this form
-            self._estimate = self._kf.advance(t, inc, q)
+        last, self._last_t = self._last_t, t
+        if self._kf is None:
+            self._estimate = self._history.advance(t, odom)
             return self._estimate
-        times, poses = self._times, self._poses
-        times.append(t)
-        poses.append(odom)
-        start = self._start
-        while t - times[start] >= HISTORY:
-            start += 1
-        if start >= _COMPACT:
-            del times[:start], poses[:start]
-            start = 0
-        self._start = start
-        if self._fixes:
-            _, corrected, at = self._fixes[-1]
-            self._estimate = compose(corrected, relative(odom, at))
-        else:
-            self._estimate = odom
+        inc = self._odo.increment
+        dt = 0.0 if last is None else t - last
+        sd, st, sp = self._process
+        scale = self.slip_inflation**2 if self._inflated else 1.0
+        q = (scale * (sd * sd * math.hypot(inc[0], inc[1]) + st * st * dt), scale * sp * sp * dt)
+        self._estimate = self._kf.advance(t, inc, q)
         return self._estimate
-
-    def _odometry_at(self, t: float) -> Pose:
-        times, start = self._times, self._start
-        if t <= times[start]:
-            return self._poses[start]
-        if t >= times[-1]:
-            return self._poses[-1]
-        k = bisect.bisect_left(times, t, start)
-        t0, t1 = times[k - 1], times[k]
-        if t1 == t:
-            return self._poses[k]
-        return interpolate(self._poses[k - 1], self._poses[k], (t - t0) / (t1 - t0))
 
     def sample_at(self, t: float) -> np.ndarray | None:
         """The fused estimate at time t [s], shape (3,); None when there is no history.
@@ -301,18 +269,9 @@ class PoseEstimator:
         return None if p is None else np.array(p)
 
     def _sample(self, t: float) -> Pose | None:
-        if not self._times:
-            return None
         if self._kf is not None:
             return self._kf.sample(t)
-        t = min(max(t, self._times[self._start]), self._times[-1])
-        odom = self._odometry_at(t)
-        fixes = self._fixes
-        if not fixes or t < fixes[0][0]:
-            return odom
-        k = bisect.bisect_right([f[0] for f in fixes], t) - 1
-        _, corrected, at = fixes[k]
-        return compose(corrected, relative(odom, at))
+        return self._history.sample(t)
 
     # -- fixes -------------------------------------------------------------------------------
     def add_measurement(self, pose, t: float, std=None) -> bool:
@@ -339,14 +298,14 @@ class PoseEstimator:
             raise DomainError(f"t must be finite, got {t}")
         if std is not None:
             self._meas_std = _stds("std", std)
-        times = self._times
-        if not times or times[-1] - HISTORY > t:
+        if self._last_t is None or self._last_t - HISTORY > t:
             return False
         if self._kf is not None:
             return self._add_kalman(fix, t)
-        self._clean_fixes()
-        odom = self._odometry_at(min(max(t, times[self._start]), times[-1]))
-        estimate = self._sample(t)
+        history = self._history
+        history.clean()
+        odom = history.odometry_at(t)
+        estimate = history.sample(t)
         if self.correction == "log":
             twist = log_between(estimate, fix)
         else:
@@ -359,13 +318,7 @@ class PoseEstimator:
             corrected = exp_step(*estimate, kx * twist[0], ky * twist[1], kt * twist[2])
         else:
             corrected = compose(estimate, (kx * twist[0], ky * twist[1], kt * twist[2]))
-        fixes = self._fixes
-        while fixes and fixes[-1][0] > t:
-            fixes.pop()
-        if fixes and fixes[-1][0] == t:
-            fixes.pop()
-        fixes.append((t, corrected, odom))
-        self._estimate = compose(corrected, relative(self._odo._pose, odom))
+        self._estimate = history.apply(t, corrected, odom, self._odo._pose)
         self.accepted += 1
         return True
 
@@ -399,15 +352,3 @@ class PoseEstimator:
             self._suspended = True
             self._in_a_row = 0
         return False
-
-    def _clean_fixes(self) -> None:
-        """Drop the fixes no sample of the history needs any more (WPILib's clean-up)."""
-        fixes = self._fixes
-        if not fixes:
-            return
-        oldest = self._times[self._start]
-        if oldest < fixes[0][0]:
-            return
-        k = bisect.bisect_right([f[0] for f in fixes], oldest) - 1
-        if k > 0:
-            del fixes[:k]
