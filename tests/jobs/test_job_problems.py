@@ -24,6 +24,7 @@ from mecanum.jobs import (
     LayoutJob,
     MountingJob,
     Naming,
+    OdometryJob,
     Problem,
     RollerStudyJob,
     SimulateJob,
@@ -193,6 +194,10 @@ def _jobs(thesis):
             ["fmt must be one of", "wheel_radius must be > 0",
              "motor: unknown motor preset 'noe'"],
         ),
+        (
+            OdometryJob(robot=thesis, log=None, state_std=(0.1, -1.0, 0.1), gate=0.0),
+            ["log: no log", "state_std must be > 0", "gate must be > 0"],
+        ),
     ]  # fmt: skip
 
 
@@ -201,7 +206,7 @@ def test_every_kind_of_job_is_covered(thesis):
     assert covered == set(JOBS.values())
 
 
-@pytest.mark.parametrize("i", range(18))
+@pytest.mark.parametrize("i", range(19))
 def test_every_job_reports_its_problems_together(thesis, i):
     job, pieces = _jobs(thesis)[i]
     found = [str(p) for p in job.problems()]

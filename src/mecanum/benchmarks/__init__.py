@@ -31,6 +31,7 @@ MODULES: tuple[str, ...] = (
     "mecanum.benchmarks.batch",
     "mecanum.benchmarks.sweep",
     "mecanum.benchmarks.following",
+    "mecanum.benchmarks.estimation",
 )
 
 

@@ -23,6 +23,7 @@ from mecanum.jobs.convert import ExportJob, ImportJob
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.follow import FollowJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
+from mecanum.jobs.odometry import OdometryJob
 from mecanum.jobs.output import write_result
 from mecanum.jobs.studies import RollerStudyJob
 from mecanum.jobs.trailer import TowingJob, TrailerAnalysisJob, TrailerJob
@@ -43,6 +44,7 @@ __all__ = [
     "LayoutJob",
     "MountingJob",
     "Naming",
+    "OdometryJob",
     "Problem",
     "RollerStudyJob",
     "SimulateJob",
@@ -76,6 +78,7 @@ JOBS: dict[str, type[Job]] = {
         FollowJob,
         ExportJob,
         ImportJob,
+        OdometryJob,
     )
 }
 
