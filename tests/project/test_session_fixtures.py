@@ -8,11 +8,26 @@ wrapper fails a test that records a property pytest-xdist cannot send to its con
 
 from __future__ import annotations
 
+import importlib.util
+from pathlib import Path
+
 import execnet
 import numpy as np
 import pytest
 
-from conftest import pytest_runtest_call, shared_directory
+
+def _root_conftest():
+    # By its path: with conftest.py files in test subdirectories (tests/server, tests/convert)
+    # the module name ``conftest`` may be any of them.
+    path = Path(__file__).parents[1] / "conftest.py"
+    spec = importlib.util.spec_from_file_location("mecanum_tests_root_conftest", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+_ROOT = _root_conftest()
+pytest_runtest_call, shared_directory = _ROOT.pytest_runtest_call, _ROOT.shared_directory
 
 
 class _Factory:
