@@ -108,6 +108,8 @@ BAG_FLAGS = {
     "--joint-topic": "joint_topic",
     "--pose-topic": "pose_topic",
     "--tf-frames": "tf_frames",
+    "--velocity-unit": "velocity_unit",
+    "--time-source": "time_source",
 }
 
 
@@ -122,3 +124,20 @@ def add_bag_flags(f: Flags, *, pose_help: str) -> None:
     f.one("--joint-topic", metavar="T", help="bags: the sensor_msgs/JointState topic")
     f.one("--pose-topic", metavar="T", help=pose_help)
     f.many("--tf-frames", metavar="FRAME", help="bags: PARENT CHILD of the ground truth in /tf")
+    f.one(
+        "--counts-per-rev",
+        metavar="N",
+        help="the wheel angles are encoder counts, N per wheel revolution (bag JointState "
+        "positions; CSV columns phi{i}_counts)",
+    )
+    f.one(
+        "--velocity-unit",
+        metavar="U",
+        help="bags: unit of the JointState velocities: rad_s (default), rpm, rad_min or "
+        "motor_rpm (divided by the gear ratio)",
+    )
+    f.one(
+        "--time-source",
+        metavar="S",
+        help="bags: header (the messages' stamps, default) or receive (the bag's times)",
+    )

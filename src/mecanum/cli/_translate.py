@@ -152,9 +152,20 @@ def load_log(args: argparse.Namespace, robot, problems: list[str]):
             f"--tf-frames takes 2 frames, PARENT CHILD; got "
             f"{len(args.tf_frames)}: {' '.join(args.tf_frames)}"
         )
-    given = {flag: getattr(args, opt) for flag, opt in BAG_FLAGS.items()}
+    given = {flag: getattr(args, opt, None) for flag, opt in BAG_FLAGS.items()}
     given = {flag: v for flag, v in given.items() if v is not None}
     from mecanum.io.measured import is_rosbag, load_measured_run
+    from mecanum.io.rosbag_read import VELOCITY_UNITS
+
+    unit = given.get("--velocity-unit")
+    if unit is not None and unit not in VELOCITY_UNITS:
+        problems.append(
+            f"--velocity-unit {unit!r} cannot be read; known: {', '.join(VELOCITY_UNITS)}"
+        )
+    source = given.get("--time-source")
+    if source is not None and source not in ("header", "receive"):
+        problems.append(f"--time-source must be header or receive, got {source!r}")
+    counts = positive(getattr(args, "counts_per_rev", None), "--counts-per-rev", problems)
 
     if not Path(args.log).exists():
         problems.append(f"--log {args.log}: no such file or bag")
@@ -167,6 +178,8 @@ def load_log(args: argparse.Namespace, robot, problems: list[str]):
     options = {BAG_FLAGS[flag]: v for flag, v in given.items()}
     if "tf_frames" in options:
         options["tf_frames"] = tuple(options["tf_frames"])
+    if counts is not None:
+        options["counts_per_rev"] = counts
     try:
         return load_measured_run(args.log, robot, **options)
     except InputError as exc:

@@ -27,11 +27,19 @@ from mecanum.cli._common import (
     out_dir,
 )
 
-__all__ = ["add_parser", "run_verify"]
+__all__ = ["add_parser", "odometry_csv", "run_verify"]
 
 #: The files verify may write (report.verify.FIGURES and CALIBRATED_ROBOT; repeated here so
 #: that the output check runs before the library is imported).
-_OUTPUTS = ("report.html", "metrics.json", "error.png", "path.png", "slip.png", "dynamic.png")
+_OUTPUTS = (
+    "report.html",
+    "metrics.json",
+    "odometry.csv",
+    "error.png",
+    "path.png",
+    "slip.png",
+    "dynamic.png",
+)
 _CALIBRATED = "calibrated_robot.toml"
 
 
@@ -77,9 +85,15 @@ def add_parser(commands: Commands) -> None:
     )
     f.one(
         "--window",
-        default="0.25",
         metavar="S",
-        help="window length of the segment statistics and the calibration [s]; default 0.25",
+        help="window length of the segment statistics, the mounting check and the "
+        "calibration [s]; default chosen from the data (quantisation and jitter against "
+        "the motion in a window)",
+    )
+    f.switch(
+        "--correct-offset",
+        help="correct the estimated offset between the encoders' and the ground truth's "
+        "time stamps (always estimated and reported)",
     )
     f.one("--out", required=True, metavar="DIR", help="output directory (created if missing)")
     add_force(f)
@@ -108,6 +122,7 @@ def run_verify(args: argparse.Namespace) -> int:
             calibrate=args.calibrate,
             parameters=None if args.parameters is None else tuple(args.parameters),
             window=window,
+            correct_offset=args.correct_offset,
         )
     )
     found = result.value
@@ -116,9 +131,10 @@ def run_verify(args: argparse.Namespace) -> int:
     from mecanum.report.verify import verify_files
 
     extra = {"command": ["mecanum", *args.argv], "robot_source": args.robot, "log": args.log}
+    extra.update(_diagnostics(found))
     files = verify_files(
         robot,
-        log,
+        found.run,
         found.comparison,
         mounting=found.mounting,
         mounting_error=found.mounting_error,
@@ -126,6 +142,7 @@ def run_verify(args: argparse.Namespace) -> int:
         log=args.log,
         extra=extra,
     )
+    files["odometry.csv"] = odometry_csv(found.comparison)
     out.mkdir(exist_ok=True)
     try:
         write_together({out / name: data for name, data in files.items()})
@@ -138,3 +155,28 @@ def run_verify(args: argparse.Namespace) -> int:
             print(line)
         print(f"wrote {', '.join(str(out / n) for n in sorted(files))}")
     return EXIT_OK
+
+
+def _diagnostics(found) -> dict:
+    """``diagnostics`` and ``ground_truth`` of metrics.json (docs/formats.md)."""
+    d = found.diagnostics.to_dict()
+    excluded = found.comparison.excluded
+    d["ground_truth"]["excluded_fraction"] = float(excluded.mean())
+    return d
+
+
+def odometry_csv(comparison) -> bytes:
+    """``DIR/odometry.csv``: the model's odometry, the ground truth and the screening.
+
+    Columns ``t_s, x_m, y_m, psi_rad`` (the odometry from the first ground-truth pose),
+    ``x_true_m, y_true_m, psi_true_rad`` (the ground truth as compared) and ``excluded``
+    (1 where screened out); numbers as the shortest text that reads back as the float.
+    """
+    c = comparison
+    names = ("t_s", "x_m", "y_m", "psi_rad", "x_true_m", "y_true_m", "psi_true_rad", "excluded")
+    rows = [",".join(names)]
+    for k in range(c.t.size):
+        o, g = c.odometry_pose[k], c.ground_truth[k]
+        values = (c.t[k], *o, *g)
+        rows.append(",".join(repr(float(v)) for v in values) + f",{int(c.excluded[k])}")
+    return ("\n".join(rows) + "\n").encode("utf-8")

@@ -55,17 +55,22 @@ _BAG_OPTIONS = frozenset(
         "current_topic",
         "stamps",
         "unwrap_joints",
+        "velocity_unit",
+        "time_source",
     )
 )
+#: Options that apply to CSV files and bags alike.
+_LOG_OPTIONS = frozenset(("counts_per_rev",))
 
 
 def load_measured_run(path: str | os.PathLike, robot: RobotSpec, **options: Any) -> MeasuredRun:
     """A measured run from a CSV file or a ROS 2 bag, chosen by what ``path`` is.
 
-    A directory with ``metadata.yaml`` or an ``.mcap`` / ``.db3`` file is a bag, read by
-    :func:`read_rosbag` with ``options``; anything else is a measured-run CSV, read by
-    :func:`read_measured_csv` with ``n_wheels = robot.n_wheels`` (the bag options do
-    not apply to it).
+    A directory with ``metadata.yaml``, an ``.mcap`` / ``.db3`` file or a ROS 1 ``.bag``
+    file is a bag, read by :func:`read_rosbag` with ``options``; anything else is a
+    measured-run CSV, read by :func:`read_measured_csv` with ``n_wheels =
+    robot.n_wheels`` (the bag options do not apply to it; ``counts_per_rev`` applies to
+    both).
 
     Raises
     ------
@@ -81,11 +86,11 @@ def load_measured_run(path: str | os.PathLike, robot: RobotSpec, **options: Any)
     ...
     mecanum.errors.DataFormatError: /no/such/log.csv: no such file
     """
-    unknown = sorted(set(options) - _BAG_OPTIONS)
+    unknown = sorted(set(options) - _BAG_OPTIONS - _LOG_OPTIONS)
     if unknown:
         raise InputError(
             f"load_measured_run: unknown option(s) {', '.join(unknown)}; known: "
-            f"{', '.join(sorted(_BAG_OPTIONS))}"
+            f"{', '.join(sorted(_BAG_OPTIONS | _LOG_OPTIONS))}"
         )
     p = Path(path)
     where = os.fspath(path)
@@ -97,7 +102,15 @@ def load_measured_run(path: str | os.PathLike, robot: RobotSpec, **options: Any)
         raise DataFormatError(
             f"{where}: is a directory without metadata.yaml: neither a ROS 2 bag nor a CSV file"
         )
-    given = sorted(k for k, v in options.items() if v is not None and v is not False)
+    counts = options.pop("counts_per_rev", None)
+    given = sorted(
+        k
+        for k, v in options.items()
+        if v is not None
+        and v is not False
+        and not (k == "time_source" and v == "header")
+        and not (k == "velocity_unit" and v == "rad_s")
+    )
     if given:
         raise InputError(f"{where}: {', '.join(given)} apply to ROS 2 bags only, not to a CSV file")
-    return read_measured_csv(p, n_wheels=robot.n_wheels)
+    return read_measured_csv(p, n_wheels=robot.n_wheels, counts_per_rev=counts)

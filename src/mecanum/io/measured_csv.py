@@ -46,13 +46,16 @@ def _mul(k: float) -> _Convert:
 _TIME = {"s": None, "ms": _div(1e3), "us": _div(1e6), "ns": _div(1e9)}
 _LENGTH = {"m": None, "mm": _div(1e3), "cm": _div(1e2)}
 _ANGLE = {"rad": None, "deg": np.deg2rad}
-_WHEEL_ANGLE = {"rad": None, "deg": np.deg2rad, "rev": _mul(2 * math.pi)}
+#: Encoder counts: converted with the reader's ``counts_per_rev`` (this marker stands in).
+_COUNTS = "counts"
+_WHEEL_ANGLE = {"rad": None, "deg": np.deg2rad, "rev": _mul(2 * math.pi), "counts": _COUNTS}
 _RATE = {"rad_s": None, "deg_s": np.deg2rad}
 _WHEEL_RATE = {
     "rad_s": None,
     "deg_s": np.deg2rad,
     "rpm": _mul(math.pi / 30),
     "rev_s": _mul(2 * math.pi),
+    "rad_min": _div(60.0),
 }
 _VOLTAGE = {"V": None, "mV": _div(1e3)}
 _CURRENT = {"A": None, "mA": _div(1e3)}
@@ -128,7 +131,9 @@ def _accepted(key: str, index: int | None = None) -> str:
     return ", ".join(f"{stem}_{u}" for u in CSV_UNITS[key][1])
 
 
-def _parse_header(names: Sequence[str], where: str, n_wheels: int | None):
+def _parse_header(
+    names: Sequence[str], where: str, n_wheels: int | None, counts_per_rev: float | None = None
+):
     """Map the header to quantities; return (plan, ignored, problems).
 
     ``plan`` maps (quantity key, wheel index or None) to (column, conversion).
@@ -190,7 +195,16 @@ def _parse_header(names: Sequence[str], where: str, n_wheels: int | None):
                 + "; keep one"
             )
             continue
-        plan[key, index] = (name, units[unit])
+        convert = units[unit]
+        if convert is _COUNTS:
+            if counts_per_rev is None:
+                problems.append(
+                    f"{where}: column {name!r} holds encoder counts: give the counts per wheel "
+                    "revolution (counts_per_rev=N, --counts-per-rev N)"
+                )
+                continue
+            convert = _mul(2 * math.pi / counts_per_rev)
+        plan[key, index] = (name, convert)
     if ("t", None) not in seen:
         problems.append(f"{where}: missing column t_s (time [s]; also accepted: t_ms, t_us, t_ns)")
     pose = [k for k in ("x", "y", "psi") if (k, None) in seen]
@@ -244,7 +258,12 @@ def _header(path: Path, source: str) -> list[str] | None:
     return None if row is None else [cell.strip() for cell in row]
 
 
-def read_measured_csv(path: str | os.PathLike, *, n_wheels: int | None = None) -> MeasuredRun:
+def read_measured_csv(
+    path: str | os.PathLike,
+    *,
+    n_wheels: int | None = None,
+    counts_per_rev: float | None = None,
+) -> MeasuredRun:
     """Read a measured-run CSV (``docs/formats.md``, "Measured runs").
 
     Parameters
@@ -254,6 +273,9 @@ def read_measured_csv(path: str | os.PathLike, *, n_wheels: int | None = None) -
     n_wheels : int, optional
         The robot's number of wheels; the wheel columns must then cover exactly
         wheels 1..n_wheels. Without it, the highest wheel number found.
+    counts_per_rev : float, optional
+        Encoder counts per wheel revolution: columns ``phi{i}_counts`` need it
+        (``--counts-per-rev``).
 
     Returns
     -------
@@ -291,13 +313,20 @@ def read_measured_csv(path: str | os.PathLike, *, n_wheels: int | None = None) -
     source = os.fspath(path)
     if n_wheels is not None and (not isinstance(n_wheels, int) or n_wheels < 1):
         raise InputError(f"n_wheels must be a positive integer, got {n_wheels!r}")
+    if counts_per_rev is not None and not (
+        isinstance(counts_per_rev, int | float) and math.isfinite(counts_per_rev)
+        and counts_per_rev > 0
+    ):  # fmt: skip
+        raise InputError(
+            f"counts per revolution must be a number > 0 (--counts-per-rev), got {counts_per_rev!r}"
+        )
     names = _header(p, source)
     if names is not None:  # check the header first: a wrong unit is the cause of bad rows
-        plan, ignored, problems, n = _parse_header(names, source, n_wheels)
+        plan, ignored, problems, n = _parse_header(names, source, n_wheels, counts_per_rev)
         if problems:
             raise DataFormatError("\n".join(problems[:_MAX_PROBLEMS]))
     data = read_timeseries_csv(p)  # every cell a number, names unique (its messages)
-    plan, ignored, problems, n = _parse_header(list(data), source, n_wheels)
+    plan, ignored, problems, n = _parse_header(list(data), source, n_wheels, counts_per_rev)
     if problems:
         raise DataFormatError("\n".join(problems[:_MAX_PROBLEMS]))
     rows = len(next(iter(data.values())))
@@ -352,6 +381,8 @@ def read_measured_csv(path: str | os.PathLike, *, n_wheels: int | None = None) -
         "ignored_columns": ignored,
         "psi_unwrapped": unwrapped,
     }
+    if counts_per_rev is not None and any(c.endswith("_counts") for c, _ in plan.values()):
+        meta["counts_per_rev"] = float(counts_per_rev)
     return MeasuredRun(t=t, source=source, meta=meta, **fields)
 
 

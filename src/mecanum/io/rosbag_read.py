@@ -1,6 +1,7 @@
-"""ROS 2 bags in: the topics of a bag chosen, read and decoded into a MeasuredRun.
+"""ROS 1 and ROS 2 bags in: the topics of a bag chosen, read and decoded into a MeasuredRun.
 
-Read with the ``rosbags`` library (no ROS installation): ``sensor_msgs/JointState``
+Read with the ``rosbags`` library's ``AnyReader`` (no ROS installation; ROS 1 ``.bag``
+files and ROS 2 bags, sqlite3 or mcap): ``sensor_msgs/JointState``
 for the wheels, ``nav_msgs/Odometry``, ``geometry_msgs/PoseStamped`` or TF for the
 ground truth, ``sensor_msgs/Imu`` for the yaw rate and ``std_msgs/Float64MultiArray``
 for voltages and currents; the streams are aligned by
@@ -9,6 +10,7 @@ for voltages and currents; the streams are aligned by
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -24,8 +26,16 @@ from mecanum.verify.measured import MeasuredRun
 __all__ = ["BAG_SUFFIXES", "is_rosbag", "read_rosbag"]
 
 
-#: Storage files rosbags reads on their own (a bag directory holds one with its metadata.yaml).
-BAG_SUFFIXES = (".mcap", ".db3")
+#: Storage files rosbags reads on their own (a ROS 2 bag directory holds one with its
+#: metadata.yaml; ``.bag`` is a ROS 1 bag).
+BAG_SUFFIXES = (".mcap", ".db3", ".bag")
+#: Units of JointState velocities (``velocity_unit``, ``--velocity-unit``): factor to rad/s,
+#: None for motor rpm (divided by each wheel's gear ratio too).
+VELOCITY_UNITS = {"rad_s": 1.0, "rpm": math.pi / 30, "rad_min": 1 / 60, "motor_rpm": None}
+#: Joint positions or velocities read as rad and rad/s whose wheels' rims would move
+#: faster than this [m/s] (36 km/h; no omnidirectional robot drives that fast) are in
+#: another unit.
+IMPLAUSIBLE_SPEED = 10.0
 _JOINT_STATE = "sensor_msgs/msg/JointState"
 _POSE_TYPES = (
     "nav_msgs/msg/Odometry",
@@ -38,7 +48,8 @@ _ARRAYS = ("std_msgs/msg/Float64MultiArray", "std_msgs/msg/Float32MultiArray")
 
 
 def is_rosbag(path: str | os.PathLike) -> bool:
-    """Whether ``path`` is a ROS 2 bag: a directory with metadata.yaml, or an .mcap/.db3 file."""
+    """Whether ``path`` is a bag: a directory with metadata.yaml, an .mcap/.db3 file or a
+    ROS 1 .bag file."""
     p = Path(path)
     if p.is_dir():
         return (p / "metadata.yaml").is_file()
@@ -47,13 +58,14 @@ def is_rosbag(path: str | os.PathLike) -> bool:
 
 def _rosbags():
     try:
-        from rosbags.rosbag2 import Reader, Writer
+        from rosbags.highlevel import AnyReader
+        from rosbags.rosbag2 import Writer
         from rosbags.typesys import Stores, get_typestore
     except ImportError:  # pragma: no cover - the extra is part of the development install
         raise InputError(
-            "reading ROS 2 bags needs the rosbags library: pip install mecanum[rosbags]"
+            "reading ROS bags needs the rosbags library: pip install mecanum[rosbags]"
         ) from None
-    return Reader, Writer, get_typestore(Stores.ROS2_HUMBLE)
+    return AnyReader, Writer, get_typestore(Stores.ROS2_HUMBLE)
 
 
 def _topics_text(topics: Mapping[str, str]) -> str:
@@ -108,13 +120,17 @@ def read_rosbag(
     current_topic: str | None = None,
     stamps: str = "header",
     unwrap_joints: bool = False,
+    counts_per_rev: float | None = None,
+    velocity_unit: str = "rad_s",
+    time_source: str | None = None,
 ) -> MeasuredRun:
-    """Read a ROS 2 bag (directory, ``.mcap`` or ``.db3``) into a measured run.
+    """Read a ROS 2 bag (directory, ``.mcap`` or ``.db3``) or a ROS 1 ``.bag`` into a run.
 
     Parameters
     ----------
     path : path
-        The bag: a directory with ``metadata.yaml``, or an ``.mcap`` / ``.db3`` file.
+        The bag: a directory with ``metadata.yaml``, an ``.mcap`` / ``.db3`` file or a
+        ROS 1 ``.bag`` file.
     robot : RobotSpec
         Its wheel names map the joints (``name``, ``name_joint``, ``name_wheel_joint``
         or ``name_wheel``, the first that exists), unless ``joints`` is given.
@@ -144,6 +160,16 @@ def read_rosbag(
         are all zero uses the bag's) or the bag's receive times.
     unwrap_joints : bool
         Treat joint positions as wrapped into (−π, π] and unwrap them.
+    counts_per_rev : float, optional
+        The joint positions are encoder counts, this many per wheel revolution
+        (``--counts-per-rev``). Without it, positions that change faster than
+        :data:`IMPLAUSIBLE_SPEED` at the rims, read as radians, are an error that asks for it.
+    velocity_unit : {"rad_s", "rpm", "rad_min", "motor_rpm"}
+        Unit of the joint velocities (``--velocity-unit``); ``motor_rpm`` divides by
+        each wheel's gear ratio (the robot's motors).
+    time_source : {"header", "receive"}, optional
+        ``--time-source``: the header stamps or the receive (bag) times; the same as
+        ``stamps`` ``"header"`` / ``"bag"``, which it overrides.
 
     Returns
     -------
@@ -161,8 +187,26 @@ def read_rosbag(
     """
     where = os.fspath(path)
     p = Path(path)
+    if time_source is not None:
+        if time_source not in ("header", "receive"):
+            raise InputError(
+                f"time source must be 'header' or 'receive' (--time-source), got {time_source!r}"
+            )
+        stamps = "header" if time_source == "header" else "bag"
     if stamps not in ("header", "bag"):
         raise InputError(f"stamps must be 'header' or 'bag', got {stamps!r}")
+    if velocity_unit not in VELOCITY_UNITS:
+        raise InputError(
+            f"velocity unit {velocity_unit!r} cannot be read (--velocity-unit); known: "
+            f"{', '.join(VELOCITY_UNITS)}"
+        )
+    if counts_per_rev is not None and not (
+        isinstance(counts_per_rev, int | float) and math.isfinite(counts_per_rev)
+        and counts_per_rev > 0
+    ):  # fmt: skip
+        raise InputError(
+            f"counts per revolution must be a number > 0 (--counts-per-rev), got {counts_per_rev!r}"
+        )
     if not p.exists():
         raise DataFormatError(f"{where}: no such bag")
     if not is_rosbag(p):
@@ -170,9 +214,9 @@ def read_rosbag(
             f"{where}: not a ROS 2 bag (a directory with metadata.yaml, or an "
             f"{' or '.join(BAG_SUFFIXES)} file)"
         )
-    Reader, _, store = _rosbags()
+    AnyReader, _, store = _rosbags()
     try:
-        reader = Reader(p)
+        reader = AnyReader([p], default_typestore=store)
         reader.open()
     except Exception as exc:  # rosbags raises its own errors for unreadable bags
         reason = " ".join(str(exc).split())  # one line: rosbags quotes YAML over several
@@ -189,14 +233,35 @@ def read_rosbag(
             voltage_topic,
             current_topic,
         )
-        raw = _messages(reader, store, chosen, where)
+        raw = _messages(reader, chosen, where)
     finally:
         reader.close()
 
     bag = _BagStreams(where, stamps, topics)
+    bag.meta["format"] = "rosbag1" if p.suffix.lower() == ".bag" else "rosbag2"
     phi, phidot = bag.joints(raw[chosen["joints"]], chosen["joints"], robot, joints)
     if phi is not None and unwrap_joints:
         phi = np.unwrap(phi, axis=0)
+    t_joint = bag.streams["joints"][0] / 1e9
+    topic = chosen["joints"]
+    if phi is not None:
+        if counts_per_rev is not None:
+            phi = phi * (2 * math.pi / counts_per_rev)
+            bag.meta["counts_per_rev"] = float(counts_per_rev)
+        else:
+            _plausible(phi, t_joint, robot, where, topic, "position", "--counts-per-rev N")
+    if phidot is not None:
+        factor = VELOCITY_UNITS[velocity_unit]
+        if factor is None:
+            ratio = _gear_ratios(robot, where)
+            phidot = phidot * (math.pi / 30) / ratio
+        else:
+            phidot = phidot * factor
+        bag.meta["velocity_unit"] = velocity_unit
+        if velocity_unit == "rad_s":
+            _plausible(
+                phidot, None, robot, where, topic, "velocity", "--velocity-unit rpm|motor_rpm"
+            )
     if chosen["tf"]:
         bag.transforms(raw["/tf"], tf_frames)
     elif chosen["pose"] is not None:
@@ -209,6 +274,41 @@ def read_rosbag(
         if chosen[what] is not None:
             bag.arrays(raw[chosen[what]], chosen[what], what, robot.n_wheels)
     return bag.run(phi, phidot)
+
+
+def _gear_ratios(robot: RobotSpec, where: str) -> np.ndarray:
+    missing = robot.wheels_without_motor()
+    if missing:
+        raise InputError(
+            f"{where}: velocities in motor rpm (--velocity-unit motor_rpm) need the gear ratio "
+            f"of every wheel's motor; robot {robot.name!r} has no motor for wheel(s) "
+            f"{', '.join(str(i + 1) for i in missing)}"
+        )
+    return np.array([robot.motor_of(i).gear_ratio for i in range(robot.n_wheels)])
+
+
+def _plausible(values, t, robot, where: str, topic: str, what: str, flag: str) -> None:
+    """Refuse joint positions (t given) or velocities that no wheel makes in rad, rad/s."""
+    if t is not None:
+        rate = np.abs(np.diff(values, axis=0)) / np.maximum(np.diff(t), 1e-9)[:, None]
+    else:
+        rate = np.abs(values)
+    if rate.size == 0:
+        return
+    radius = np.array([w.radius for w in robot.wheels])
+    speed = np.percentile(rate, 99, axis=0) * radius
+    k = int(np.argmax(speed))
+    peak = float(np.percentile(rate, 99, axis=0)[k])
+    if speed[k] > IMPLAUSIBLE_SPEED:
+        counts = bool(np.all(values == np.round(values)))
+        looks = "encoder counts" if counts and t is not None else "another unit"
+        raise DataFormatError(
+            f"{where}: topic {topic!r}: the joint {what}s read as "
+            f"{'radians' if t is not None else 'rad/s'} make the wheels turn at "
+            f"{peak:.4g} rad/s ({peak * 30 / math.pi:.4g} rpm; wheel {k + 1}'s rim at "
+            f"{speed[k]:.4g} m/s, > {IMPLAUSIBLE_SPEED:g} m/s); they look like {looks}: "
+            f"give {flag}"
+        )
 
 
 def _choose_topics(
@@ -243,7 +343,7 @@ def _choose_topics(
     }
 
 
-def _messages(reader, store, chosen: dict[str, Any], where: str) -> dict[str, list]:
+def _messages(reader, chosen: dict[str, Any], where: str) -> dict[str, list]:
     """(receive time [ns], message) of every chosen topic, deserialised."""
     wanted = {t for k, t in chosen.items() if k != "tf" and t}
     if chosen["tf"]:
@@ -252,7 +352,7 @@ def _messages(reader, store, chosen: dict[str, Any], where: str) -> dict[str, li
     raw: dict[str, list[tuple[int, Any]]] = {t: [] for t in wanted}
     try:
         for con, receive, data in reader.messages(connections=connections):
-            raw[con.topic].append((receive, store.deserialize_cdr(data, con.msgtype)))
+            raw[con.topic].append((receive, reader.deserialize(data, con.msgtype)))
     except Exception as exc:  # a corrupt bag or a definition rosbags does not know
         raise DataFormatError(f"{where}: cannot decode the bag's messages: {exc}") from None
     return raw

@@ -107,6 +107,7 @@ class _BagStreams:
                 "message(s); needs at least 2"
             )
         ns, values, dropped = stream.arrays(self.stamps)
+        self._stats(stream, what)
         all_zero = stream.header_zero == len(stream.stamps)
         if self.stamps == "header" and all_zero and stream.has_header:
             self.meta["notes"].append(
@@ -117,6 +118,20 @@ class _BagStreams:
                 f"{stream.topic}: {dropped} message(s) with a repeated stamp dropped"
             )
         self.streams[what] = (ns, values)
+
+    def _stats(self, stream: _Stream, what: str) -> None:
+        """Rates, gaps and stamp order of the stream as recorded (before sorting)."""
+        from mecanum.verify.diagnostics import stream_stats
+
+        use_receive = self.stamps == "bag" or stream.header_zero == len(stream.stamps)
+        ns = np.array(stream.receive if use_receive else stream.stamps, dtype=np.int64)
+        entry = stream_stats((ns - ns.min()) / 1e9)
+        entry["topic"] = stream.topic
+        entry["first_ns"] = int(ns.min())
+        if stream.has_header and stream.header_zero < len(stream.stamps):
+            lag = np.array(stream.receive, dtype=np.int64) - np.array(stream.stamps, np.int64)
+            entry["receive_minus_header_s"] = float(np.median(lag)) / 1e9
+        self.meta.setdefault("streams", {})[what] = entry
 
     def joints(self, msgs, topic: str, robot: RobotSpec, joints):
         """(phi, phidot) on the joint stamps, each None where the messages lack it."""
@@ -148,6 +163,7 @@ class _BagStreams:
         if has_vel:
             self._finish(vel, "joint rates")
             phidot = self.streams.pop("joint rates")[1]
+            self.meta["streams"].pop("joint rates", None)
         fields = [f for f, ok in (("position", has_pos), ("velocity", has_vel)) if ok]
         self.meta.update(joint_topic=topic, joints=wheel_joints, joint_fields=fields)
         return phi, phidot
@@ -247,5 +263,8 @@ class _BagStreams:
         for what in ("voltage", "current"):
             if what in self.streams:
                 fields[what] = resample(what)
+        for entry in self.meta.get("streams", {}).values():  # times from the run's start
+            shift = (entry.pop("first_ns") - t0) / 1e9
+            entry["gaps_s"] = [[a + shift, b + shift] for a, b in entry["gaps_s"]]
         self.meta.update(t0_ns=t0, dropped_outside_overlap=int((~inside).sum()))
         return MeasuredRun(t=t, source=self.where, meta=self.meta, **fields)

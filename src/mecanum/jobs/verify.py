@@ -38,13 +38,17 @@ class Verification:
     """What :class:`VerifyJob` found: the comparison, the mounting check, the calibration.
 
     ``mounting`` is None when the check could not run (``mounting_error`` says why);
-    ``calibration`` is None without ``calibrate``.
+    ``calibration`` is None without ``calibrate``; ``diagnostics`` is the
+    :class:`~mecanum.verify.diagnostics.Diagnostics` of the log and ``run`` the run the
+    comparison used (the log, with its stream offset corrected when asked).
     """
 
     comparison: Any
     mounting: Any
     mounting_error: str | None
     calibration: Any
+    diagnostics: Any = None
+    run: Any = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -65,10 +69,16 @@ class VerifyJob(RobotJob):
     parameters : tuple of str, optional
         What the calibration fits (groups or single names,
         :func:`mecanum.verify.calibrate.parameter_names`); needs ``calibrate``.
-    window : float, default 0.25
-        Window of the segment statistics and the calibration [s], > 0.
+    window : float, optional
+        Window of the segment statistics, the mounting check and the calibration [s],
+        > 0; default chosen from the data (quantisation and jitter against the motion in
+        a window, :func:`mecanum.verify.diagnostics.choose_window`).
+    correct_offset : bool, default False
+        Correct the estimated offset between the encoders' and the ground truth's
+        stamps (``--correct-offset``).
 
-    The result's value is a :class:`Verification`; its summary the comparison in lines.
+    The log is diagnosed first (:func:`mecanum.verify.diagnostics.diagnose`): the
+    ground truth's screened stretches and the slip episodes count in no fit. The result's value is a :class:`Verification`; its summary the comparison in lines.
     """
 
     kind = "verify"
@@ -78,7 +88,8 @@ class VerifyJob(RobotJob):
     log_source: str = ""
     calibrate: bool = False
     parameters: tuple[str, ...] | None = None
-    window: float = field(default=0.25, metadata=_SECONDS)
+    window: float | None = field(default=None, metadata=_SECONDS)
+    correct_offset: bool = False
 
     def problems(self) -> list[Problem]:
         """The window, the parameters, the ground truth of the log."""
@@ -124,14 +135,22 @@ class VerifyJob(RobotJob):
         from mecanum.verify.compare import compare
         from mecanum.verify.mounting import check_mounting
 
-        robot, run = self.robot, self.log
+        from mecanum.verify.diagnostics import diagnose
+
+        robot = self.robot
         try:
-            comparison = compare(robot, run, window=self.window)
+            diagnostics, run = diagnose(
+                robot, self.log, window=self.window, correct_offset=self.correct_offset
+            )
+            window = diagnostics.window_s
+            excluded = diagnostics.excluded_intervals_s
+            noise = (diagnostics.quantisation_rad, *diagnostics.jitter)
+            comparison = compare(robot, run, window=window, excluded=excluded, noise=noise)
         except InputError as exc:
             raise self._log_problems(exc, naming, unless_named=True) from exc
         mounting, mounting_error = None, None
         try:
-            mounting = check_mounting(robot, run)
+            mounting = check_mounting(robot, run, window=window, excluded=excluded)
         except InputError as exc:
             mounting_error = "; ".join(lines(exc))
         calibration = None
@@ -143,11 +162,13 @@ class VerifyJob(RobotJob):
                     robot,
                     run,
                     parameters=None if self.parameters is None else list(self.parameters),
-                    window=self.window,
+                    window=window,
+                    excluded=excluded + diagnostics.slip_intervals_s,
+                    noise=noise,
                 )
             except InputError as exc:
                 raise self._log_problems(exc, naming, unless_named=False) from exc
-        found = Verification(comparison, mounting, mounting_error, calibration)
+        found = Verification(comparison, mounting, mounting_error, calibration, diagnostics, run)
         return JobResult(job=self, value=found, summary=tuple(_verify_summary(found)))
 
 
@@ -157,10 +178,26 @@ def _verify_summary(found: Verification) -> list[str]:
     out = [
         f"log {c.source}: {c.t.size} samples, {fmt(c.t[-1] - c.t[0])} s, path "
         f"{fmt(c.path_length_m)} m, rotation {fmt(c.rotation_rad)} rad",
+    ]
+    d = found.diagnostics
+    if d is not None:
+        out.append(
+            f"window {fmt(d.window_s)} s ({'given' if d.window_given else 'chosen from the data'})"
+        )
+        out += [f"data: {note}" for note in d.notes]
+    m = c.metrics
+    out += [
         f"nominal model: position RMSE {fmt(c.position_rmse_m * 1e3)} mm, heading RMSE "
         f"{fmt(math.degrees(c.heading_rmse_rad))} deg, drift {fmt(c.drift_per_metre * 100)} % "
         "of the distance travelled",
     ]
+    if m:
+        out.append(
+            f"nominal model: ATE {fmt(m['ate_m'] * 1e3)} mm, RPE "
+            f"{fmt(m['rpe_per_metre']['translation_rmse_m'] * 1e3)} mm per "
+            f"{fmt(m['rpe_per_metre']['delta'])} m, "
+            f"{fmt(m['rpe_per_second']['translation_rmse_m'] * 1e3)} mm per s"
+        )
     seg = [
         f"{k} {fmt(v['speed_ratio'])}"
         for k, v in c.segments.items()

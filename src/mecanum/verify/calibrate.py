@@ -366,6 +366,8 @@ def calibrate(
     parameters: Iterable[str] | None = None,
     window: float = DEFAULT_WINDOW,
     coulomb_smoothing: float = COULOMB_SMOOTHING,
+    excluded=(),
+    noise: tuple[float, float, float] | None = None,
 ) -> Calibration:
     """Identify the robot's effective parameters from a measured run.
 
@@ -384,6 +386,12 @@ def calibrate(
         Window length [s] of the kinematic residuals.
     coulomb_smoothing : float
         ω_s [rad/s] of the Coulomb friction model tanh(φ̇/ω_s).
+    excluded : sequence of [t0, t1]
+        Intervals [s] left out: the ground truth's screened stretches and the slip
+        episodes (:func:`mecanum.verify.diagnostics.diagnose`).
+    noise : (float, float, float), optional
+        Encoder quantisation [rad] and ground-truth jitter [m], [rad], for
+        :func:`~mecanum.verify.compare.compare`'s segment ratios.
 
     Returns
     -------
@@ -415,7 +423,7 @@ def calibrate(
     if fit_motor and run.voltage is None:
         raise DataFormatError(f"{run.source}: the motor calibration needs voltages U{{i}}_V")
     warnings: list[str] = []
-    before = compare(robot, run, window=window)
+    before = compare(robot, run, window=window, excluded=excluded, noise=noise)
     inc = before.increments
     x_nom = _nominal_values(robot, names)
     info: dict = {"windows": inc.count}
@@ -445,7 +453,12 @@ def calibrate(
         ),
     )
     after = compare(
-        calibrated, run, window=window, friction=None if motor_fit is None else motor_fit.friction
+        calibrated,
+        run,
+        window=window,
+        friction=None if motor_fit is None else motor_fit.friction,
+        excluded=excluded,
+        noise=noise,
     )
     eta = values.get("strafe_efficiency")
     return Calibration(

@@ -45,6 +45,7 @@ from mecanum.verify.compare_drive import (
     simulate_voltage_drive,
 )
 from mecanum.verify.measured import MeasuredRun
+from mecanum.verify.metrics import ate, json_metrics, rpe
 
 __all__ = [
     "COULOMB_SMOOTHING",
@@ -77,6 +78,10 @@ DOMINANCE = 0.9
 #: A window whose speed is below this fraction of the run's 95th-percentile speed is
 #: ``still`` (the robot waits between segments).
 STILL_FRACTION = 0.05
+
+#: A segment's speed ratio is reported only when the model's motion along its component
+#: is this many times the noise of that motion (quantisation and the ground truth's jitter).
+RATIO_SNR = 10.0
 
 SEGMENT_CLASSES = ("forward", "strafe", "rotation", "mixed", "still")
 _COMPONENT = {"forward": 0, "strafe": 1, "rotation": 2}
@@ -144,7 +149,9 @@ def body_steps(pose) -> np.ndarray:
     return se2_log(rel)
 
 
-def window_increments(run: MeasuredRun, window: float = DEFAULT_WINDOW) -> Increments:
+def window_increments(
+    run: MeasuredRun, window: float = DEFAULT_WINDOW, *, excluded=()
+) -> Increments:
     """Cut ``run`` into windows of about ``window`` seconds; ground-truth and wheel increments.
 
     Consecutive windows are separated by one sample interval, so no sample (and no
@@ -156,6 +163,9 @@ def window_increments(run: MeasuredRun, window: float = DEFAULT_WINDOW) -> Incre
         With ground-truth pose and wheel angles or rates.
     window : float
         Window length [s], > 0; at least one sample interval is used.
+    excluded : sequence of [t0, t1]
+        Intervals [s] screened out of the ground truth
+        (:mod:`mecanum.verify.diagnostics`): a window that overlaps one is dropped.
 
     Returns
     -------
@@ -200,6 +210,16 @@ def window_increments(run: MeasuredRun, window: float = DEFAULT_WINDOW) -> Incre
             f"{run.source}: the run ({run.duration:g} s) is shorter than one window ({window:g} s)"
         )
     a, b = np.array(starts), np.array(stops)
+    if len(excluded):
+        ok = np.ones(a.size, bool)
+        for lo, hi in excluded:
+            ok &= ~((t[a] <= hi) & (t[b] >= lo))
+        if not ok.any():
+            raise DataFormatError(
+                f"{run.source}: every window of {window:g} s overlaps a stretch screened "
+                "out of the ground truth"
+            )
+        a, b = a[ok], b[ok]
     return Increments(
         start=a,
         stop=b,
@@ -235,11 +255,13 @@ class Comparison:
     path_length_m : float
         Ground-truth path length (sampled every PATH_SAMPLING s).
     rotation_rad : float
-        Σ |Δψ| of the ground truth.
+        Σ |Δψ| of the ground truth on samples PATH_SAMPLING s apart.
     drift_per_metre : float
-        final_position_error_m / path_length_m [m/m]; NaN for a run that does not travel.
+        The RPE per metre's translation RMSE over its distance [m/m]
+        (:mod:`mecanum.verify.metrics`; pairs 1 m apart, or half the path if shorter);
+        NaN for a run that does not travel.
     heading_drift_rad_per_m : float
-        |final heading error| / path_length_m [rad/m].
+        The RPE per metre's rotation RMSE over its distance [rad/m].
     increments : Increments
         The windows of the segment statistics.
     window_class : tuple of str
@@ -253,6 +275,12 @@ class Comparison:
         redundant wheels.
     compatibility : ndarray (n − 3, n)
         The relations w.
+    excluded : ndarray of bool (N,)
+        Samples screened out of the ground truth; they count in no error or metric.
+    metrics : dict
+        ``ate_m`` (after SE(2) alignment), ``rpe_per_metre``, ``rpe_per_second``
+        (:func:`mecanum.verify.metrics.rpe`), ``final_drift_per_metre`` (final position
+        error over the path length).
     dynamic : dict or None
         The voltage-driven model against the run (``wheel_rate_rmse_rad_s``,
         ``position_rmse_m``, ``heading_rmse_rad``, ``final_position_error_m``), or
@@ -287,6 +315,8 @@ class Comparison:
     segments: dict
     slip: np.ndarray
     compatibility: np.ndarray
+    excluded: np.ndarray | None = None
+    metrics: dict = field(default_factory=dict)
     dynamic: dict | None = None
     dynamic_run: VoltageDriveRun | None = None
     dynamic_note: str = ""
@@ -325,6 +355,8 @@ class Comparison:
             "max_position_error_m": _f(self.max_position_error_m),
             "drift_per_metre": _f(self.drift_per_metre),
             "heading_drift_rad_per_m": _f(self.heading_drift_rad_per_m),
+            **json_metrics(self.metrics),
+            "excluded_samples": 0 if self.excluded is None else int(self.excluded.sum()),
             "window_s": _f(float(np.median(self.increments.duration))),
             "segments": self.segments,
             "slip": slip,
@@ -338,15 +370,25 @@ def _f(v) -> float | None:
     return v + 0.0 if math.isfinite(v) else None
 
 
-def path_length(t: np.ndarray, pose: np.ndarray) -> float:
-    """Length [m] of the path through ``pose[:, :2]``, on samples PATH_SAMPLING s apart."""
-    keep = [0]
+def _sampled_index(t: np.ndarray) -> list[int]:
+    keep = [0]  # the samples PATH_SAMPLING s apart
     for k in range(1, t.size):
         if t[k] - t[keep[-1]] >= PATH_SAMPLING * (1 - 1e-9):
             keep.append(k)
     if keep[-1] != t.size - 1:
         keep.append(t.size - 1)
-    p = pose[keep, :2]
+    return keep
+
+
+def _sampled(t: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``values`` on samples PATH_SAMPLING s apart (the heading for the rotation: summed
+    on every sample, a tracker's yaw jitter would add up to radians on a run that never turns)."""
+    return values[_sampled_index(t)]
+
+
+def path_length(t: np.ndarray, pose: np.ndarray) -> float:
+    """Length [m] of the path through ``pose[:, :2]``, on samples PATH_SAMPLING s apart."""
+    p = pose[_sampled_index(t), :2]
     return float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
 
 
@@ -375,7 +417,7 @@ def classify_windows(increments: Increments, length_scale: float) -> tuple[str, 
     return tuple(out)
 
 
-def _segments(inc: Increments, classes, model_disp: np.ndarray) -> dict:
+def _segments(inc: Increments, classes, model_disp: np.ndarray, floor=None) -> dict:
     out = {}
     cls = np.array(classes)
     for name in SEGMENT_CLASSES:
@@ -396,7 +438,11 @@ def _segments(inc: Increments, classes, model_disp: np.ndarray) -> dict:
             m = model_disp[pick, j]
             den = float(m @ m)
             entry["component"] = ("vx", "vy", "omega")[j]
-            entry["speed_ratio"] = _f(float(d[:, j] @ m) / den) if den > 0 else None
+            # Only where the model's motion is well above its noise (and above rounding
+            # residue): RATIO_SNR × the noise of the windows' sum, floor[j] per window.
+            limit = 0.0 if floor is None else RATIO_SNR**2 * floor[j] ** 2 * m.size
+            limit = max(limit, 1e-24 * float(np.sum(model_disp**2)))
+            entry["speed_ratio"] = _f(float(d[:, j] @ m) / den) if den > limit else None
         out[name] = entry
     return out
 
@@ -447,6 +493,8 @@ def compare(
     *,
     window: float = DEFAULT_WINDOW,
     friction: DriveFriction | None = None,
+    excluded=(),
+    noise: tuple[float, float, float] | None = None,
 ) -> Comparison:
     """The model driven by the measured wheels against the ground truth.
 
@@ -460,6 +508,12 @@ def compare(
         Window length [s] of the segment statistics.
     friction : DriveFriction, optional
         Wheel friction of the voltage-driven model (e.g. from a calibration).
+    excluded : sequence of [t0, t1]
+        Ground-truth intervals screened out [s] (:func:`mecanum.verify.diagnostics.diagnose`):
+        their samples count in no error, their windows in no segment.
+    noise : (float, float, float), optional
+        Encoder quantisation [rad], ground-truth jitter [m] and [rad]: segment speed
+        ratios are given only where the motion is RATIO_SNR times its noise.
 
     Returns
     -------
@@ -488,16 +542,35 @@ def compare(
     dxy = odo.pose[:, :2] - pose[:, :2]
     pos_err = np.hypot(dxy[:, 0], dxy[:, 1])
     head_err = wrap_angle(odo.pose[:, 2] - pose[:, 2])
-    length = path_length(t, pose)
-    inc = window_increments(run, window)
+    from mecanum.verify.diagnostics import excluded_mask
+
+    bad = excluded_mask(t, excluded)
+    good = ~bad if bad.any() else np.ones(t.size, bool)
+    length = path_length(t[good], pose[good])
+    inc = window_increments(run, window, excluded=excluded)
     classes = classify_windows(inc, model.length_scale)
     P = model.solver(tuple(range(model.n_wheels)))
     model_disp = inc.wheel_increments @ P.T
+    floor = None
+    if noise is not None:
+        q, sp, spsi = noise
+        enc = math.sqrt(2 / 12) * q * np.linalg.norm(P, axis=1)  # per window, per component
+        floor = np.hypot(enc, math.sqrt(2) * np.array([sp, sp, spsi]))
+    delta = min(1.0, 0.5 * length) if length > 0 else 1.0
+    per_m = rpe(odo.pose, pose, t, delta=delta, unit="m", keep=good)
+    per_s = rpe(odo.pose, pose, t, delta=1.0, unit="s", keep=good)
+    metrics = {
+        "ate_m": ate(odo.pose, pose, good),
+        "rpe_per_metre": per_m,
+        "rpe_per_second": per_s,
+        "final_drift_per_metre": pos_err[good][-1] / length if length > 0 else math.nan,
+    }
     comp = model.compatibility
     slip = run.wheel_rates() @ comp.T
     twist0 = P @ run.wheel_rates()[0]
     dyn, dyn_run, note = _dynamic(robot, run, twist0, friction)
-    drift = pos_err[-1] / length if length > 0 else math.nan
+    drift = per_m["relative_rmse"] if length > 0 else math.nan
+    sampled = _sampled(t[good], pose[good, 2])
     return Comparison(
         robot=robot,
         source=run.source,
@@ -506,20 +579,24 @@ def compare(
         odometry_pose=odo.pose,
         position_error=pos_err,
         heading_error=head_err,
-        position_rmse_m=float(np.sqrt(np.mean(pos_err**2))),
-        heading_rmse_rad=float(np.sqrt(np.mean(head_err**2))),
-        final_position_error_m=float(pos_err[-1]),
-        final_heading_error_rad=float(head_err[-1]),
-        max_position_error_m=float(pos_err.max()),
+        position_rmse_m=float(np.sqrt(np.mean(pos_err[good] ** 2))),
+        heading_rmse_rad=float(np.sqrt(np.mean(head_err[good] ** 2))),
+        final_position_error_m=float(pos_err[good][-1]),
+        final_heading_error_rad=float(head_err[good][-1]),
+        max_position_error_m=float(pos_err[good].max()),
         path_length_m=length,
-        rotation_rad=float(np.sum(np.abs(np.diff(pose[:, 2])))),
+        rotation_rad=float(np.sum(np.abs(np.diff(sampled)))),
         drift_per_metre=float(drift),
-        heading_drift_rad_per_m=float(abs(head_err[-1]) / length) if length > 0 else math.nan,
+        heading_drift_rad_per_m=float(per_m["rotation_rmse_rad_per_unit"])
+        if length > 0
+        else math.nan,
         increments=inc,
         window_class=classes,
-        segments=_segments(inc, classes, model_disp),
+        segments=_segments(inc, classes, model_disp, floor),
         slip=slip,
         compatibility=np.asarray(comp),
+        excluded=bad,
+        metrics=metrics,
         dynamic=dyn,
         dynamic_run=dyn_run,
         dynamic_note=note,

@@ -67,7 +67,7 @@ __all__ = [
 
 
 def check_mounting(
-    robot: RobotSpec, run: MeasuredRun, *, window: float = DEFAULT_WINDOW
+    robot: RobotSpec, run: MeasuredRun, *, window: float = DEFAULT_WINDOW, excluded=()
 ) -> MountingReport:
     """Test a logged run for swapped wheels, inverted motors and mirrored rollers.
 
@@ -81,6 +81,9 @@ def check_mounting(
     window : float
         Length [s] of the windows over which increments are compared (shortened so
         that there are at least 20 windows).
+    excluded : sequence of [t0, t1]
+        Intervals [s] screened out of the ground truth (``verify``'s screening,
+        :mod:`mecanum.verify.diagnostics`): windows that overlap one are left out.
 
     Returns
     -------
@@ -123,12 +126,16 @@ def check_mounting(
         raise InputError(f"window must be > 0 s, got {window!r}")
     idx = _windows(run.t, float(window))
     dphi = np.diff(run.wheel_angles()[idx], axis=0)  # (W, n)
+    keep = np.ones(dphi.shape[0], bool)
+    for lo, hi in excluded:
+        keep &= ~((run.t[idx[:-1]] <= hi) & (run.t[idx[1:]] >= lo))
+    dphi = dphi[keep]
     total = float(np.sum(dphi**2))
     if not total > 0:
         raise InputError(f"{run.source}: the wheels do not turn: nothing to check")
     table = _Table(robot)
     length = KinematicModel.of(robot).length_scale
-    dnu = None if run.pose is None else _body_increments(run.pose, idx)
+    dnu = None if run.pose is None else _body_increments(run.pose, idx)[keep]
     scores = _ConsistencyScores(table, dphi) if dnu is None else _PoseScores(table, dphi, dnu)
     best, eq, alt, runner = _choose(table, scores, total)
 
