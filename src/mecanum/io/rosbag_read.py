@@ -303,7 +303,7 @@ def _plausible(values, t, robot, where: str, topic: str, what: str, flag: str) -
         counts = bool(np.all(values == np.round(values)))
         looks = "encoder counts" if counts and t is not None else "another unit"
         raise DataFormatError(
-            f"{where}: topic {topic!r}: the joint {what}s read as "
+            f"{where}: topic {topic!r}: the joint {what} values read as "
             f"{'radians' if t is not None else 'rad/s'} make the wheels turn at "
             f"{peak:.4g} rad/s ({peak * 30 / math.pi:.4g} rpm; wheel {k + 1}'s rim at "
             f"{speed[k]:.4g} m/s, > {IMPLAUSIBLE_SPEED:g} m/s); they look like {looks}: "

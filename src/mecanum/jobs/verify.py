@@ -78,7 +78,8 @@ class VerifyJob(RobotJob):
         stamps (``--correct-offset``).
 
     The log is diagnosed first (:func:`mecanum.verify.diagnostics.diagnose`): the
-    ground truth's screened stretches and the slip episodes count in no fit. The result's value is a :class:`Verification`; its summary the comparison in lines.
+    ground truth's screened stretches and the slip episodes count in no fit. The result's
+    value is a :class:`Verification`; its summary the comparison in lines.
     """
 
     kind = "verify"
@@ -133,9 +134,8 @@ class VerifyJob(RobotJob):
     def _run(self, naming: Naming) -> JobResult:
         from mecanum.errors import InputError
         from mecanum.verify.compare import compare
-        from mecanum.verify.mounting import check_mounting
-
         from mecanum.verify.diagnostics import diagnose
+        from mecanum.verify.mounting import check_mounting
 
         robot = self.robot
         try:

@@ -24,6 +24,7 @@ All intervals are [t0, t1] in seconds from the run's first sample.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass, field, replace
 
@@ -244,7 +245,7 @@ def _offset(enc, gt, t, length) -> float | None:
     if not (np.any(a) and np.any(b)):
         return None
     m = grid.size
-    nfft = 1 << int(math.ceil(math.log2(2 * m)))
+    nfft = 1 << math.ceil(math.log2(2 * m))
     spec = sum(np.conj(np.fft.rfft(a[:, j], nfft)) * np.fft.rfft(b[:, j], nfft) for j in range(3))
     cc = np.fft.irfft(spec, nfft)
     max_lag = int(min(10.0 / period, m // 3))
@@ -312,7 +313,7 @@ def _screen(enc, gt, t, pose, sigma, gaps) -> tuple[list, int]:
 
 def itertools_pairs(bounds):
     """Consecutive pairs (a, b) of ``bounds``."""
-    return list(zip(bounds[:-1], bounds[1:], strict=True))
+    return list(itertools.pairwise(bounds))
 
 
 def _merge(intervals: list, join: float = 0.0) -> list:

@@ -340,7 +340,7 @@ def realistic_log(
 
 
 def course_log(robot: RobotSpec, *, seed: int = 0, duration: float = 24.0, **overrides):
-    """A log with the defects of the university course's data (``docs/theory/verification-logs.md``).
+    """A log with the defects of the university course's data (docs/theory/verification-logs.md).
 
     50 Hz encoder counts (4096 per revolution), the tracker at 170 Hz with its heading
     2.3° off the robot's axis and the marker 30 mm ahead of G, a corrupt stretch of
