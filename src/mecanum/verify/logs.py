@@ -107,7 +107,9 @@ class RealisticLog:
 
         ``time_source`` ``"header"`` or ``"receive"`` chooses the stamps of both streams
         (as ``--time-source``). Encoder stamps that repeat (bunched receive times) are
-        dropped, as the readers do; samples outside the tracker's range are cut.
+        dropped, as the readers do; samples outside the tracker's range are cut. ``meta``
+        holds the truth, ``counts_per_rev`` and each stream's
+        :func:`~mecanum.verify.diagnostics.stream_stats`, as a bag reader gives them.
         """
         if time_source not in ("header", "receive"):
             raise ConfigError(f"time_source must be 'header' or 'receive', got {time_source!r}")
@@ -121,7 +123,17 @@ class RealisticLog:
         pose[:, 2] = np.unwrap(pose[:, 2])
         pose_e = np.column_stack([np.interp(te, tt, pose[:, j]) for j in range(3)])
         t0 = te[0]
-        meta = {"synthetic": True, "realistic_log": True, "t0_s": float(t0), **self.truth}
+        from mecanum.verify.diagnostics import stream_stats
+
+        streams = {}
+        for name, t in (("joints", getattr(self.encoders, time_source)), ("pose", tt)):
+            entry = stream_stats(t - t[0])
+            entry["gaps_s"] = [[a + t[0] - t0, b + t[0] - t0] for a, b in entry["gaps_s"]]
+            streams[name] = entry
+        meta = {"synthetic": True, "realistic_log": True, "t0_s": float(t0), **self.truth,
+                "streams": streams}  # fmt: skip
+        if self.counts_per_rev:
+            meta["counts_per_rev"] = self.counts_per_rev
         return MeasuredRun(t=te - t0, phi=phi, pose=pose_e, source=source, meta=meta)
 
 
