@@ -60,7 +60,7 @@ def test_corrupt_stretch_is_excluded_and_the_radii_come_out_right(corrupt):
 
 
 def test_quantisation_and_jitter_are_measured(corrupt):
-    log, run = corrupt
+    _, run = corrupt
     d, _ = diagnose(NOMINAL, run)
     assert d.quantisation_rad == pytest.approx(2 * math.pi / 4096, rel=1e-12)
     assert d.quantisation_source == "counts_per_rev"

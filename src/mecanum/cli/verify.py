@@ -162,6 +162,8 @@ def _diagnostics(found) -> dict:
     d = found.diagnostics.to_dict()
     excluded = found.comparison.excluded
     d["ground_truth"]["excluded_fraction"] = float(excluded.mean())
+    if found.offsets is not None:
+        d["ground_truth"].update(found.offsets.to_dict())
     return d
 
 

@@ -49,6 +49,7 @@ class Verification:
     calibration: Any
     diagnostics: Any = None
     run: Any = None
+    offsets: Any = None
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -134,7 +135,9 @@ class VerifyJob(RobotJob):
     def _run(self, naming: Naming) -> JobResult:
         from mecanum.errors import InputError
         from mecanum.verify.compare import compare
+        from mecanum.verify.compare import window_increments
         from mecanum.verify.diagnostics import diagnose
+        from mecanum.verify.nuisance import correct_offsets, identify_offsets
         from mecanum.verify.mounting import check_mounting
 
         robot = self.robot
@@ -145,6 +148,10 @@ class VerifyJob(RobotJob):
             window = diagnostics.window_s
             excluded = diagnostics.excluded_intervals_s
             noise = (diagnostics.quantisation_rad, *diagnostics.jitter)
+            offsets = identify_offsets(
+                robot, run, window_increments(run, window, excluded=excluded)
+            )
+            run = correct_offsets(run, offsets)
             comparison = compare(robot, run, window=window, excluded=excluded, noise=noise)
         except InputError as exc:
             raise self._log_problems(exc, naming, unless_named=True) from exc
@@ -168,7 +175,9 @@ class VerifyJob(RobotJob):
                 )
             except InputError as exc:
                 raise self._log_problems(exc, naming, unless_named=False) from exc
-        found = Verification(comparison, mounting, mounting_error, calibration, diagnostics, run)
+        found = Verification(
+            comparison, mounting, mounting_error, calibration, diagnostics, run, offsets
+        )
         return JobResult(job=self, value=found, summary=tuple(_verify_summary(found)))
 
 
@@ -185,6 +194,14 @@ def _verify_summary(found: Verification) -> list[str]:
             f"window {fmt(d.window_s)} s ({'given' if d.window_given else 'chosen from the data'})"
         )
         out += [f"data: {note}" for note in d.notes]
+    o = found.offsets
+    if o is not None and o.significant:
+        out.append(
+            f"ground truth: tracked heading {fmt(math.degrees(o.heading_rad))} ± "
+            f"{fmt(math.degrees(o.sigma_heading_rad))} deg off the robot's axis, marker at "
+            f"({fmt(o.marker_m[0] * 1e3)}, {fmt(o.marker_m[1] * 1e3)}) ± "
+            f"{fmt(o.sigma_marker_m * 1e3)} mm from G; corrected before the comparison"
+        )
     m = c.metrics
     out += [
         f"nominal model: position RMSE {fmt(c.position_rmse_m * 1e3)} mm, heading RMSE "
