@@ -98,11 +98,8 @@ def se2_exp(increment_body) -> np.ndarray:
     th2 = dth * dth
     a = np.where(small, 1.0 - th2 / 6.0 + th2 * th2 / 120.0, np.sin(safe) / safe)
     # 1 − cos Δθ = 2 sin²(Δθ/2) avoids the cancellation of the textbook form.
-    b = np.where(
-        small,
-        dth / 2.0 - dth * th2 / 24.0 + dth * th2 * th2 / 720.0,
-        2.0 * np.sin(0.5 * safe) ** 2 / safe,
-    )
+    b = np.where(small, dth / 2.0 - dth * th2 / 24.0 + dth * th2 * th2 / 720.0,
+                 2.0 * np.sin(0.5 * safe) ** 2 / safe)
     out = np.empty_like(inc)
     out[..., 0] = a * inc[..., 0] - b * inc[..., 1]
     out[..., 1] = b * inc[..., 0] + a * inc[..., 1]

@@ -149,30 +149,20 @@ class LayoutReport:
         """
         lines = []
         if self.rank == 3:
-            lines.append(
-                f"{self.n_wheels} wheels, 3 degrees of freedom: the wheels control "
-                "forward, sideways and turning motion."
-            )
+            lines.append(f"{self.n_wheels} wheels, 3 degrees of freedom: the wheels control "
+                         "forward, sideways and turning motion.")
         else:
-            lines.append(
-                f"{self.n_wheels} wheels, only {self.rank} degree(s) of freedom: "
-                "the layout cannot produce every planar motion."
-            )
+            lines.append(f"{self.n_wheels} wheels, only {self.rank} degree(s) of freedom: "
+                         "the layout cannot produce every planar motion.")
             for v in self.uncontrolled:
-                lines.append(
-                    "  uncontrolled (turns no wheel, so no wheel can drive or stop it): "
-                    + _describe_twist(v, self.length_scale)
-                )
-        lines.append(
-            f"  condition number {self.condition_number:.4g} (1 is ideal; large means "
-            "some motions need much larger wheel rates than others)"
-        )
+                lines.append("  uncontrolled (turns no wheel, so no wheel can drive or stop it): "
+                             + _describe_twist(v, self.length_scale))
+        lines.append(f"  condition number {self.condition_number:.4g} (1 is ideal; large means "
+                     "some motions need much larger wheel rates than others)")
         n_rel = self.compatibility.shape[0]
         if n_rel:
-            lines.append(
-                f"  {n_rel} compatibility relation(s) among the wheel rates, "
-                "zero for every rigid motion (their violation is slip):"
-            )
+            lines.append(f"  {n_rel} compatibility relation(s) among the wheel rates, "
+                         "zero for every rigid motion (their violation is slip):")
             for w in self.compatibility:
                 lines.append("    " + _describe_relation(w))
         return "\n".join(lines)
@@ -268,17 +258,13 @@ class KinematicModel:
         if out is None:
             out = np.empty(shape)
         elif out.shape != shape or out.dtype != np.float64 or not out.flags.c_contiguous:
-            raise ShapeError(
-                f"out must be a C-contiguous float64 array of shape {shape}, "
-                f"got {out.dtype} {out.shape}"
-            )
+            raise ShapeError(f"out must be a C-contiguous float64 array of shape {shape}, "
+                             f"got {out.dtype} {out.shape}")
         flat, res = nu.reshape(-1, 3), out.reshape(-1, n)
         # A matmul over chunks that stay in cache runs at the memory-copy floor; one
         # unchunked matmul or broadcast multiply-adds run 2-10x slower (docs/performance.md).
         for start in range(0, flat.shape[0], _CHUNK):
-            np.matmul(
-                flat[start : start + _CHUNK], self._jacobian_t, out=res[start : start + _CHUNK]
-            )
+            np.matmul(flat[start:start + _CHUNK], self._jacobian_t, out=res[start:start + _CHUNK])
         return out
 
     def inverse_world(self, velocity_world, psi) -> np.ndarray:
@@ -317,9 +303,8 @@ class KinematicModel:
         idx = tuple(int(k) for k in known)
         bad = [k + 1 for k in idx if not 0 <= k < self.n_wheels]
         if bad:
-            raise ConfigError(
-                f"known wheels {bad} do not exist; the robot has wheels 1..{self.n_wheels}"
-            )
+            raise ConfigError(f"known wheels {bad} do not exist; the robot has wheels "
+                              f"1..{self.n_wheels}")
         if len(set(idx)) != len(idx):
             raise ConfigError(f"known wheels {[k + 1 for k in idx]} repeat a wheel")
         return idx
@@ -343,8 +328,7 @@ class KinematicModel:
         if len(idx) < 3:
             raise SingularConfigurationError(
                 f"known wheels {names}: {len(idx)} wheel rate(s) cannot determine a planar "
-                "motion (3 degrees of freedom); give at least 3"
-            )
+                "motion (3 degrees of freedom); give at least 3")
         A = self.jacobian[list(idx)] * self._scale
         u, s, vt = np.linalg.svd(A, full_matrices=False)
         cond = s[0] / s[-1] if s[-1] > 0 else math.inf
@@ -353,8 +337,7 @@ class KinematicModel:
             raise SingularConfigurationError(
                 f"known wheels {names} cannot determine the motion: a "
                 f"{_describe_twist(v, self.length_scale)} turns none of them "
-                f"(condition number {cond:.3g})"
-            )
+                f"(condition number {cond:.3g})")
         P = (vt.T / s) @ u.T * self._scale[:, None]
         P.setflags(write=False)
         self._solvers[idx] = P
@@ -416,14 +399,9 @@ class KinematicModel:
             left.setflags(write=False)
             unctl = tuple(tuple(float(x) for x in vt[k]) for k in range(rank, 3))
             self._report = LayoutReport(
-                n_wheels=self.n_wheels,
-                rank=rank,
-                singular_values=tuple(float(x) for x in s),
-                condition_number=float(cond),
-                length_scale=self.length_scale,
-                uncontrolled=unctl,
-                compatibility=left,
-            )
+                n_wheels=self.n_wheels, rank=rank,
+                singular_values=tuple(float(x) for x in s), condition_number=float(cond),
+                length_scale=self.length_scale, uncontrolled=unctl, compatibility=left)
         return self._report
 
 
@@ -451,9 +429,8 @@ def inverse_kinematics_world(robot: RobotSpec, velocity_world, psi) -> np.ndarra
     return KinematicModel.of(robot).inverse_world(velocity_world, psi)
 
 
-def forward_kinematics(
-    robot: RobotSpec, rates_known, known: Sequence[int] | None = None
-) -> ForwardResult:
+def forward_kinematics(robot: RobotSpec, rates_known, known: Sequence[int] | None = None
+                       ) -> ForwardResult:
     """Motion from known wheel rates; see :meth:`KinematicModel.forward`.
 
     Examples

@@ -388,7 +388,6 @@ REV_NEO = MotorSpec(
     back_emf_constant=(12.0 - 1.8 * 12.0 / 105.0) / (5676.0 * 2.0 * math.pi / 60.0),
 )
 
-
 @dataclass(frozen=True, slots=True)
 class DriveFriction:
     """Friction at each wheel: smoothed Coulomb plus viscous.

@@ -70,7 +70,6 @@ __all__ = [
     "torque_functions",
 ]
 
-
 # -- the naive route ------------------------------------------------------------------------
 @dataclass(frozen=True)
 class NaiveEquations:

@@ -134,11 +134,10 @@ class VerifyJob(RobotJob):
 
     def _run(self, naming: Naming) -> JobResult:
         from mecanum.errors import InputError
-        from mecanum.verify.compare import compare
-        from mecanum.verify.compare import window_increments
+        from mecanum.verify.compare import compare, window_increments
         from mecanum.verify.diagnostics import diagnose
-        from mecanum.verify.nuisance import correct_offsets, identify_offsets
         from mecanum.verify.mounting import check_mounting
+        from mecanum.verify.nuisance import correct_offsets, identify_offsets
 
         robot = self.robot
         try:
