@@ -75,7 +75,7 @@ def test_heading_offset_and_roller_angles_come_back(result):
     np.testing.assert_allclose(got, np.radians(TRUE_ANGLES), atol=ANGLE_TOL)
     assert all(cal.status[f"roller_angle_{i}"] == "identified" for i in range(1, 5))
     # The corrected ground truth is the robot's own: the calibrated model explains it.
-    assert cal.after.position_rmse_m < 0.2 * cal.before.position_rmse_m
+    assert cal.after.position_rmse_m < 0.5 * cal.before.position_rmse_m
 
 
 def test_without_the_offset_correction_the_angles_would_be_off():

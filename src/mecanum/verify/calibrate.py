@@ -208,7 +208,7 @@ class Calibration:
         }
 
 
-def _kinematic_fit(robot, inc: Increments, names, warnings, noise):
+def _kinematic_fit(robot, inc: Increments, names, warnings, noise, quantisation=None):
     """Fit, check identifiability, hold what the run cannot see; return the pieces."""
     x_nom = _nominal_values(robot, names)
     scale = _scales(robot, names, x_nom)
@@ -216,6 +216,11 @@ def _kinematic_fit(robot, inc: Increments, names, warnings, noise):
     sp, spsi = noise
     # Window displacements difference two noisy poses: Σ_D = 2 diag(σp², σp², σψ²).
     cov_D = 2.0 * np.diag([sp**2, sp**2, spsi**2])
+    # The encoders' noise per window: two readings, each quantised (q²/12) — the noise
+    # model of verify's diagnostics; None: estimated from the residuals (C3).
+    enc_cov = None
+    if quantisation is not None and quantisation > 0:
+        enc_cov = 2.0 * quantisation**2 / 12.0 * np.eye(dphi.shape[1])
     status = dict.fromkeys(names, "identified")
     active = list(range(len(names)))
 
@@ -293,7 +298,7 @@ def _kinematic_fit(robot, inc: Increments, names, warnings, noise):
                 f"{_describe_combination(sub, g, null, scale[idx])} × ε, which is held fixed "
                 "(the fit moves only across it, from the nominal values)"
             )
-        fit = _weighted_fit(rows_of, x_nom[idx], scale[idx], basis, noise_for(idx))
+        fit = _weighted_fit(rows_of, x_nom[idx], scale[idx], basis, noise_for(idx), enc_cov)
         # The undetermined directions depend on the other parameters (l/η + d: the
         # direction turns with η), so the fit is relinearised where it landed until the
         # null space is that of the solution.
@@ -305,7 +310,7 @@ def _kinematic_fit(robot, inc: Increments, names, warnings, noise):
             basis = np.linalg.svd(np.eye(idx.size) - null @ null.T)[0][
                 :, : idx.size - null.shape[1]
             ]
-            fit = _weighted_fit(rows_of, fit.x, scale[idx], basis, noise_for(idx))
+            fit = _weighted_fit(rows_of, fit.x, scale[idx], basis, noise_for(idx), enc_cov)
         sig = np.sqrt(np.clip(np.diag(fit.cov), 0, None))
         moved = np.abs(fit.x - x_nom[idx]) / scale[idx]
         worst = int(np.argmax(moved))
@@ -343,6 +348,23 @@ def _kinematic_fit(robot, inc: Increments, names, warnings, noise):
         }
         return x, sigma, status, info
     raise ComputationError("calibration: the identifiability check did not settle")
+
+
+#: An effective radius this far from nominal is physically implausible (a worn or
+#: compressed tyre changes it by a few per cent).
+RADIUS_LIMIT = 0.3
+
+
+def _plausibility(values, x_nom, names, sigma, warnings) -> None:
+    """Warn about estimates no real robot has (they stay in the result, flagged)."""
+    for p, v0 in zip(names, x_nom, strict=True):
+        v = values[p]
+        if p.startswith("radius_") and sigma.get(p) is not None and abs(v / v0 - 1) > RADIUS_LIMIT:
+            warnings.append(
+                f"{p}: {v:.4g} m is {v / v0 - 1:+.0%} from nominal, beyond ±{RADIUS_LIMIT:.0%}: "
+                "physically implausible; check the encoder units (--counts-per-rev) and the "
+                "ground truth"
+            )
 
 
 def _embed(cov: np.ndarray, idx: np.ndarray, p: int) -> np.ndarray:
@@ -428,7 +450,9 @@ def calibrate(
     x_nom = _nominal_values(robot, names)
     info: dict = {"windows": inc.count}
     if names:
-        x, sigma, status, info = _kinematic_fit(robot, inc, names, warnings, pose_noise(run.pose))
+        jitter = pose_noise(run.pose) if noise is None else (noise[1], noise[2])
+        q = None if noise is None else noise[0]
+        x, sigma, status, info = _kinematic_fit(robot, inc, names, warnings, jitter, q)
         info = info or {"windows": inc.count}
     else:
         x, sigma, status = x_nom, {}, {}
@@ -460,6 +484,13 @@ def calibrate(
         excluded=excluded,
         noise=noise,
     )
+    _plausibility(values, x_nom, names, sigma, warnings)
+    if after.position_rmse_m > before.position_rmse_m:
+        warnings.append(
+            f"the calibrated model explains its own run worse than the nominal one (position "
+            f"RMSE {after.position_rmse_m * 1e3:.4g} mm against {before.position_rmse_m * 1e3:.4g}"
+            " mm): the data or the chosen parameters are not to be trusted"
+        )
     eta = values.get("strafe_efficiency")
     return Calibration(
         robot=calibrated,

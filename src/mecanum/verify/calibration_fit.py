@@ -61,7 +61,12 @@ def _psd_part(S: np.ndarray) -> np.ndarray:
 
 
 def _weighted_fit(
-    rows_of, x0: np.ndarray, scale: np.ndarray, basis: np.ndarray, noise_of=None
+    rows_of,
+    x0: np.ndarray,
+    scale: np.ndarray,
+    basis: np.ndarray,
+    noise_of=None,
+    encoder_cov: np.ndarray | None = None,
 ) -> _Fit:
     """Minimise Σ_k r_kᵀ Σ_r⁻¹ r_k, x = x0 + scale ⊙ (basis z); two passes (FGLS).
 
@@ -71,6 +76,13 @@ def _weighted_fit(
     Σ_r(x) = S₀ + J(x) Σ_D J(x)ᵀ. Minimising with this weight is the maximum-likelihood
     estimate of the errors-in-variables problem (docs/theory/calibration.md (C3)); with a
     fixed weight the noisy regressor D would bias the radii up.
+
+    With ``encoder_cov`` (the encoders' own noise per window, 2 q²/12 I from their
+    quantisation) the weight is the noise *model* S_q + J(x) Σ_D J(x)ᵀ instead of S₀
+    estimated from the residuals (a few tens of windows cannot estimate an n × n weight:
+    the residuals then fit it, and σ come out too small), and the covariance is the
+    leverage-corrected (CR3) sandwich: right whether or not the model's weight is the
+    true one (docs/theory/verification-logs.md (L4)).
     """
     from scipy.optimize import least_squares
 
@@ -102,6 +114,35 @@ def _weighted_fit(
     rows = rows_of(x1)
     k = rows.shape[0]
     S = rows.T @ rows / max(k - r / n_cols, 1.0)
+    if encoder_cov is not None and noise_of is not None:
+
+        def weight_of(x):
+            return _whitener(encoder_cov + noise_of(x))
+
+        second = run(weight_of, first.x)
+        m = second.fun.size
+        Jz = second.jac
+        s2 = float(second.fun @ second.fun) / max(m - r, 1)
+        # The sandwich with each window's score corrected for its leverage (the
+        # cluster-robust CR3, a jackknife): with a few tens of windows the plain sandwich
+        # is too small by the windows' own pull on the fit (docs/theory/verification-logs.md).
+        bread = np.linalg.pinv(Jz.T @ Jz)
+        Jw = Jz.reshape(k, n_cols, r)
+        rw = second.fun.reshape(k, n_cols)
+        H = np.einsum("kir,rs,kjs->kij", Jw, bread, Jw)
+        adj = np.linalg.solve(np.eye(n_cols) - H, rw[:, :, None])[:, :, 0]
+        g = np.einsum("kir,ki->kr", Jw, adj)
+        cov_z = bread @ (g.T @ g) @ bread
+        cov = (basis @ cov_z @ basis.T) * np.outer(scale, scale)
+        rows = rows_of(x_of(second.x))
+        return _Fit(
+            x=x_of(second.x),
+            cov=cov,
+            s2=s2,
+            rms_raw=np.sqrt(np.mean(rows**2, axis=0)),
+            m=m,
+            singular_values=np.linalg.svd(Jz, compute_uv=False),
+        )
     if noise_of is None:
         W = _whitener(S)
 

@@ -198,6 +198,11 @@ def _fit_motor(
             "motor: the identified constants are not physical (not all > 0); "
             "the robot file keeps the nominal motor"
         )
+    if float(tau_c) < 0:
+        warnings.append(
+            f"coulomb_friction_Nm: the fit gives {float(tau_c):.4g} N·m, a negative friction "
+            "(physically impossible: friction never drives a wheel); held at 0 for the model"
+        )
     friction = DriveFriction(coulomb=max(float(tau_c), 0.0), viscous=viscous, smoothing=smoothing)
     return MotorFit(values=values, sigma=sigma, nominal=nominal, motor=motor, friction=friction)
 

@@ -222,9 +222,25 @@ def _jacobian_derivatives(robot, names, x0, idx, scale) -> np.ndarray:
 
 
 def _jacobian_of(robot: RobotSpec, names: list[str], x: np.ndarray) -> np.ndarray:
-    """J_B of the robot with parameters ``x`` (no cached model: x changes every call)."""
+    """J_B of the robot with parameters ``x`` (no cached model: x changes every call).
+
+    Radii and roller angles alone take the vectorised (K4) of
+    :func:`mecanum.verify.nuisance._jacobian` (no RobotSpec built per evaluation; a test
+    ties the two); other parameters build the robot.
+    """
     from mecanum.kinematics import wheel_jacobian
 
+    if all(p.startswith(("radius_", "roller_angle_")) for p in names):
+        from mecanum.verify.nuisance import _jacobian, _nominal
+
+        radii, angles = (a.copy() for a in _nominal(robot))
+        for p, v in zip(names, x, strict=True):
+            if p.startswith("radius_"):
+                radii[int(p[7:]) - 1] = v
+            else:
+                angles[int(p[13:]) - 1] = v
+        if np.all(radii > 0) and np.all(np.sin(angles) != 0):
+            return _jacobian(robot, radii, angles)
     return wheel_jacobian(apply_parameters(robot, dict(zip(names, x, strict=True))))
 
 

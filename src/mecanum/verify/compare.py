@@ -370,10 +370,10 @@ def _f(v) -> float | None:
     return v + 0.0 if math.isfinite(v) else None
 
 
-def _sampled_index(t: np.ndarray) -> list[int]:
-    keep = [0]  # the samples PATH_SAMPLING s apart
+def _sampled_index(t: np.ndarray, spacing: float = PATH_SAMPLING) -> list[int]:
+    keep = [0]  # the samples ``spacing`` s apart, and the last
     for k in range(1, t.size):
-        if t[k] - t[keep[-1]] >= PATH_SAMPLING * (1 - 1e-9):
+        if t[k] - t[keep[-1]] >= spacing * (1 - 1e-9):
             keep.append(k)
     if keep[-1] != t.size - 1:
         keep.append(t.size - 1)

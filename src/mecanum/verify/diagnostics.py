@@ -64,6 +64,8 @@ JUMP_HEADING = 0.05
 MOTION_TO_NOISE = 100.0
 #: The shortest window chosen [s] (the former fixed default).
 MIN_WINDOW = 0.25
+#: The chosen window leaves at least this many windows in the run.
+MIN_WINDOWS = 24
 #: Windows of the choice, [s].
 _WINDOW_STEPS = (0.25, 0.5, 1.0, 2.0, 4.0)
 #: A stream offset beyond this many encoder periods is reported as a warning.
@@ -328,7 +330,8 @@ def _merge(intervals: list, join: float = 0.0) -> list:
 
 
 def choose_window(run: MeasuredRun, q: float, sigma_p: float, speed_scale: np.ndarray) -> float:
-    """The shortest of 0.25, 0.5, 1, 2, 4 s whose typical motion is MOTION_TO_NOISE × noise.
+    """The shortest of 0.25, 0.5, 1, 2, 4 s whose typical motion is MOTION_TO_NOISE × noise
+    (at most duration / MIN_WINDOWS, at least MIN_WINDOW).
 
     ``speed_scale``: (median wheel rate [rad/s], median ground-truth speed [m/s]) of the
     moving samples. The noise of a window's wheel increment is √2 q/√12, of its position
@@ -340,10 +343,13 @@ def choose_window(run: MeasuredRun, q: float, sigma_p: float, speed_scale: np.nd
         need = max(need, MOTION_TO_NOISE * math.sqrt(2 / 12) * q / rate)
     if sigma_p > 0 and speed > 0:
         need = max(need, MOTION_TO_NOISE * math.sqrt(2) * sigma_p / speed)
+    # At least MIN_WINDOWS windows (a fit of a few parameters needs many more windows
+    # than parameters, and its covariance many more than that).
+    cap = max(MIN_WINDOW, run.duration / MIN_WINDOWS)
     for w in _WINDOW_STEPS:
         if w >= need * (1 - 1e-9):
-            return min(w, run.duration / 4) if run.duration / 4 >= MIN_WINDOW else w
-    return _WINDOW_STEPS[-1]
+            return min(w, cap)
+    return min(_WINDOW_STEPS[-1], cap)
 
 
 def diagnose(
@@ -434,9 +440,11 @@ def diagnose(
     dt = np.diff(run.t)
     rates = np.abs(np.diff(run.wheel_angles(), axis=0)) / dt[:, None]
     speed = np.hypot(gt[:, 0], gt[:, 1]) / dt
+    # Means, not medians: a coarse encoder's increments are mostly 0 or 1 count, whose
+    # median says nothing and whose mean is the wheel's rate.
     scale = (
-        float(np.median(rates[moving])) if moving.any() else 0.0,
-        float(np.median(speed[moving])) if moving.any() else 0.0,
+        float(np.mean(rates[moving])) if moving.any() else 0.0,
+        float(np.mean(speed[moving])) if moving.any() else 0.0,
     )
     given = window is not None
     w = float(window) if given else choose_window(run, q, jitter[0], np.array(scale))
@@ -474,11 +482,9 @@ def _slip_episodes(robot, run, window, q, excluded) -> list:
         return []
     t = run.t
     phi = run.wheel_angles()
-    idx = [0]
-    for k in range(1, t.size):
-        if t[k] - t[idx[-1]] >= window * (1 - 1e-9):
-            idx.append(k)
-    idx = np.array(idx)
+    from mecanum.verify.compare import _sampled_index
+
+    idx = np.array(_sampled_index(t, window))
     if idx.size < 8:
         return []
     inc = np.diff(phi[idx], axis=0) @ comp.T  # (W, n-3)

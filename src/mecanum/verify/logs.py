@@ -184,8 +184,8 @@ def realistic_log(
     encoder_rate, tracker_rate : float
         Sample rates [Hz].
     counts_per_rev : float or None
-        Encoder counts per wheel revolution (the counts are floored, as a counter's);
-        None logs exact angles in radians.
+        Encoder counts per wheel revolution (the counts are floored, as a counter's,
+        from a random phase within the first count); None logs exact angles in radians.
     velocity_unit : str or None
         Also log wheel velocities (the derivative of the exact angle) in ``rad_s``,
         ``rpm`` (wheel) or ``motor_rpm`` (the robot's gear ratio); None: no velocities.
@@ -273,7 +273,13 @@ def realistic_log(
     # Encoders: a counter sampled on the controller's clock (no jitter).
     te = stamps(encoder_rate, 0.0)
     phi_e = np.column_stack([np.interp(te, tf, phi_f[:, i]) for i in range(n)])
-    values = np.floor(phi_e * counts_per_rev / (2 * math.pi)) if counts_per_rev else phi_e
+    if counts_per_rev:
+        # A counter floors the angle; the wheel starts at a random phase within a count
+        # (the same excitation then quantises differently in every seeded run).
+        phase = rng.uniform(0.0, 1.0, n)
+        values = np.floor(phi_e * counts_per_rev / (2 * math.pi) + phase)
+    else:
+        values = phi_e
     velocity = None
     if velocity_unit is not None:
         rate_f = np.vstack([rates[:1], rates])

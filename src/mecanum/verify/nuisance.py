@@ -20,6 +20,7 @@ ground truth (G = M · T⁻¹) so that everything after — comparison, calibrat
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 
@@ -107,15 +108,32 @@ def _window_sums(steps: np.ndarray, start: np.ndarray, stop: np.ndarray) -> np.n
     return cum[stop] - cum[start]
 
 
+@functools.lru_cache(maxsize=16)
+def _layout(robot: RobotSpec) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Wheel headings, x and y (n,) of a robot (cached: the fits ask ~10³ times)."""
+    return (
+        np.array([w.heading for w in robot.wheels]),
+        np.array([w.x for w in robot.wheels]),
+        np.array([w.y for w in robot.wheels]),
+    )
+
+
+@functools.lru_cache(maxsize=16)
+def _nominal(robot: RobotSpec) -> tuple[np.ndarray, np.ndarray]:
+    """Wheel radii and roller angles (n,) of a robot (cached)."""
+    return (
+        np.array([w.radius for w in robot.wheels]),
+        np.array([w.roller_angle for w in robot.wheels]),
+    )
+
+
 def _jacobian(robot: RobotSpec, radii: np.ndarray, angles: np.ndarray) -> np.ndarray:
     """J_B of (K4) with the wheels' radii and roller angles replaced, vectorised.
 
     The same formula as :func:`mecanum.kinematics.wheel_jacobian` (a test ties the two),
     without building a RobotSpec per evaluation (the fit evaluates it ~10³ times).
     """
-    h = np.array([w.heading for w in robot.wheels])
-    x = np.array([w.x for w in robot.wheels])
-    y = np.array([w.y for w in robot.wheels])
+    h, x, y = _layout(robot)
     theta = h + angles
     s, c = np.sin(theta), np.cos(theta)
     scale = 1.0 / (radii * np.sin(angles))
