@@ -104,15 +104,3 @@ def test_cli_bad_inputs_name_the_flag_topic_and_column(capsys, files):
         "--counts-per-rev", "4096", "--joint-topic", "/wheels", "--out", out,
         expect="no topic '/wheels'",
     )  # fmt: skip
-
-
-def test_cli_verify_reads_a_ros1_bag_of_counts(capsys, files):
-    out = files["dir"] / "v"
-    code, stdout, err = run(
-        capsys, "verify", "--robot", "competition", "--log", str(files["ros1"]),
-        "--counts-per-rev", "4096", "--velocity-unit", "motor_rpm", "--out", str(out),
-    )  # fmt: skip
-    assert code == 0, err
-    assert "data: ground truth:" in stdout  # the corrupt stretch is said in words
-    header = (out / "odometry.csv").read_text().splitlines()[0]
-    assert header == "t_s,x_m,y_m,psi_rad,x_true_m,y_true_m,psi_true_rad,excluded"

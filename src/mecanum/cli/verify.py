@@ -14,6 +14,8 @@ draws the report's files (:func:`mecanum.report.verify.verify_files`) from its r
 from __future__ import annotations
 
 import argparse
+import json
+from pathlib import Path
 
 from mecanum.cli._common import (
     EXIT_OK,
@@ -90,6 +92,12 @@ def add_parser(commands: Commands) -> None:
         "calibration [s]; default chosen from the data (quantisation and jitter against "
         "the motion in a window)",
     )
+    f.many(
+        "--validate",
+        metavar="LOG",
+        help="apply the calibrated model to other runs (needs --calibrate); writes "
+        "DIR/validation/<stem>/metrics.json and odometry.csv for each",
+    )
     f.switch(
         "--correct-offset",
         help="correct the estimated offset between the encoders' and the ground truth's "
@@ -105,14 +113,19 @@ def run_verify(args: argparse.Namespace) -> int:
     """``mecanum verify``: compare, check the mounting, calibrate; write the report."""
     from mecanum.jobs import VerifyJob
 
-    cli = Translation(args, flags("robot", "log", "window", "parameters", "calibrate"))
+    cli = Translation(args, flags("robot", "log", "window", "parameters", "calibrate", "validate"))
     window = cli.number("window", " [s]")
     names = _OUTPUTS + ((_CALIBRATED,) if args.calibrate else ())
+    names += tuple(
+        f"validation/{stem}/{f}" for stem in _stems(args.validate or ())
+        for f in ("metrics.json", "odometry.csv")
+    )  # fmt: skip
     out = out_dir(args.out, "--out", cli.problems, force=args.force, names=names)
     robot = cli.robot()
     log = load_log(args, robot, cli.problems)
     if log is None:
         cli.unreadable("log")
+    others = _validation_logs(args, robot, cli.problems)
     result = cli.run(
         lambda: VerifyJob(
             robot=robot,
@@ -123,6 +136,8 @@ def run_verify(args: argparse.Namespace) -> int:
             parameters=None if args.parameters is None else tuple(args.parameters),
             window=window,
             correct_offset=args.correct_offset,
+            validate=tuple(others),
+            validate_sources=tuple(args.validate or ()),
         )
     )
     found = result.value
@@ -143,7 +158,13 @@ def run_verify(args: argparse.Namespace) -> int:
         extra=extra,
     )
     files["odometry.csv"] = odometry_csv(found.comparison)
+    for stem, v in zip(_stems(args.validate or ()), found.validation, strict=True):
+        data = json.dumps(v.to_dict(), indent=2, ensure_ascii=False, default=float) + "\n"
+        files[f"validation/{stem}/metrics.json"] = data.encode("utf-8")
+        files[f"validation/{stem}/odometry.csv"] = odometry_csv(v.comparison)
     out.mkdir(exist_ok=True)
+    for name in files:
+        (out / name).parent.mkdir(parents=True, exist_ok=True)
     try:
         write_together({out / name: data for name, data in files.items()})
     except OSError as exc:
@@ -182,3 +203,38 @@ def odometry_csv(comparison) -> bytes:
         values = (c.t[k], *o, *g)
         rows.append(",".join(repr(float(v)) for v in values) + f",{int(c.excluded[k])}")
     return ("\n".join(rows) + "\n").encode("utf-8")
+
+
+def _stems(paths) -> list[str]:
+    """A directory name per validation log: its file stem, numbered if two share one."""
+    out: list[str] = []
+    for p in paths:
+        stem = Path(p.rstrip("/")).stem or "run"
+        name, k = stem, 2
+        while name in out:
+            name, k = f"{stem}-{k}", k + 1
+        out.append(name)
+    return out
+
+
+def _validation_logs(args: argparse.Namespace, robot, problems: list[str]) -> list:
+    """The runs of ``--validate``, read as ``--log`` is (the same units; the bag flags
+    apply to the bags among them)."""
+    runs = []
+    for path in args.validate or ():
+        if not Path(path).exists():
+            problems.append(f"--validate {path}: no such file or bag")
+            runs.append(None)
+            continue
+        found: list[str] = []
+        given = {**vars(args), "log": path}
+        from mecanum.io.measured import is_rosbag
+
+        if not is_rosbag(Path(path)):  # the bag flags are for the bags among the logs
+            from mecanum.cli._options import BAG_FLAGS
+
+            given.update(dict.fromkeys(BAG_FLAGS.values()))
+        run = load_log(argparse.Namespace(**given), robot, found)
+        problems.extend(p.replace(f"--log {path}", f"--validate {path}") for p in found)
+        runs.append(run)
+    return runs

@@ -22,7 +22,7 @@ from mecanum.jobs.base import JobInputError, JobResult, Naming, Problem, literal
 from mecanum.jobs.bases import RobotJob
 from mecanum.jobs.summary import fmt
 
-__all__ = ["MountingJob", "TestbedJob", "Verification", "VerifyJob"]
+__all__ = ["MountingJob", "TestbedJob", "Validation", "Verification", "VerifyJob"]
 
 _SECONDS = {"unit": "s"}
 
@@ -31,6 +31,23 @@ def _window_problems(job) -> list[Problem]:
     if job.window is not None and finite(job.window) and not job.window > 0:
         return [Problem.about("{window} must be > 0 s, got {window!v}", job)]
     return []
+
+
+@dataclass(frozen=True)
+class Validation:
+    """The calibrated model on another run (``--validate``): its comparison and findings."""
+
+    source: str
+    comparison: Any
+    diagnostics: Any
+    offsets: Any
+
+    def to_dict(self) -> dict:
+        """``DIR/validation/<stem>/metrics.json`` (docs/formats.md)."""
+        d = self.diagnostics.to_dict()
+        d["ground_truth"]["excluded_fraction"] = float(self.comparison.excluded.mean())
+        d["ground_truth"].update(self.offsets.to_dict())
+        return {"source": self.source, "comparison": self.comparison.to_dict(), **d}
 
 
 @dataclass(frozen=True)
@@ -50,6 +67,7 @@ class Verification:
     diagnostics: Any = None
     run: Any = None
     offsets: Any = None
+    validation: tuple = ()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -77,6 +95,11 @@ class VerifyJob(RobotJob):
     correct_offset : bool, default False
         Correct the estimated offset between the encoders' and the ground truth's
         stamps (``--correct-offset``).
+    validate : tuple of MeasuredRun, default ()
+        Other runs the calibrated model is applied to (``--validate``); needs
+        ``calibrate``. Each is diagnosed, screened and offset-corrected as the log is.
+    validate_sources : tuple of str
+        Their names, for messages and the output directories.
 
     The log is diagnosed first (:func:`mecanum.verify.diagnostics.diagnose`): the
     ground truth's screened stretches and the slip episodes count in no fit. The result's
@@ -92,12 +115,26 @@ class VerifyJob(RobotJob):
     parameters: tuple[str, ...] | None = None
     window: float | None = field(default=None, metadata=_SECONDS)
     correct_offset: bool = False
+    validate: tuple = ()
+    validate_sources: tuple[str, ...] = ()
 
     def problems(self) -> list[Problem]:
         """The window, the parameters, the ground truth of the log."""
         found = self.robot_problems() + nonfinite_problems(self) + _window_problems(self)
         if self.parameters and not self.calibrate:
             found.append(Problem.about("{parameters} needs {calibrate}"))
+        if self.validate and not self.calibrate:
+            found.append(
+                Problem.about("{validate} applies the calibrated model: needs {calibrate}")
+            )
+        for src, other in zip(self.validate_sources, self.validate, strict=False):
+            if other is not None and other.pose is None:
+                found.append(
+                    Problem.about(
+                        f"{{validate}} {literal(src)}: has no ground-truth pose (columns x_m, "
+                        "y_m, psi_rad); validation compares the model with it"
+                    )
+                )
         if self.log is None:
             found.append(Problem.about("{log}: no measured run (it could not be read)"))
         elif self.log.pose is None:
@@ -174,10 +211,41 @@ class VerifyJob(RobotJob):
                 )
             except InputError as exc:
                 raise self._log_problems(exc, naming, unless_named=False) from exc
+        validation = ()
+        if calibration is not None and self.validate:
+            friction = None if calibration.motor is None else calibration.motor.friction
+            try:
+                validation = tuple(
+                    _validate(
+                        calibration.robot, src, other, self.window, self.correct_offset, friction
+                    )  # fmt: skip
+                    for src, other in zip(self.validate_sources, self.validate, strict=True)
+                )
+            except InputError as exc:
+                raise JobInputError(
+                    [Problem("{validate}: " + literal(p), ("validate",)) for p in lines(exc)],
+                    naming,
+                ) from exc
         found = Verification(
-            comparison, mounting, mounting_error, calibration, diagnostics, run, offsets
-        )
+            comparison, mounting, mounting_error, calibration, diagnostics, run, offsets,
+            validation,
+        )  # fmt: skip
         return JobResult(job=self, value=found, summary=tuple(_verify_summary(found)))
+
+
+def _validate(robot, source, run, window, correct_offset, friction) -> Validation:
+    """The calibrated ``robot`` against another run, diagnosed and corrected as the log."""
+    from mecanum.verify.compare import compare, window_increments
+    from mecanum.verify.diagnostics import diagnose
+    from mecanum.verify.nuisance import correct_offsets, identify_offsets
+
+    d, run = diagnose(robot, run, window=window, correct_offset=correct_offset)
+    excluded = d.excluded_intervals_s
+    o = identify_offsets(robot, run, window_increments(run, d.window_s, excluded=excluded))
+    run = correct_offsets(run, o)
+    c = compare(robot, run, window=d.window_s, excluded=excluded, friction=friction,
+                noise=(d.quantisation_rad, *d.jitter))  # fmt: skip
+    return Validation(source=source, comparison=c, diagnostics=d, offsets=o)
 
 
 def _verify_summary(found: Verification) -> list[str]:
@@ -258,6 +326,15 @@ def _verify_summary(found: Verification) -> list[str]:
             f"calibrated model: position RMSE {fmt(a.position_rmse_m * 1e3)} mm, "
             f"heading RMSE {fmt(math.degrees(a.heading_rmse_rad))} deg, drift "
             f"{fmt(a.drift_per_metre * 100)} %"
+        )
+    for v in found.validation:
+        c2 = v.comparison
+        rpe = c2.metrics["rpe_per_metre"]
+        out.append(
+            f"validation {v.source}: position RMSE {fmt(c2.position_rmse_m * 1e3)} mm, ATE "
+            f"{fmt(c2.metrics['ate_m'] * 1e3)} mm, RPE median "
+            f"{fmt(rpe['translation_median_m'] * 1e3)} mm per {fmt(rpe['delta'])} m, drift "
+            f"{fmt(c2.drift_per_metre * 100)} %"
         )
     return out
 

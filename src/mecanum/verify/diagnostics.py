@@ -471,8 +471,9 @@ def diagnose(
     return found, run
 
 
-#: A window's slip signal stands out above max(this × its quantisation σ, this × the
-#: run's robust spread): 6 σ of either is no chance excursion in a few hundred windows.
+#: A window's slip signal stands out when what the model error leaves of it is above
+#: max(this × its quantisation σ, this × the run's robust spread): 6 σ of either is no
+#: chance excursion in a few hundred windows.
 SLIP_SIGMAS = 6.0
 
 
@@ -487,11 +488,28 @@ def _slip_episodes(robot, run, window, q, excluded) -> list:
     idx = np.array(_sampled_index(t, window))
     if idx.size < 8:
         return []
-    inc = np.diff(phi[idx], axis=0) @ comp.T  # (W, n-3)
+    dphi = np.diff(phi[idx], axis=0)
+    inc = dphi @ comp.T  # (W, n-3)
+    model = KinematicModel.of(robot)
+    twist = dphi @ model.solver(tuple(range(model.n_wheels))).T  # the motion, (W, 3)
+    # A model a little off (radii, lever arms) gives a slip signal linear in the motion,
+    # s = C ν̂ (ν̂ the model's twist from the wheels), in every window: C is fitted (three times, each without the
+    # outliers of the one before) and only what it leaves is slip.
     floor = SLIP_SIGMAS * math.sqrt(2 / 12) * q * np.linalg.norm(comp, axis=1)
+    # Start without the windows that stand out even before the fit (so that a slip
+    # episode does not pull C towards itself), then refine.
     med = np.median(inc, axis=0)
-    spread = 1.4826 * np.median(np.abs(inc - med), axis=0)
-    limit = np.maximum(floor, SLIP_SIGMAS * spread)
-    bad = np.any(np.abs(inc - med) > np.maximum(limit, 1e-12), axis=1)
+    keep = np.all(np.abs(inc - med) <= 6 * 1.4826 * np.median(np.abs(inc - med), axis=0), axis=1)
+    if keep.sum() < 8:
+        keep = np.ones(inc.shape[0], bool)
+    for _ in range(3):
+        C = np.linalg.lstsq(twist[keep], inc[keep], rcond=None)[0]
+        e = inc - twist @ C
+        spread = 1.4826 * np.median(np.abs(e[keep]), axis=0)
+        limit = np.maximum(np.maximum(floor, SLIP_SIGMAS * spread), 1e-12)
+        bad = np.any(np.abs(e) > limit, axis=1)
+        keep = ~bad
+        if keep.sum() < 8:
+            return []
     out = [[float(t[idx[k]]), float(t[idx[k + 1]])] for k in np.flatnonzero(bad)]
     return _merge(out)
