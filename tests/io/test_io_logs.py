@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from cli_support import assert_input_error, run
+from cli_support import assert_input_error
 from mecanum.errors import DataFormatError, InputError
 from mecanum.geometry import preset
 from mecanum.io.log_write import write_log_bag, write_log_csv

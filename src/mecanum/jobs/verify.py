@@ -218,7 +218,7 @@ class VerifyJob(RobotJob):
                 validation = tuple(
                     _validate(
                         calibration.robot, src, other, self.window, self.correct_offset, friction
-                    )  # fmt: skip
+                    )
                     for src, other in zip(self.validate_sources, self.validate, strict=True)
                 )
             except InputError as exc:

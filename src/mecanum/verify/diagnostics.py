@@ -493,8 +493,8 @@ def _slip_episodes(robot, run, window, q, excluded) -> list:
     model = KinematicModel.of(robot)
     twist = dphi @ model.solver(tuple(range(model.n_wheels))).T  # the motion, (W, 3)
     # A model a little off (radii, lever arms) gives a slip signal linear in the motion,
-    # s = C ν̂ (ν̂ the model's twist from the wheels), in every window: C is fitted (three times, each without the
-    # outliers of the one before) and only what it leaves is slip.
+    # s = C ν̂ (ν̂ the model's twist from the wheels), in every window: C is fitted
+    # (three times, each without the outliers of the one before); what it leaves is slip.
     floor = SLIP_SIGMAS * math.sqrt(2 / 12) * q * np.linalg.norm(comp, axis=1)
     # Start without the windows that stand out even before the fit (so that a slip
     # episode does not pull C towards itself), then refine.
