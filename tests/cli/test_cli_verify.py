@@ -51,12 +51,16 @@ def _files(d):
 def test_verify_writes_report_metrics_and_figures(log, tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["verify", "--robot", "thesis", "--log", str(log), "--out", str(out)]) == 0
-    assert _files(out) == ["error.png", "metrics.json", "path.png", "report.html", "slip.png"]
+    assert _files(out) == [
+        "error.png", "metrics.json", "odometry.csv", "path.png", "report.html", "slip.png"
+    ]
     stdout = capsys.readouterr().out
     assert "nominal model: position RMSE" in stdout and "wrote" in stdout
     metrics = json.loads((out / "metrics.json").read_text())
     robot = preset("thesis")
-    expected = json.loads(json.dumps(compare(robot, load_measured_run(log, robot)).to_dict()))
+    window = metrics["diagnostics"]["window_s"]  # chosen from the data (issue 14)
+    run = load_measured_run(log, robot)
+    expected = json.loads(json.dumps(compare(robot, run, window=window).to_dict()))
     assert metrics["comparison"] == expected
     assert metrics["calibration"] is None
     assert metrics["mounting"]["verdict"] in ("matches", "fault", "inconclusive")
@@ -72,7 +76,8 @@ def test_verify_calibrate_writes_the_calibrated_robot(log, tmp_path, capsys):
     assert rc == 0
     assert "calibrated_robot.toml" in _files(out)
     robot = preset("thesis")
-    cal = calibrate(robot, load_measured_run(log, robot))
+    metrics = json.loads((out / "metrics.json").read_text())
+    cal = calibrate(robot, load_measured_run(log, robot), window=metrics["diagnostics"]["window_s"])
     back = load_robot(out / "calibrated_robot.toml")
     assert (out / "calibrated_robot.toml").read_text() == robot_to_toml(cal.robot)
     assert np.allclose(wheel_jacobian(back), wheel_jacobian(cal.robot), rtol=1e-15, atol=0)

@@ -216,7 +216,7 @@ WRITERS = [
             "--out",
             "{out}",
         ],
-        ["error.png", "metrics.json", "path.png", "report.html", "slip.png"],
+        ["error.png", "metrics.json", "odometry.csv", "path.png", "report.html", "slip.png"],
     ),
     (
         "report",

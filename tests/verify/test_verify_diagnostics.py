@@ -123,3 +123,19 @@ def test_segment_ratio_only_above_the_noise():
         if entry["speed_ratio"] is not None:
             assert name == "forward"
             assert 0.9 < entry["speed_ratio"] < 1.1
+
+
+def test_verify_mounting_check_uses_the_window_and_the_screening():
+    # A healthy robot, the course's defects: unscreened 0.1 s windows make the check fail
+    # to conclude (the corrupt stretch and the 2.3° offset dominate its residual); verify's
+    # own check — same window, screening and corrected ground truth — finds the mounting
+    # matches.
+    from mecanum.jobs import VerifyJob
+    from mecanum.verify.mounting import check_mounting
+
+    run = course_log(NOMINAL, seed=3).run()
+    assert check_mounting(NOMINAL, run).verdict != "matches"
+    found = VerifyJob(robot=NOMINAL, log=run).run().value
+    assert found.mounting.verdict == "matches"
+    window = found.diagnostics.window_s
+    assert found.mounting.windows <= run.duration / window + 1
