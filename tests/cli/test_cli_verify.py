@@ -52,7 +52,12 @@ def test_verify_writes_report_metrics_and_figures(log, tmp_path, capsys):
     out = tmp_path / "out"
     assert main(["verify", "--robot", "thesis", "--log", str(log), "--out", str(out)]) == 0
     assert _files(out) == [
-        "error.png", "metrics.json", "odometry.csv", "path.png", "report.html", "slip.png"
+        "error.png",
+        "metrics.json",
+        "odometry.csv",
+        "path.png",
+        "report.html",
+        "slip.png",
     ]
     stdout = capsys.readouterr().out
     assert "nominal model: position RMSE" in stdout and "wrote" in stdout

@@ -104,3 +104,19 @@ def test_cli_bad_inputs_name_the_flag_topic_and_column(capsys, files):
         "--counts-per-rev", "4096", "--joint-topic", "/wheels", "--out", out,
         expect="no topic '/wheels'",
     )  # fmt: skip
+
+
+def test_a_receive_time_offset_of_6_s_is_found_and_corrected(tmp_path):
+    # The older release of the course data: the tracker's messages received 6 s late.
+    from mecanum.verify.diagnostics import diagnose
+
+    lg = realistic_log(ROBOT, duration=30.0, receive_offset=6.0, seed=3)
+    bag = write_log_bag(tmp_path / "late.bag", lg, ros=1)
+    header = load_measured_run(bag, ROBOT, counts_per_rev=CPR)
+    assert header.meta["streams"]["pose"]["receive_minus_header_s"] == pytest.approx(6.0, abs=1e-3)
+    received = load_measured_run(bag, ROBOT, counts_per_rev=CPR, time_source="receive")
+    d, fixed = diagnose(ROBOT, received, correct_offset=True)
+    assert d.offset_s == pytest.approx(6.0, abs=0.02)  # one encoder period
+    assert any("received 6 s after" in n for n in d.notes)
+    d2, _ = diagnose(ROBOT, fixed)
+    assert abs(d2.offset_s) < 0.02

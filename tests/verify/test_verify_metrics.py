@@ -52,7 +52,9 @@ def test_rpe_per_metre_equals_the_matrix_definition(paths):
         errors.append(math.hypot(E[0, 2], E[1, 2]))
         angles.append(abs(math.atan2(E[1, 0], E[0, 0])))
     assert got["pairs"] == len(errors)
-    assert got["translation_rmse_m"] == pytest.approx(math.sqrt(np.mean(np.square(errors))), rel=TOL)
+    assert got["translation_rmse_m"] == pytest.approx(
+        math.sqrt(np.mean(np.square(errors))), rel=TOL
+    )
     assert got["rotation_rmse_rad"] == pytest.approx(math.sqrt(np.mean(np.square(angles))), rel=TOL)
 
 

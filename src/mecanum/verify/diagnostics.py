@@ -253,15 +253,31 @@ def _offset(enc, gt, t, length) -> float | None:
     max_lag = int(min(10.0 / period, m // 3))
     lags = np.concatenate([np.arange(0, max_lag + 1), np.arange(-max_lag, 0)])
     vals = np.concatenate([cc[: max_lag + 1], cc[nfft - max_lag :]])
-    k = int(np.argmax(vals))
-    lag = float(lags[k])
-    # Parabolic refinement between the neighbours (sub-sample lag).
-    if 0 < k < vals.size - 1 and lags[k - 1] == lags[k] - 1 and lags[k + 1] == lags[k] + 1:
-        y0, y1, y2 = vals[k - 1], vals[k], vals[k + 1]
-        den = y0 - 2 * y1 + y2
-        if den < 0:
-            lag += 0.5 * (y0 - y2) / den
-    return lag * period
+    # The coarse lag minimises the mean squared difference over the overlap,
+    # (Σa² + Σb² − 2 c) / overlap, not the plain correlation c: c favours small lags
+    # (more overlap) by up to a tenth of a second at lags of seconds.
+    pa = np.concatenate([[0.0], np.cumsum(np.sum(a**2, axis=1))])  # prefix sums
+    pb = np.concatenate([[0.0], np.cumsum(np.sum(b**2, axis=1))])
+    n_over = m - np.abs(lags)
+    pos = lags >= 0
+    sa = np.where(pos, pa[n_over], pa[m] - pa[np.abs(lags)])
+    sb = np.where(pos, pb[m] - pb[np.abs(lags)], pb[n_over])
+    mse = (sa + sb - 2 * vals) / n_over
+    coarse = float(lags[int(np.argmin(mse))]) * period
+    # Refined to a fraction of a sample: the lag that minimises the mean squared difference
+    # of the two twists over their overlap (bounded search within two samples).
+    from scipy.optimize import minimize_scalar
+
+    def mismatch(tau: float) -> float:
+        inside = (grid - tau >= grid[0]) & (grid - tau <= grid[-1])
+        if inside.sum() < 16:
+            return math.inf
+        shifted = np.column_stack([np.interp(grid[inside] - tau, grid, a[:, j]) for j in range(3)])
+        return float(np.mean((shifted - b[inside]) ** 2))
+
+    best = minimize_scalar(mismatch, bounds=(coarse - 2 * period, coarse + 2 * period),
+                           method="bounded", options={"xatol": 1e-4 * period})  # fmt: skip
+    return float(best.x) if best.fun <= mismatch(coarse) else coarse
 
 
 def apply_offset(run: MeasuredRun, offset: float) -> MeasuredRun:
