@@ -9,5 +9,9 @@ truth: errors, drift per metre, segment statistics, the slip signal);
 :mod:`~mecanum.verify.calibrate` (least-squares identification of effective radii, roller
 angles, lever arms, strafe efficiency, motor constants and friction, with uncertainties and
 identifiability warnings); :mod:`~mecanum.verify.synthetic` (seeded synthetic runs of a robot
-with known parameters, for tests and examples).
+with known parameters, for tests and examples); :mod:`~mecanum.verify.logs` (realistic logs:
+encoder and tracker streams with counts, offsets, outliers, dropouts, bunched stamps and slip);
+:mod:`~mecanum.verify.diagnostics` (stream statistics, the stream offset, quantisation, jitter,
+ground-truth screening, slip episodes, the window); :mod:`~mecanum.verify.nuisance` (the
+tracker's heading and marker offsets); :mod:`~mecanum.verify.metrics` (ATE and RPE).
 """

@@ -45,7 +45,7 @@ from mecanum.verify.compare_drive import (
     simulate_voltage_drive,
 )
 from mecanum.verify.measured import MeasuredRun
-from mecanum.verify.metrics import ate, json_metrics, rpe
+from mecanum.verify.metrics import ate, json_metrics, rpe, sampled_index
 
 __all__ = [
     "COULOMB_SMOOTHING",
@@ -371,13 +371,7 @@ def _f(v) -> float | None:
 
 
 def _sampled_index(t: np.ndarray, spacing: float = PATH_SAMPLING) -> list[int]:
-    keep = [0]  # the samples ``spacing`` s apart, and the last
-    for k in range(1, t.size):
-        if t[k] - t[keep[-1]] >= spacing * (1 - 1e-9):
-            keep.append(k)
-    if keep[-1] != t.size - 1:
-        keep.append(t.size - 1)
-    return keep
+    return sampled_index(t, spacing)
 
 
 def _sampled(t: np.ndarray, values: np.ndarray) -> np.ndarray:

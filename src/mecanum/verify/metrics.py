@@ -25,7 +25,7 @@ import numpy as np
 
 from mecanum.frames import wrap_angle
 
-__all__ = ["ate", "json_metrics", "path_distance", "relative_errors", "rpe"]
+__all__ = ["ate", "json_metrics", "path_distance", "relative_errors", "rpe", "sampled_index"]
 
 
 def ate(estimate, truth, keep=None) -> float:
@@ -53,6 +53,24 @@ def ate(estimate, truth, keep=None) -> float:
     c, s = math.cos(theta), math.sin(theta)
     ar = np.column_stack([c * a[:, 0] - s * a[:, 1], s * a[:, 0] + c * a[:, 1]])
     return float(np.sqrt(np.mean(np.sum((ar - b) ** 2, axis=1))))
+
+
+def sampled_index(t, spacing: float) -> list[int]:
+    """Indices of the samples at least ``spacing`` [s] apart from the first, and the last.
+
+    Examples
+    --------
+    >>> sampled_index(np.arange(6) * 0.04, 0.1)
+    [0, 3, 5]
+    """
+    t = np.asarray(t, float)
+    keep = [0]
+    for k in range(1, t.size):
+        if t[k] - t[keep[-1]] >= spacing * (1 - 1e-9):
+            keep.append(k)
+    if keep[-1] != t.size - 1:
+        keep.append(t.size - 1)
+    return keep
 
 
 def path_distance(pose) -> np.ndarray:
