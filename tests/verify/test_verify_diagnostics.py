@@ -139,3 +139,13 @@ def test_verify_mounting_check_uses_the_window_and_the_screening():
     assert found.mounting.verdict == "matches"
     window = found.diagnostics.window_s
     assert found.mounting.windows <= run.duration / window + 1
+
+
+def test_slip_signal_of_a_rigid_robot_is_its_quantisation_floor():
+    # The course data's slip signal was mostly encoder quantisation: the diagnostics say
+    # how much. For a robot that rolls without slip the two agree (to the 10 % by which
+    # 1000 samples of a uniform error scatter and the ends of the central differences).
+    run = realistic_log(NOMINAL, duration=20.0, counts_per_rev=1024.0, seed=4).run()
+    d, run = diagnose(NOMINAL, run)
+    rms = compare(NOMINAL, run).to_dict()["slip"]["rms_rad_s"]
+    assert rms[0] == pytest.approx(d.slip_quantisation_rms_rad_s[0], rel=0.1)

@@ -291,7 +291,15 @@ def _verify_summary(found: Verification) -> list[str]:
         out.append("achieved/model speed per segment: " + ", ".join(seg))
     if c.slip.shape[1]:
         rms = c.to_dict()["slip"]["rms_rad_s"]
-        out.append("slip signal RMS: " + ", ".join(f"{fmt(v)} rad/s" for v in rms))
+        line = "slip signal RMS: " + ", ".join(f"{fmt(v)} rad/s" for v in rms)
+        floor = None if d is None else d.slip_quantisation_rms_rad_s
+        if floor:
+            line += (
+                " (from the encoder quantisation alone: "
+                + ", ".join(f"{fmt(v)} rad/s" for v in floor)
+                + ")"
+            )
+        out.append(line)
     if c.dynamic is not None and "error" not in c.dynamic:
         out.append(
             f"voltage-driven model: wheel-rate RMSE {fmt(c.dynamic['wheel_rate_rmse_rad_s'])} rad/s"

@@ -147,6 +147,10 @@ class Diagnostics:
     window_given : bool
     notes : list of str
         What was found, in words.
+    slip_quantisation_rms_rad_s : list of float or None
+        Per compatibility relation, the RMS that the slip signal of the comparison (w · φ̇,
+        φ̇ the central difference of the angles) has from the quantisation alone:
+        |w| (q/√12) / (√2 Δt). None where the rates are logged or nothing is quantised.
     """
 
     streams: dict
@@ -161,6 +165,7 @@ class Diagnostics:
     window_s: float
     window_given: bool
     notes: list = field(default_factory=list)
+    slip_quantisation_rms_rad_s: list | None = None
 
     @property
     def encoder_noise_rad(self) -> float:
@@ -179,6 +184,7 @@ class Diagnostics:
                 "stream_offset_s": self.offset_s,
                 "stream_offset_corrected": self.offset_corrected,
                 "slip_intervals_s": self.slip_intervals_s,
+                "slip_quantisation_rms_rad_s": self.slip_quantisation_rms_rad_s,
                 "window_s": self.window_s,
                 "window_chosen": not self.window_given,
                 "notes": list(self.notes),
@@ -470,7 +476,13 @@ def diagnose(
             f"slip: {len(slips)} window(s) where the wheels disagree beyond quantisation "
             "and the run's typical level; left out of the calibration"
         )
+    floor = None
+    comp = KinematicModel.of(robot).compatibility
+    if q > 0 and run.phidot is None and comp.shape[0]:
+        sigma_rate = q / math.sqrt(12) / (math.sqrt(2) * period)
+        floor = [float(v) for v in np.linalg.norm(comp, axis=1) * sigma_rate]
     found = Diagnostics(
+        slip_quantisation_rms_rad_s=floor,
         streams=streams,
         quantisation_rad=q,
         quantisation_source=qsource,
