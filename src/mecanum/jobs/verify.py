@@ -22,7 +22,7 @@ from mecanum.jobs.base import JobInputError, JobResult, Naming, Problem, literal
 from mecanum.jobs.bases import RobotJob
 from mecanum.jobs.summary import fmt
 
-__all__ = ["MountingJob", "TestbedJob", "Verification", "VerifyJob"]
+__all__ = ["MountingJob", "TestbedJob", "Validation", "Verification", "VerifyJob"]
 
 _SECONDS = {"unit": "s"}
 
@@ -34,17 +34,40 @@ def _window_problems(job) -> list[Problem]:
 
 
 @dataclass(frozen=True)
+class Validation:
+    """The calibrated model on another run (``--validate``): its comparison and findings."""
+
+    source: str
+    comparison: Any
+    diagnostics: Any
+    offsets: Any
+
+    def to_dict(self) -> dict:
+        """``DIR/validation/<stem>/metrics.json`` (docs/formats.md)."""
+        d = self.diagnostics.to_dict()
+        d["ground_truth"]["excluded_fraction"] = float(self.comparison.excluded.mean())
+        d["ground_truth"].update(self.offsets.to_dict())
+        return {"source": self.source, "comparison": self.comparison.to_dict(), **d}
+
+
+@dataclass(frozen=True)
 class Verification:
     """What :class:`VerifyJob` found: the comparison, the mounting check, the calibration.
 
     ``mounting`` is None when the check could not run (``mounting_error`` says why);
-    ``calibration`` is None without ``calibrate``.
+    ``calibration`` is None without ``calibrate``; ``diagnostics`` is the
+    :class:`~mecanum.verify.diagnostics.Diagnostics` of the log and ``run`` the run the
+    comparison used (the log, with its stream offset corrected when asked).
     """
 
     comparison: Any
     mounting: Any
     mounting_error: str | None
     calibration: Any
+    diagnostics: Any = None
+    run: Any = None
+    offsets: Any = None
+    validation: tuple = ()
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -65,10 +88,22 @@ class VerifyJob(RobotJob):
     parameters : tuple of str, optional
         What the calibration fits (groups or single names,
         :func:`mecanum.verify.calibrate.parameter_names`); needs ``calibrate``.
-    window : float, default 0.25
-        Window of the segment statistics and the calibration [s], > 0.
+    window : float, optional
+        Window of the segment statistics, the mounting check and the calibration [s],
+        > 0; default chosen from the data (quantisation and jitter against the motion in
+        a window, :func:`mecanum.verify.diagnostics.choose_window`).
+    correct_offset : bool, default False
+        Correct the estimated offset between the encoders' and the ground truth's
+        stamps (``--correct-offset``).
+    validate : tuple of MeasuredRun, default ()
+        Other runs the calibrated model is applied to (``--validate``); needs
+        ``calibrate``. Each is diagnosed, screened and offset-corrected as the log is.
+    validate_sources : tuple of str
+        Their names, for messages and the output directories.
 
-    The result's value is a :class:`Verification`; its summary the comparison in lines.
+    The log is diagnosed first (:func:`mecanum.verify.diagnostics.diagnose`): the
+    ground truth's screened stretches and the slip episodes count in no fit. The result's
+    value is a :class:`Verification`; its summary the comparison in lines.
     """
 
     kind = "verify"
@@ -78,13 +113,28 @@ class VerifyJob(RobotJob):
     log_source: str = ""
     calibrate: bool = False
     parameters: tuple[str, ...] | None = None
-    window: float = field(default=0.25, metadata=_SECONDS)
+    window: float | None = field(default=None, metadata=_SECONDS)
+    correct_offset: bool = False
+    validate: tuple = ()
+    validate_sources: tuple[str, ...] = ()
 
     def problems(self) -> list[Problem]:
         """The window, the parameters, the ground truth of the log."""
         found = self.robot_problems() + nonfinite_problems(self) + _window_problems(self)
         if self.parameters and not self.calibrate:
             found.append(Problem.about("{parameters} needs {calibrate}"))
+        if self.validate and not self.calibrate:
+            found.append(
+                Problem.about("{validate} applies the calibrated model: needs {calibrate}")
+            )
+        for src, other in zip(self.validate_sources, self.validate, strict=False):
+            if other is not None and other.pose is None:
+                found.append(
+                    Problem.about(
+                        f"{{validate}} {literal(src)}: has no ground-truth pose (columns x_m, "
+                        "y_m, psi_rad); validation compares the model with it"
+                    )
+                )
         if self.log is None:
             found.append(Problem.about("{log}: no measured run (it could not be read)"))
         elif self.log.pose is None:
@@ -121,17 +171,29 @@ class VerifyJob(RobotJob):
 
     def _run(self, naming: Naming) -> JobResult:
         from mecanum.errors import InputError
-        from mecanum.verify.compare import compare
+        from mecanum.verify.compare import compare, window_increments
+        from mecanum.verify.diagnostics import diagnose
         from mecanum.verify.mounting import check_mounting
+        from mecanum.verify.nuisance import correct_offsets, identify_offsets
 
-        robot, run = self.robot, self.log
+        robot = self.robot
         try:
-            comparison = compare(robot, run, window=self.window)
+            diagnostics, run = diagnose(
+                robot, self.log, window=self.window, correct_offset=self.correct_offset
+            )
+            window = diagnostics.window_s
+            excluded = diagnostics.excluded_intervals_s
+            noise = (diagnostics.quantisation_rad, *diagnostics.jitter)
+            offsets = identify_offsets(
+                robot, run, window_increments(run, window, excluded=excluded)
+            )
+            run = correct_offsets(run, offsets)
+            comparison = compare(robot, run, window=window, excluded=excluded, noise=noise)
         except InputError as exc:
             raise self._log_problems(exc, naming, unless_named=True) from exc
         mounting, mounting_error = None, None
         try:
-            mounting = check_mounting(robot, run)
+            mounting = check_mounting(robot, run, window=window, excluded=excluded)
         except InputError as exc:
             mounting_error = "; ".join(lines(exc))
         calibration = None
@@ -143,12 +205,47 @@ class VerifyJob(RobotJob):
                     robot,
                     run,
                     parameters=None if self.parameters is None else list(self.parameters),
-                    window=self.window,
+                    window=window,
+                    excluded=excluded + diagnostics.slip_intervals_s,
+                    noise=noise,
                 )
             except InputError as exc:
                 raise self._log_problems(exc, naming, unless_named=False) from exc
-        found = Verification(comparison, mounting, mounting_error, calibration)
+        validation = ()
+        if calibration is not None and self.validate:
+            friction = None if calibration.motor is None else calibration.motor.friction
+            try:
+                validation = tuple(
+                    _validate(
+                        calibration.robot, src, other, self.window, self.correct_offset, friction
+                    )
+                    for src, other in zip(self.validate_sources, self.validate, strict=True)
+                )
+            except InputError as exc:
+                raise JobInputError(
+                    [Problem("{validate}: " + literal(p), ("validate",)) for p in lines(exc)],
+                    naming,
+                ) from exc
+        found = Verification(
+            comparison, mounting, mounting_error, calibration, diagnostics, run, offsets,
+            validation,
+        )  # fmt: skip
         return JobResult(job=self, value=found, summary=tuple(_verify_summary(found)))
+
+
+def _validate(robot, source, run, window, correct_offset, friction) -> Validation:
+    """The calibrated ``robot`` against another run, diagnosed and corrected as the log."""
+    from mecanum.verify.compare import compare, window_increments
+    from mecanum.verify.diagnostics import diagnose
+    from mecanum.verify.nuisance import correct_offsets, identify_offsets
+
+    d, run = diagnose(robot, run, window=window, correct_offset=correct_offset)
+    excluded = d.excluded_intervals_s
+    o = identify_offsets(robot, run, window_increments(run, d.window_s, excluded=excluded))
+    run = correct_offsets(run, o)
+    c = compare(robot, run, window=d.window_s, excluded=excluded, friction=friction,
+                noise=(d.quantisation_rad, *d.jitter))  # fmt: skip
+    return Validation(source=source, comparison=c, diagnostics=d, offsets=o)
 
 
 def _verify_summary(found: Verification) -> list[str]:
@@ -157,10 +254,34 @@ def _verify_summary(found: Verification) -> list[str]:
     out = [
         f"log {c.source}: {c.t.size} samples, {fmt(c.t[-1] - c.t[0])} s, path "
         f"{fmt(c.path_length_m)} m, rotation {fmt(c.rotation_rad)} rad",
+    ]
+    d = found.diagnostics
+    if d is not None:
+        out.append(
+            f"window {fmt(d.window_s)} s ({'given' if d.window_given else 'chosen from the data'})"
+        )
+        out += [f"data: {note}" for note in d.notes]
+    o = found.offsets
+    if o is not None and o.significant:
+        out.append(
+            f"ground truth: tracked heading {fmt(math.degrees(o.heading_rad))} ± "
+            f"{fmt(math.degrees(o.sigma_heading_rad))} deg off the robot's axis, marker at "
+            f"({fmt(o.marker_m[0] * 1e3)}, {fmt(o.marker_m[1] * 1e3)}) ± "
+            f"{fmt(o.sigma_marker_m * 1e3)} mm from G; corrected before the comparison"
+        )
+    m = c.metrics
+    out += [
         f"nominal model: position RMSE {fmt(c.position_rmse_m * 1e3)} mm, heading RMSE "
         f"{fmt(math.degrees(c.heading_rmse_rad))} deg, drift {fmt(c.drift_per_metre * 100)} % "
         "of the distance travelled",
     ]
+    if m:
+        out.append(
+            f"nominal model: ATE {fmt(m['ate_m'] * 1e3)} mm, RPE "
+            f"{fmt(m['rpe_per_metre']['translation_rmse_m'] * 1e3)} mm per "
+            f"{fmt(m['rpe_per_metre']['delta'])} m, "
+            f"{fmt(m['rpe_per_second']['translation_rmse_m'] * 1e3)} mm per s"
+        )
     seg = [
         f"{k} {fmt(v['speed_ratio'])}"
         for k, v in c.segments.items()
@@ -170,7 +291,15 @@ def _verify_summary(found: Verification) -> list[str]:
         out.append("achieved/model speed per segment: " + ", ".join(seg))
     if c.slip.shape[1]:
         rms = c.to_dict()["slip"]["rms_rad_s"]
-        out.append("slip signal RMS: " + ", ".join(f"{fmt(v)} rad/s" for v in rms))
+        line = "slip signal RMS: " + ", ".join(f"{fmt(v)} rad/s" for v in rms)
+        floor = None if d is None else d.slip_quantisation_rms_rad_s
+        if floor:
+            line += (
+                " (from the encoder quantisation alone: "
+                + ", ".join(f"{fmt(v)} rad/s" for v in floor)
+                + ")"
+            )
+        out.append(line)
     if c.dynamic is not None and "error" not in c.dynamic:
         out.append(
             f"voltage-driven model: wheel-rate RMSE {fmt(c.dynamic['wheel_rate_rmse_rad_s'])} rad/s"
@@ -205,6 +334,15 @@ def _verify_summary(found: Verification) -> list[str]:
             f"calibrated model: position RMSE {fmt(a.position_rmse_m * 1e3)} mm, "
             f"heading RMSE {fmt(math.degrees(a.heading_rmse_rad))} deg, drift "
             f"{fmt(a.drift_per_metre * 100)} %"
+        )
+    for v in found.validation:
+        c2 = v.comparison
+        rpe = c2.metrics["rpe_per_metre"]
+        out.append(
+            f"validation {v.source}: position RMSE {fmt(c2.position_rmse_m * 1e3)} mm, ATE "
+            f"{fmt(c2.metrics['ate_m'] * 1e3)} mm, RPE median "
+            f"{fmt(rpe['translation_median_m'] * 1e3)} mm per {fmt(rpe['delta'])} m, drift "
+            f"{fmt(c2.drift_per_metre * 100)} %"
         )
     return out
 
