@@ -101,6 +101,24 @@ class ForwardResult:
     residual: np.ndarray
     known: tuple[int, ...]
 
+    @property
+    def relative_residual(self) -> float:
+        """The largest residual norm over the largest given-rate norm [1], over the batch.
+
+        0 (to round-off) for rates a rigid motion can produce; 0 for all-zero rates.
+
+        Examples
+        --------
+        >>> from mecanum.geometry import preset
+        >>> model = KinematicModel.of(preset("thesis"))
+        >>> round(model.forward([1.0, 1.0, 1.0, -1.0], known=(0, 1, 2, 3)).relative_residual, 12)
+        0.5
+        """
+        given = self.residual + self.rates[..., list(self.known)]
+        scale = float(np.max(np.linalg.norm(given, axis=-1), initial=0.0))
+        worst = float(np.max(np.linalg.norm(self.residual, axis=-1), initial=0.0))
+        return worst / scale if scale > 0 else 0.0
+
 
 @dataclass(frozen=True, slots=True)
 class LayoutReport:

@@ -8,6 +8,7 @@ what it returns.
 from __future__ import annotations
 
 import argparse
+import sys
 
 from mecanum.cli._common import (
     EXIT_OK,
@@ -108,6 +109,8 @@ def run_forward(args: argparse.Namespace) -> int:
     )
     write_csv(out, result, args)
     print(f"{wrote(out, result)}; {result.summary[0]}")
+    for line in result.warnings:
+        print(f"mecanum: warning: {line}", file=sys.stderr)
     return EXIT_OK
 
 

@@ -119,7 +119,60 @@ class ForwardJob(Integrated, RobotJob):
             "known_wheels": list(known),
             "initial_pose": _pose(self.x0, self.y0, self.psi0),
         }
-        return run_result(self, run, inputs, summary=(final_pose(run),))
+        if len(known) <= 3:  # a square known set is solved exactly: no residual
+            return run_result(self, run, inputs, summary=(final_pose(run),))
+        columns, record, warnings = _residual(run, rates, known, naming("{rates}"))
+        return run_result(
+            self,
+            run,
+            inputs,
+            summary=(final_pose(run),),
+            columns=columns,
+            extra={"residual": record},
+            warnings=warnings,
+        )
+
+
+#: A relative residual above this says the known rates are no rigid motion: a consistent set
+#: leaves round-off only (~1e-15 relative), an inconsistent one typed by hand leaves ≳ 1e-3.
+RESIDUAL_WARNING = 1e-9
+
+
+def _residual(run, rates, known: tuple[int, ...], flag: str):
+    """The least-squares residual of an over-determined forward run ((K7)).
+
+    Returns the columns with ``residual_rad_s`` (per row, the norm of given minus fitted
+    rates of the known wheels) appended, the sidecar record, and the warning when the
+    given rates are no rigid motion.
+    """
+    import numpy as np
+
+    from mecanum.kinematics import KinematicModel
+
+    given = np.column_stack(
+        [np.broadcast_to(np.asarray(f(run.t), dtype=float), run.t.shape) for f in rates]
+    )
+    fit = KinematicModel.of(run.robot).forward(given, tuple(k - 1 for k in known))
+    norm = np.linalg.norm(fit.residual, axis=1)
+    row = int(np.argmax(norm))
+    relative = fit.relative_residual
+    record = {
+        "solved": "least squares, docs/theory/kinematics.md (K7)",
+        "max_rad_s": float(norm[row]),
+        "relative": relative,
+        "t_max_s": float(run.t[row]),
+    }
+    columns = {**run.columns(), "residual_rad_s": norm}
+    warnings: tuple[str, ...] = ()
+    if relative > RESIDUAL_WARNING:
+        wheels = " ".join(str(k) for k in known)
+        warnings = (
+            f"{flag} of wheels {wheels} are no rigid motion (relative residual {fmt(relative)}, "
+            f"largest {fmt(norm[row])} rad/s at t={fmt(run.t[row])} s): solved for the "
+            "least-squares twist ((K7), docs/theory/kinematics.md); the CSV holds the fitted "
+            "rates, not the given ones, and the residual per row in residual_rad_s",
+        )
+    return columns, record, warnings
 
 
 @dataclass(frozen=True, kw_only=True)
