@@ -107,8 +107,10 @@ class AllocationResult:
     model : AllocationModel
     checks : dict
         ``dynamics_residual``: max ‖J_Bᵀ τ − b‖ / max ‖b‖; ``power_balance_error``: the
-        quadrature's max |W − ΔT| relative to max(|W|, |ΔT|) (exactly 0 in exact arithmetic,
-        (D8)); ``quadrature``: the rule used.
+        quadrature's max |W − ΔT| relative to the largest of |W|, |ΔT|, T and the energy
+        that flows through the wheels, ∫ Σ|τ_i φ̇_i| dt (exactly 0 in exact arithmetic,
+        (D8); round-off, not an alarm, on a steady motion where W and ΔT vanish);
+        ``quadrature``: the rule used.
     """
 
     t: np.ndarray
@@ -220,7 +222,13 @@ def _assemble(
     J = model.dynamics.kinematics.jacobian
     b_scale = max(float(np.max(np.abs(b))), 1e-300)
     d_ke = ke - ke[0]
-    w_scale = max(float(np.max(np.abs(work))), float(np.max(np.abs(d_ke))), 1e-300)
+    # The energy that flows through the wheels, ∫ Σ|τ_i φ̇_i| dt, and T itself: on a steady
+    # motion (a constant-speed circle) W and ΔT are both round-off, and the error is
+    # measured against the energy the wheels exchange, as `simulate`'s check includes T.
+    flow = float(_cumulative(np.sum(np.abs(tau * rates), axis=1), t)[-1]) if len(t) > 1 else 0.0
+    w_scale = max(
+        float(np.max(np.abs(work))), float(np.max(np.abs(d_ke))), float(np.max(ke)), flow, 1e-300
+    )
     checks = {
         "dynamics_residual": float(np.max(np.abs(tau @ J - b)) / b_scale),
         "power_balance_error": float(np.max(np.abs(work - d_ke)) / w_scale),
