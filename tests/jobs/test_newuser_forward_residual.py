@@ -5,8 +5,8 @@ from __future__ import annotations
 import json
 
 import numpy as np
-from cli_support import run
 
+from cli_support import run
 from mecanum.geometry import preset
 from mecanum.io import read_timeseries_csv
 from mecanum.jobs import ForwardJob
@@ -23,8 +23,19 @@ ROUND_OFF = 1e-12
 def test_inconsistent_rates_warn_and_record_the_residual(capsys, tmp_path):
     out = tmp_path / "f.csv"
     code, stdout, err = run(
-        capsys, "forward", "--rates", "1", "1", "1", "-1", "--t-end", "1", "--dt", "0.5",
-        "--out", str(out),
+        capsys,
+        "forward",
+        "--rates",
+        "1",
+        "1",
+        "1",
+        "-1",
+        "--t-end",
+        "1",
+        "--dt",
+        "0.5",
+        "--out",
+        str(out),
     )
     assert code == 0
     assert stdout.startswith(f"wrote {out}")

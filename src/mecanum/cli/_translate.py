@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -111,17 +112,29 @@ def out_dir(text: str, flag: str, problems: list[str], *, force: bool, names: Se
 
 
 def load_robot(text: str, problems: list[str]):
-    """The robot of --robot (a preset or a robot file), or None with its problems recorded."""
+    """The robot of --robot (a preset or a robot file), or None with its problems recorded.
+
+    A file's values that look like unit slips (:mod:`mecanum.io.plausibility`) are printed
+    as ``mecanum: warning:`` lines on stderr; the robot loads as written.
+    """
     from mecanum.io import robot_file
 
     try:
-        return robot_file.load_robot(text)
+        robot = robot_file.load_robot(text)
     except InputError as exc:
         found = lines(exc)
         if len(found) == 1 and not Path(text).is_file():  # not found: say which flag
             found = [f"--robot {found[0]}"]
         problems.extend(found)
         return None
+    from mecanum.geometry import preset_names
+
+    if text not in preset_names():
+        from mecanum.io.plausibility import plausibility_warnings
+
+        for line in plausibility_warnings(robot, text):
+            print(f"mecanum: warning: {line}", file=sys.stderr)
+    return robot
 
 
 def load_trailer(text: str, problems: list[str]):
