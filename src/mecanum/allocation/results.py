@@ -159,6 +159,45 @@ class AllocationResult:
         """max_t |I_i| [A] per wheel, shape (n,)."""
         return None if self.currents is None else np.max(np.abs(self.currents), axis=0)
 
+    @property
+    def electrical_energy_without_regeneration(self) -> float | None:
+        """∫ max(Σ_i U_i I_i, 0) dt [J]: the energy drawn if the supply takes none back.
+
+        :attr:`electrical_energy` integrates Σ U_i I_i with its sign: a braking phase,
+        where the motors generate, returns its energy to the supply without loss. Here the
+        supply takes no charge (a battery or a supply that cannot regenerate); wheels that
+        generate still feed the others through the shared supply. Simpson's rule on the
+        clipped power, as the other energies; None without motors.
+        """
+        if self.electrical_power is None:
+            return None
+        return float(_cumulative(np.maximum(self.electrical_power, 0.0), self.t)[-1])
+
+    def feasibility_of(self, torques) -> FeasibilityReport | None:
+        """Where another split of the same generalized forces meets this result's limits.
+
+        Parameters
+        ----------
+        torques : array_like, shape (N, n)
+            τ [N·m] at this result's samples (e.g. a row of
+            :func:`~mecanum.allocation.compare_allocations`).
+
+        Returns
+        -------
+        FeasibilityReport or None
+            None when this result has no limits.
+        """
+        lim = self.model.limits
+        if lim is None:
+            return None
+        tau = np.asarray(torques, dtype=float)
+        volts = amps = None
+        if self.model.motors is not None:
+            volts = self.model.voltages(tau, self.wheel_rates)
+            amps = self.model.currents(volts, self.wheel_rates)
+        traction = self.model.dynamics.traction_forces(self.twist_body_dot, tau)
+        return _feasibility(self.robot, lim, self.t, self.wheel_rates, volts, amps, traction)
+
     def check_traction(self, friction_coefficient: float | None = None) -> TractionReport:
         """The no-slip check of the allocated traction forces against μ N_i, (D11).
 

@@ -122,6 +122,9 @@ def saving(result, comparison) -> dict[str, Any]:
     if abs(saved) <= SAME * scale:
         saved = 0.0
     fraction = None if abs(that) <= SAME * scale else saved / abs(that)
+    # A split that breaks the limits is no alternative: a limit-respecting allocation may
+    # cost more than it (a negative saving), and the line must say why.
+    report = result.feasibility_of(prop.torques)
     return {
         "measure": measure,
         "unit": unit,
@@ -129,6 +132,10 @@ def saving(result, comparison) -> dict[str, Any]:
         "proportional": that,
         "saved": saved,
         "fraction": fraction,
+        "proportional_within_limits": None if report is None else report.ok,
+        "proportional_infeasible_samples": None
+        if report is None
+        else int(np.count_nonzero(~report.feasible)),
     }
 
 
@@ -140,6 +147,7 @@ def energy_entry(result, saved) -> dict[str, Any]:
 
     return {
         "electrical_J": last(result.electrical_energy),
+        "electrical_without_regeneration_J": result.electrical_energy_without_regeneration,
         "copper_J": last(result.copper_energy),
         "input_work_J": last(result.input_work),
         "torque_cost_N2m2s": result.torque_cost,
@@ -188,7 +196,14 @@ def _saving_line(saved) -> str:
         verdict = f"saving {fmt(saved['saved'])} {unit}"
         if saved["fraction"] is not None:
             verdict += f" ({100 * saved['fraction']:.3g} %)"
-    return f"against the proportional split ({what} {fmt(saved['proportional'])} {unit}): {verdict}"
+    line = f"against the proportional split ({what} {fmt(saved['proportional'])} {unit}): {verdict}"
+    if saved.get("proportional_within_limits") is False and saved["saved"] != 0.0:
+        line += (
+            f"; the proportional split breaks the limits at "
+            f"{saved['proportional_infeasible_samples']} sample(s), so it is no alternative"
+            + (" (meeting them costs more)" if saved["saved"] < 0 else "")
+        )
+    return line
 
 
 def _peak(symbol: str, values, unit: str) -> str:
@@ -219,6 +234,12 @@ def summary_lines(result, scaling, saved, loop) -> list[str]:
     energy = ""
     if result.electrical_energy is not None:
         energy = f"; electrical energy {fmt(result.electrical_energy[-1])} J"
+        without = result.electrical_energy_without_regeneration
+        if abs(without - result.electrical_energy[-1]) > SAME * max(abs(without), 1e-300):
+            energy += (
+                f" (braking energy returned to the supply without loss; "
+                f"{fmt(without)} J without regeneration)"
+            )
     lines.append(f"{result.objective} objective: peak " + ", ".join(peaks) + energy)
     if result.feasibility is None:
         # The command's own words: a scenario's summary repeats the command's lines.
