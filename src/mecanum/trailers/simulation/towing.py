@@ -26,6 +26,10 @@ from mecanum.trailers.simulation.towing_outputs import collect
 from mecanum.trailers.solvability import NEAR_SINGULAR_CONDITION
 from mecanum.trajectory import Trajectory
 
+#: |cos(β − θ)| below this is the rod folded along the trailer axle (β − θ within ~0.6° of
+#: ±90°): where a run that diverges stops, the fold is reached to this or better.
+FOLDED_COS = 1e-2
+
 __all__ = ["TimeFunction", "integrate_towing"]
 
 #: An input u(t) of a run: a torque [N·m] or a voltage [V].
@@ -105,6 +109,13 @@ class Drive:
             nu_dot = spd_solve(Mn, f)
         return q, qd, nu_dot, Q, ev, S, wrench
 
+    def _folded_cause(self, q) -> str:
+        """The pin's cause (:func:`_pin_cause`) when the rod lies along the trailer axle."""
+        km = self.model.kinematics
+        if km.fixed or abs(math.cos(q[km.beta_index] - q[km.theta_index])) > FOLDED_COS:
+            return ""
+        return _pin_cause(self.model, "|β − θ|")
+
     def rhs(self, t: float, y: np.ndarray, K) -> np.ndarray:
         """y' at (t, y) on chart K: (q̇, ν̇, τ·φ̇_robot, b |φ̇_trailer|²).
 
@@ -139,7 +150,8 @@ class Drive:
                         "(it jams)"
                         if self.kind == "trajectory"
                         else "no independent speeds determine the motion"
-                    ),
+                    )
+                    + self._folded_cause(q),
                     t=t,
                     state=q,
                     kind="singular",
@@ -315,6 +327,25 @@ def _atol(model, K, rtol: float) -> np.ndarray:
     return ATOL_FRACTION * rtol * np.concatenate([sq, snu, [energy, energy]])
 
 
+def _pin_cause(model, hit: str) -> str:
+    """Why a free joint pinned at the axle centre jackknifes, for the limit's message.
+
+    With ``trailer_hitch_m = 0`` the rod's force acts through the trailer axle's centre T:
+    it has no moment about T, so it cannot turn the axle (θ changes only by the wheels'
+    own side forces, which rolling wheels without side slip do not give). The rod folds
+    over the axle whatever the drive: the physics is right, the trailer is not one.
+    """
+    tr = model.trailer
+    if model.kinematics.fixed or hit != "|β − θ|" or tr.trailer_hitch != 0.0:
+        return ""
+    return (
+        ": with trailer_hitch_m = 0 the free joint is at the trailer axle's centre, where the "
+        "rod's force has no moment about the axle and cannot steer it, so the trailer always "
+        "jackknifes; put the joint ahead of the axle (trailer_hitch_m > 0, e.g. a drawbar of "
+        "the rod's length) or use joint = \"fixed\" (docs/formats.md, trailer files)"
+    )
+
+
 def _integrate(model, drive, q0, qd0, t, prescribed, limits, limit, method, step, rtol):
     """Integrate (q, ν, W, D) chart by chart; returns [(t_rows, y_rows, chart)], info.
 
@@ -374,7 +405,7 @@ def _integrate(model, drive, q0, qd0, t, prescribed, limits, limit, method, step
             raise SimulationError(
                 f"t = {t_now:.9g} s: the articulation reaches the hitch-angle limit "
                 f"{math.degrees(limit):.4g}° ({sol.hit.name}; jackknifing; "
-                f"{km.describe_angles(q_stop)})",
+                f"{km.describe_angles(q_stop)})" + _pin_cause(model, sol.hit.name),
                 t=t_now,
                 state=q_stop,
                 kind="limit",
