@@ -37,6 +37,7 @@ for ``equations`` only), and numba is loaded only by the compiled RK4 of
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections.abc import Callable, Sequence
 
@@ -147,6 +148,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
         args.argv = argv
         handler: Callable[[argparse.Namespace], int] = args.handler
+        if getattr(args, "out", None) == "-":  # the CSV on stdout, every other line on stderr
+            args.csv_stream = sys.stdout
+            with contextlib.redirect_stdout(sys.stderr):
+                return handler(args)
         return handler(args)
     except InputError as exc:
         if debug:

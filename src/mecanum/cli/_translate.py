@@ -56,6 +56,10 @@ def positive(text: str | None, flag: str, problems: list[str], unit: str = "") -
     return value
 
 
+#: ``--out -``: the CSV goes to standard output (no file named ``-`` is ever created).
+STDOUT = Path("-")
+
+
 def out_path(
     text: str,
     flag: str,
@@ -63,16 +67,26 @@ def out_path(
     *,
     force: bool = False,
     sidecar: bool = True,
+    stdout: bool = False,
 ) -> Path | None:
     """The output path of ``flag``, if a file can be written there.
 
     An existing file (or, with ``sidecar``, an existing ``F.csv.json``) is refused
-    unless ``force``: a run never replaces earlier results by accident.
+    unless ``force``: a run never replaces earlier results by accident. ``-`` is
+    :data:`STDOUT` where ``stdout`` allows it (a command's CSV), else refused: no file
+    is ever named ``-``.
     """
     from mecanum.io.atomic import check_not_existing, check_output_path
 
     if not text.strip():
         problems.append(f"{flag} is empty; give a file name")
+        return None
+    if text == "-":
+        if stdout:
+            return STDOUT
+        problems.append(
+            f"{flag} -: only a command's CSV (--out) can go to standard output; give a file name"
+        )
         return None
     try:
         path = check_output_path(text, what=flag)
@@ -94,6 +108,9 @@ def out_dir(text: str, flag: str, problems: list[str], *, force: bool, names: Se
 
     if not text.strip():
         problems.append(f"{flag} is empty; give a directory")
+        return None
+    if text == "-":
+        problems.append(f"{flag} -: this command writes several files; give a directory")
         return None
     d = Path(text)
     if d.exists() and not d.is_dir():
@@ -285,7 +302,14 @@ class Translation:
         text = getattr(self.args, flag[2:].replace("-", "_"))
         if text is None:
             return None
-        return out_path(text, flag, self.problems, force=self.args.force, sidecar=sidecar)
+        return out_path(
+            text,
+            flag,
+            self.problems,
+            force=self.args.force,
+            sidecar=sidecar,
+            stdout=flag == "--out" and sidecar,
+        )
 
     def robot(self):
         """The robot of ``--robot``; None (recorded) if it cannot be loaded."""
@@ -340,9 +364,25 @@ def keep_result(args: argparse.Namespace, result: Any) -> None:
 
 
 def write_csv(out: Path, result, args: argparse.Namespace) -> Path:
-    """Write a job result's CSV and sidecar atomically; a failed write is exit 2 naming --out."""
+    """Write a job result's CSV and sidecar atomically; a failed write is exit 2 naming --out.
+
+    ``out`` :data:`STDOUT` writes the CSV alone to standard output (``args.csv_stream``,
+    which :func:`mecanum.cli.main` sets while the command's own lines go to stderr), the
+    same bytes a file would hold, and no sidecar.
+    """
     from mecanum.jobs import write_result
 
+    if out == STDOUT:
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="mecanum-") as tmp:
+            path = Path(tmp) / "out.csv"
+            write_result(result, path, command=["mecanum", *args.argv])
+            text = path.read_text(encoding="ascii")
+        stream = getattr(args, "csv_stream", None) or sys.stdout
+        stream.write(text)
+        stream.flush()
+        return out
     try:
         write_result(result, out, command=["mecanum", *args.argv])
     except OSError as exc:
@@ -352,4 +392,5 @@ def write_csv(out: Path, result, args: argparse.Namespace) -> Path:
 
 def wrote(out: Path, result) -> str:
     """``wrote F (N rows, M columns)``: the start of a run's summary line."""
-    return f"wrote {out} ({result.rows} rows, {len(result.columns)} columns)"
+    where = "standard output" if out == STDOUT else out
+    return f"wrote {where} ({result.rows} rows, {len(result.columns)} columns)"
