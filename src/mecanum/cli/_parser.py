@@ -37,6 +37,11 @@ ONE = "one"  # takes exactly one value
 MANY = "many"  # takes one or more values
 SWITCH = "switch"  # takes none
 
+#: The similarity (difflib's ratio of the flags' letters) from which an unknown flag is
+#: suggested its likely meaning: "tend" → "t-end" (1.0), "voltage" → "voltages" (0.93),
+#: "robto" → "robot" (0.8); "speed" is not "step" (0.67).
+SUGGEST_CUTOFF = 0.7
+
 
 class UsageError(InputError):
     """Invalid command-line input; ``problems`` holds one line per problem."""
@@ -120,10 +125,19 @@ def join_values(argv: Sequence[str], kinds: dict[str, dict[str, str]]) -> list[s
     next flag the command knows (or ``--``); each becomes ``--flag=value``, which
     argparse never misreads. A flag without a value is left alone for argparse
     to report.
+
+    Raises
+    ------
+    UsageError
+        For an option the command does not know (``--tend``), one line each, with the
+        likely one (``did you mean --t-end?``): reported before argparse would report
+        the flag that seems missing instead.
     """
     out: list[str] = []
     known = kinds[""]
     in_command = False
+    command = ""
+    unknown: list[str] = []
     i = 0
     while i < len(argv):
         token = argv[i]
@@ -133,9 +147,12 @@ def join_values(argv: Sequence[str], kinds: dict[str, dict[str, str]]) -> list[s
         if not in_command and not token.startswith("-") and token in kinds:
             known = kinds[token]
             in_command = True
+            command = token
             out.append(token)
             i += 1
             continue
+        if in_command and token.startswith("--") and not _is_flag(token, known):
+            unknown.append(token.split("=", 1)[0])
         kind = known.get(token)
         if kind == ONE and i + 1 < len(argv) and not _is_flag(argv[i + 1], known):
             out.append(f"{token}={argv[i + 1]}")
@@ -151,7 +168,22 @@ def join_values(argv: Sequence[str], kinds: dict[str, dict[str, str]]) -> list[s
                 continue
         out.append(token)
         i += 1
+    if unknown:
+        raise UsageError(problems=[_unknown_flag(command, flag, known) for flag in unknown])
     return out
+
+
+def _unknown_flag(command: str, flag: str, known: dict[str, str]) -> str:
+    """``forward: unknown flag --tend; did you mean --t-end? (see ...)``."""
+    import difflib
+
+    def bare(f: str) -> str:  # "--tend" is "--t-end" mistyped: compare the letters
+        return f.lstrip("-").replace("-", "").replace("_", "")
+
+    flags = {bare(f): f for f in known if f.startswith("--")}
+    close = difflib.get_close_matches(bare(flag), list(flags), n=1, cutoff=SUGGEST_CUTOFF)
+    guess = f"; did you mean {flags[close[0]]}?" if close else ""
+    return f"{command}: unknown flag {flag}{guess} (see 'mecanum {command} --help')"
 
 
 def _is_flag(token: str, known: dict[str, str]) -> bool:
