@@ -289,11 +289,11 @@ def test_cli_reports_the_fault(tmp_path, capsys):
     write_measured_csv(log, logged_run(THESIS, channels=[0, 2, 1, 3]))
     before = set(tmp_path.rglob("*"))
     code, out, err = cli(capsys, "mounting", "--robot", "thesis", "--log", str(log))
-    assert (code, err) == (0, "")
+    assert (code, err) == (3, "")  # a fault found: exit 3 (issue 17, item 9)
     assert ": fault" in out.splitlines()[0]
     assert "wheels 2 (front_right) and 3 (rear_left) are swapped" in out
     code, out, err = cli(capsys, "mounting", "--log", str(log), "--json")
-    assert code == 0 and json.loads(out)["best"]["channels"] == [1, 3, 2, 4]
+    assert code == 3 and json.loads(out)["best"]["channels"] == [1, 3, 2, 4]
     assert set(tmp_path.rglob("*")) == before  # the check writes nothing
 
 
@@ -308,7 +308,7 @@ def test_cli_reads_a_bag(tmp_path, capsys):
         pose_type="tf",
     )
     code, out, err = cli(capsys, "mounting", "--log", str(bag), "--tf-frames", "world", "base_link")
-    assert (code, err) == (0, ""), err
+    assert (code, err) == (3, ""), err  # a fault found: exit 3
     assert "wheel 4 (rear_right) turns the wrong way" in out
 
 

@@ -27,6 +27,7 @@ from mecanum.cli._options import (
 )
 from mecanum.cli._parser import (
     EXIT_COMPUTATION,
+    EXIT_FAULT,
     EXIT_INPUT,
     EXIT_OK,
     MANY,
@@ -58,6 +59,7 @@ from mecanum.jobs.summary import at_most, fmt
 __all__ = [
     "BAG_FLAGS",
     "EXIT_COMPUTATION",
+    "EXIT_FAULT",
     "EXIT_INPUT",
     "EXIT_OK",
     "GRID",

@@ -15,6 +15,7 @@ from mecanum.errors import InputError
 
 __all__ = [
     "EXIT_COMPUTATION",
+    "EXIT_FAULT",
     "EXIT_INPUT",
     "EXIT_OK",
     "MANY",
@@ -31,6 +32,8 @@ __all__ = [
 EXIT_OK = 0
 EXIT_COMPUTATION = 1
 EXIT_INPUT = 2
+#: A check that ran and found a fault in the robot (``mounting``): not an error of mecanum's.
+EXIT_FAULT = 3
 
 # Kinds of options, for join_values.
 ONE = "one"  # takes exactly one value

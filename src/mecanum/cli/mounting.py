@@ -6,6 +6,7 @@ import argparse
 import json
 
 from mecanum.cli._common import (
+    EXIT_FAULT,
     EXIT_OK,
     Commands,
     Translation,
@@ -26,8 +27,9 @@ def add_parser(commands: Commands) -> None:
         "From a short logged run (forward, sideways, turning) with a ground-truth pose, "
         "test whether wheels are swapped, motors turn the wrong way or the rollers are "
         "mounted in O instead of X, and say what to change (docs/mounting.md). The log is "
-        "a measured-run CSV or a ROS 2 bag (docs/formats.md). Writes nothing; exit 0 when "
-        "the check ran, whatever it found.",
+        "a measured-run CSV or a ROS 2 bag (docs/formats.md). Writes nothing; exit 3 when "
+        "the check found a fault, 0 otherwise (the verdict says which: matches, "
+        "inconclusive).",
     )
     add_robot(f)
     f.one("--log", required=True, metavar="FILE", help="measured-run CSV or ROS 2 bag")
@@ -60,9 +62,10 @@ def run_mounting(args: argparse.Namespace) -> int:
             robot=robot, robot_source=args.robot, log=log, log_source=args.log, window=window
         )
     )
+    code = EXIT_FAULT if result.value.verdict == "fault" else EXIT_OK
     if args.json:
         print(json.dumps(result.value.to_dict(), indent=2, allow_nan=False))
-        return EXIT_OK
+        return code
     for line in result.summary:
         print(line)
-    return EXIT_OK
+    return code
