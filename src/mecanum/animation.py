@@ -53,6 +53,7 @@ __all__ = [
     "LIMIT_RTOL",
     "Scene",
     "TrailerScene",
+    "ffmpeg_path",
     "frame_rows",
     "load_scene",
     "scene_from_columns",
@@ -509,6 +510,19 @@ def _draw_frame(scene: Scene, art: dict[str, Any], k: int, scale: float, flagged
     art["time"].set_text(f"t = {float(scene.t[k]):.3f} s")
 
 
+def ffmpeg_path() -> str:
+    """The ffmpeg of the ``video`` extra (``imageio-ffmpeg``); without it an
+    :class:`InputError` with the install line (exit 2 on the command line)."""
+    try:
+        import imageio_ffmpeg
+    except ImportError:
+        raise InputError(
+            "MP4 export needs the video extra (the ffmpeg of imageio-ffmpeg): "
+            "pip install 'mecanum[video]', or write a .gif"
+        ) from None
+    return imageio_ffmpeg.get_ffmpeg_exe()
+
+
 def write_animation(
     scene: Scene,
     path: str | os.PathLike,
@@ -539,8 +553,8 @@ def write_animation(
     ------
     DomainError
         For a suffix other than .gif/.mp4, or fps, duration not > 0.
-    ImportError
-        For an MP4 without ``imageio-ffmpeg`` (``pip install mecanum[video]``).
+    InputError
+        For an MP4 without ``imageio-ffmpeg`` (:func:`ffmpeg_path`).
     """
     p = Path(path)
     suffix = p.suffix.lower()
@@ -555,13 +569,7 @@ def write_animation(
     from mecanum.plotting import new_figure
 
     if suffix == ".mp4":
-        try:
-            import imageio_ffmpeg
-        except ImportError as exc:  # pragma: no cover - the extra is part of the test set-up
-            raise ImportError(
-                "MP4 export needs the ffmpeg of imageio-ffmpeg: pip install mecanum[video]"
-            ) from exc
-        rc = {"animation.ffmpeg_path": imageio_ffmpeg.get_ffmpeg_exe()}
+        rc = {"animation.ffmpeg_path": ffmpeg_path()}
         # yuv420p (what players expect) needs even frame sizes: pad an odd pixel if any.
         pad = ["-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2", "-pix_fmt", "yuv420p"]
         writer = FFMpegWriter(fps=fps, codec="libx264", extra_args=pad)

@@ -67,6 +67,7 @@ from mecanum.cli._common import (
     Parser,
     join_values,
     lines,
+    missing_extra,
 )
 from mecanum.errors import ComputationError, InputError
 
@@ -173,6 +174,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # a bug: say so in one line, never a traceback without --debug
         if debug:
             raise
+        extra = missing_extra(exc)  # a missing optional extra is input to fix: exit 2
+        if extra is not None:
+            _error(extra)
+            return EXIT_INPUT
         _error(
             f"internal error: {type(exc).__name__}: {exc} (run with --debug for the "
             "traceback, and please report it)"

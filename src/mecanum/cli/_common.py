@@ -39,6 +39,7 @@ from mecanum.cli._parser import (
     UsageError,
     join_values,
     lines,
+    missing_extra,
 )
 from mecanum.cli._translate import (
     Translation,
@@ -92,6 +93,7 @@ __all__ = [
     "load_log",
     "load_robot",
     "load_trailer",
+    "missing_extra",
     "number",
     "out_dir",
     "out_path",

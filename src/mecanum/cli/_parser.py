@@ -27,6 +27,7 @@ __all__ = [
     "UsageError",
     "join_values",
     "lines",
+    "missing_extra",
 ]
 
 EXIT_OK = 0
@@ -187,6 +188,48 @@ def _unknown_flag(command: str, flag: str, known: dict[str, str]) -> str:
     close = difflib.get_close_matches(bare(flag), list(flags), n=1, cutoff=SUGGEST_CUTOFF)
     guess = f"; did you mean {flags[close[0]]}?" if close else ""
     return f"{command}: unknown flag {flag}{guess} (see 'mecanum {command} --help')"
+
+
+#: The optional extras of pyproject.toml: an importable module → (extra, distribution).
+OPTIONAL_MODULES = {
+    "wpimath": ("wpimath", "robotpy-wpimath"),
+    "mujoco": ("mujoco", "mujoco"),
+    "rosbags": ("rosbags", "rosbags"),
+    "dask": ("dask", "dask[distributed]"),
+    "distributed": ("dask", "dask[distributed]"),
+    "pyarrow": ("parquet", "pyarrow"),
+    "plotly": ("report", "plotly"),
+    "imageio_ffmpeg": ("video", "imageio-ffmpeg"),
+    "yourdfpy": ("urdf", "yourdfpy"),
+    "casadi": ("bench", "casadi"),
+    "toppra": ("bench", "toppra"),
+    "pathplannerlib": ("bench", "robotpy-pathplannerlib"),
+}
+
+
+def missing_extra(exc: BaseException) -> str | None:
+    """The install line of an optional extra that ``exc`` says is missing, else None.
+
+    A missing extra is input to fix (exit 2 with the install line), never an internal
+    error: the command line's last line of defence for an import of an extra that no
+    message of its own covers.
+
+    Examples
+    --------
+    >>> missing_extra(ModuleNotFoundError("No module named 'imageio_ffmpeg'",
+    ...                                   name="imageio_ffmpeg"))
+    "this needs the optional extra 'video' (imageio-ffmpeg): pip install 'mecanum[video]'"
+    >>> missing_extra(ModuleNotFoundError("No module named 'numpy'", name="numpy")) is None
+    True
+    """
+    if not isinstance(exc, ImportError):
+        return None
+    root = (exc.name or "").split(".")[0]
+    if root in OPTIONAL_MODULES:
+        extra, dist = OPTIONAL_MODULES[root]
+        return f"this needs the optional extra {extra!r} ({dist}): pip install 'mecanum[{extra}]'"
+    text = str(exc)
+    return text if "pip install" in text else None
 
 
 def _is_flag(token: str, known: dict[str, str]) -> bool:

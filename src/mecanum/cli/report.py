@@ -107,6 +107,14 @@ def run_animate(args: argparse.Namespace) -> int:
             f"--fps {args.fps} × --duration {args.duration} = {fps * duration:g} frames; "
             f"at most {MAX_VIDEO_FRAMES}"
         )
+    if out is not None and out.suffix.lower() == ".mp4":
+        from mecanum.animation import ffmpeg_path
+        from mecanum.errors import InputError
+
+        try:  # before any work: a missing extra is input to fix, exit 2
+            ffmpeg_path()
+        except InputError as exc:
+            problems.append(f"--out {args.out}: {exc}")
     if problems:
         raise UsageError(problems=problems)
     assert src is not None and out is not None and fps is not None and dpi is not None
