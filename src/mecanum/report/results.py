@@ -247,7 +247,8 @@ def build_results_report(
     ----------
     csv_paths : sequence of path
         Result CSVs (``t_s`` and more columns, ``docs/formats.md``), each ideally with
-        its sidecar ``FILE.csv.json``; one section each, in this order.
+        its sidecar ``FILE.csv.json``, or a sweep's ``results.csv`` (its figures and table,
+        :mod:`mecanum.report.sweep_results`); one section each, in this order.
     out : path
         The HTML file; replaced atomically if it exists (the CLI refuses that without
         ``--force``).
@@ -268,8 +269,11 @@ def build_results_report(
     paths = [Path(p) for p in csv_paths]
     if not paths:
         raise DataFormatError("no result CSV given")
+    from mecanum.report.sweep_results import add_sweep_section, is_sweep_table
+
     problems: list[str] = []
-    loaded = [(p, _read(p, problems)) for p in paths]
+    # A sweep's results table (DIR/results.csv) is no time series: its own section.
+    loaded = [(p, "sweep" if is_sweep_table(p) else _read(p, problems)) for p in paths]
     if problems:
         raise DataFormatError("\n".join(problems))
     from mecanum import __version__
@@ -281,6 +285,9 @@ def build_results_report(
         "robot driving each run. One self-contained file: it works offline.",
         footer=f"Made by mecanum {__version__} (mecanum report). No external resources.",
     )
-    for path, (columns, sidecar, why) in loaded:
-        _section(report, path, columns, sidecar, why, target.parent)
+    for path, read in loaded:
+        if read == "sweep":
+            add_sweep_section(report, path, _link(path, target.parent))
+        else:
+            _section(report, path, *read, target.parent)
     return report.write(target)
