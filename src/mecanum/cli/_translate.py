@@ -371,7 +371,11 @@ def write_csv(out: Path, result, args: argparse.Namespace) -> Path:
     same bytes a file would hold, and no sidecar.
     """
     from mecanum.jobs import write_result
+    from mecanum.jobs.output import csv_size_warning
 
+    big = csv_size_warning(result)
+    if big is not None:  # before the write, which takes a while at this size
+        print(f"mecanum: warning: {big}", file=sys.stderr)
     if out == STDOUT:
         import tempfile
 

@@ -98,10 +98,13 @@ class Timed(Job):
             return found
         ratio = (t_end - t_start) / dt
         if too_many_rows(ratio):
+            from mecanum.jobs.output import nice_dt
+
             found.append(
                 Problem.about(
                     f"{{t_end}}, {{t_start}}, {{dt}}: (t_end - t_start)/dt = {ratio:.4g} would "
-                    f"give more than {MAX_OUTPUT_ROWS:,} rows; choose a larger {{dt}}"
+                    f"give more than {MAX_OUTPUT_ROWS:,} rows; choose a larger {{dt}} (at "
+                    f"least {nice_dt(t_end - t_start, MAX_OUTPUT_ROWS):g} s)"
                 )
             )
         return found

@@ -8,7 +8,63 @@ from pathlib import Path
 
 from mecanum.jobs.base import JobResult
 
-__all__ = ["write_result"]
+__all__ = ["WARN_CSV_BYTES", "csv_size_warning", "nice_dt", "write_result"]
+
+#: A CSV larger than this [bytes] is announced, with the output interval that keeps it
+#: smaller: 100 MB is ~10 s to write and more than a spreadsheet or a plot wants.
+WARN_CSV_BYTES = 100_000_000
+#: Rows formatted to measure the bytes per row of a result's CSV.
+_SAMPLE_ROWS = 200
+
+
+def nice_dt(span: float, rows: int) -> float:
+    """The smallest of 1, 2, 5 × 10^k [s] that gives at most ``rows`` rows over ``span``.
+
+    Examples
+    --------
+    >>> nice_dt(3600.0, 1_000_000), nice_dt(10.0, 101)
+    (0.005, 0.1)
+    """
+    import math
+
+    need = span / max(rows - 2, 1)  # k + 1 grid rows, and t_end when off the grid
+    exponent = math.floor(math.log10(need))
+    for mantissa in (1, 2, 5, 10):
+        dt = float(f"{mantissa}e{exponent}")
+        if dt >= need * (1 - 1e-12):
+            return dt
+    return float(f"1e{exponent + 1}")  # pragma: no cover - 10 × 10^k always suffices
+
+
+def csv_size_warning(result: JobResult, dt_name: str = "--dt") -> str | None:
+    """A line announcing a CSV above :data:`WARN_CSV_BYTES`, with the ``dt`` that keeps it
+    below; None for a smaller one (or a result without a time grid).
+
+    The size is measured: the first rows are formatted as the CSV writes them.
+    """
+    rows = result.rows
+    if not rows or not result.columns:
+        return None
+    import numpy as np
+
+    sample = min(rows, _SAMPLE_ROWS)
+    block = np.column_stack([np.asarray(c)[:sample] for c in result.columns.values()]).tolist()
+    per_row = sum(len(",".join(map(repr, r))) + 1 for r in block) / sample
+    size = per_row * rows
+    if size <= WARN_CSV_BYTES:
+        return None
+    job = result.job
+    span = getattr(job, "t_end", None), getattr(job, "t_start", None), getattr(job, "dt", None)
+    advice = ""
+    if all(isinstance(v, float | int) for v in span):
+        dt = nice_dt(float(span[0] - span[1]), int(WARN_CSV_BYTES / per_row))
+        advice = f"; {dt_name} {dt:g} keeps it under {_size(WARN_CSV_BYTES)}"
+    return f"the CSV is {_size(size)} ({rows:,} rows × {len(result.columns)} columns){advice}"
+
+
+def _size(n: float) -> str:
+    """``2.2 GB``, ``274 MB``: a size in three digits."""
+    return f"{n / 1e9:.3g} GB" if n >= 1e9 else f"{n / 1e6:.3g} MB"
 
 
 def write_result(
