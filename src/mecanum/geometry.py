@@ -443,6 +443,8 @@ def preset(name: str) -> RobotSpec:
     try:
         return _PRESETS[name]()
     except KeyError:
+        file = str(name).endswith(".toml") or "/" in str(name)  # a path: say what reads it
         raise ConfigError(
             f"unknown robot preset {name!r}; known presets: {', '.join(_PRESETS)}"
+            + ("; a robot file is read by mecanum.load_robot(path)" if file else "")
         ) from None
