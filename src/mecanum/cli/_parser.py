@@ -8,6 +8,7 @@ Errors of the parser are :class:`UsageError` exceptions, printed as one line by 
 from __future__ import annotations
 
 import argparse
+import re
 from collections.abc import Sequence
 from typing import Any
 
@@ -126,22 +127,23 @@ def join_values(argv: Sequence[str], kinds: dict[str, dict[str, str]]) -> list[s
     argparse takes a token that starts with ``-`` for an option unless it looks
     like a plain negative number, so ``--rates -0.02+0.01*t`` or ``--x -t`` would
     fail. Here every token after a flag that takes values is a value, up to the
-    next flag the command knows (or ``--``); each becomes ``--flag=value``, which
-    argparse never misreads. A flag without a value is left alone for argparse
-    to report.
+    next flag the command knows, a token shaped like a flag that no expression can be
+    (``--tend``; ``--t`` is the expression −(−t)) or ``--``; each becomes
+    ``--flag=value``, which argparse never misreads. A flag without a value is left
+    alone for argparse to report.
 
     Raises
     ------
     UsageError
         For an option the command does not know (``--tend``), one line each, with the
         likely one (``did you mean --t-end?``): reported before argparse would report
-        the flag that seems missing instead.
+        the flag that then seems missing.
     """
     out: list[str] = []
     known = kinds[""]
     in_command = False
     command = ""
-    unknown: list[str] = []
+    unknown: list[list[str]] = []  # each: the unknown flag and the plain tokens after it
     i = 0
     while i < len(argv):
         token = argv[i]
@@ -155,39 +157,50 @@ def join_values(argv: Sequence[str], kinds: dict[str, dict[str, str]]) -> list[s
             out.append(token)
             i += 1
             continue
-        if in_command and token.startswith("--") and not _is_flag(token, known):
-            unknown.append(token.split("=", 1)[0])
-        kind = known.get(token)
-        if kind == ONE and i + 1 < len(argv) and not _is_flag(argv[i + 1], known):
-            out.append(f"{token}={argv[i + 1]}")
-            i += 2
+        if in_command and token.startswith("--") and token.split("=", 1)[0] not in known:
+            unknown.append([token])
+            out.append(token)
+            i += 1
             continue
-        if kind == MANY:
+        kind = known.get(token)
+        if kind in (ONE, MANY):
             j = i + 1
-            while j < len(argv) and not _is_flag(argv[j], known):
+            while j < len(argv) and not _is_flag(argv[j], known) and (kind == MANY or j == i + 1):
                 out.append(f"{token}={argv[j]}")
                 j += 1
             if j > i + 1:
                 i = j
                 continue
+        if unknown and not token.startswith("-") and _after_unknown(out, unknown):
+            unknown[-1].append(token)
         out.append(token)
         i += 1
     if unknown:
-        raise UsageError(problems=[_unknown_flag(command, flag, known) for flag in unknown])
+        raise UsageError(problems=[_unknown_flag(command, group, known) for group in unknown])
     return out
 
 
-def _unknown_flag(command: str, flag: str, known: dict[str, str]) -> str:
-    """``forward: unknown flag --tend; did you mean --t-end? (see ...)``."""
+def _after_unknown(out: list[str], unknown: list[list[str]]) -> bool:
+    """Whether the tokens since the last unknown flag are all its plain values."""
+    last = len(out) - 1 - out[::-1].index(unknown[-1][0])
+    return all(not t.startswith("-") for t in out[last + 1 :])
+
+
+def _unknown_flag(command: str, group: list[str], known: dict[str, str]) -> str:
+    """``forward: unrecognized arguments: --tend 1; did you mean --t-end? (see ...)``."""
     import difflib
 
     def bare(f: str) -> str:  # "--tend" is "--t-end" mistyped: compare the letters
         return f.lstrip("-").replace("-", "").replace("_", "")
 
     flags = {bare(f): f for f in known if f.startswith("--")}
+    flag = group[0].split("=", 1)[0]
     close = difflib.get_close_matches(bare(flag), list(flags), n=1, cutoff=SUGGEST_CUTOFF)
     guess = f"; did you mean {flags[close[0]]}?" if close else ""
-    return f"{command}: unknown flag {flag}{guess} (see 'mecanum {command} --help')"
+    return (
+        f"{command}: unrecognized arguments: {' '.join(group)}{guess} "
+        f"(see 'mecanum {command} --help')"
+    )
 
 
 #: The optional extras of pyproject.toml: an importable module → (extra, distribution).
@@ -232,9 +245,18 @@ def missing_extra(exc: BaseException) -> str | None:
     return text if "pip install" in text else None
 
 
+#: The names an expression may consist of after ``--`` (``--t`` is −(−t), a value).
+_EXPRESSION_NAMES = frozenset({"t", "pi", "e", "tau"})
+_FLAG_SHAPE = re.compile(r"--([A-Za-z][A-Za-z0-9_-]*)(=.*)?\Z", re.DOTALL)
+
+
 def _is_flag(token: str, known: dict[str, str]) -> bool:
-    """Whether ``token`` is ``--`` or an option of the command (``--out`` or ``--out=F``)."""
-    return token == "--" or token in known or token.split("=", 1)[0] in known
+    """Whether ``token`` is ``--``, an option of the command (``--out`` or ``--out=F``), or
+    shaped like an option no expression can be (``--tend``: a misspelt flag)."""
+    if token == "--" or token in known or token.split("=", 1)[0] in known:
+        return True
+    shaped = _FLAG_SHAPE.match(token)
+    return shaped is not None and shaped.group(1) not in _EXPRESSION_NAMES
 
 
 def lines(exc: BaseException) -> list[str]:
