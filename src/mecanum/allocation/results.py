@@ -107,8 +107,10 @@ class AllocationResult:
     model : AllocationModel
     checks : dict
         ``dynamics_residual``: max ‖J_Bᵀ τ − b‖ / max ‖b‖; ``power_balance_error``: the
-        quadrature's max |W − ΔT| relative to max(|W|, |ΔT|) (exactly 0 in exact arithmetic,
-        (D8)); ``quadrature``: the rule used.
+        quadrature's max |W − ΔT| relative to the largest of |W|, |ΔT|, T and the energy
+        that flows through the wheels, ∫ Σ|τ_i φ̇_i| dt (exactly 0 in exact arithmetic,
+        (D8); round-off, not an alarm, on a steady motion where W and ΔT vanish);
+        ``quadrature``: the rule used.
     """
 
     t: np.ndarray
@@ -156,6 +158,45 @@ class AllocationResult:
     def peak_current(self) -> np.ndarray | None:
         """max_t |I_i| [A] per wheel, shape (n,)."""
         return None if self.currents is None else np.max(np.abs(self.currents), axis=0)
+
+    @property
+    def electrical_energy_without_regeneration(self) -> float | None:
+        """∫ max(Σ_i U_i I_i, 0) dt [J]: the energy drawn if the supply takes none back.
+
+        :attr:`electrical_energy` integrates Σ U_i I_i with its sign: a braking phase,
+        where the motors generate, returns its energy to the supply without loss. Here the
+        supply takes no charge (a battery or a supply that cannot regenerate); wheels that
+        generate still feed the others through the shared supply. Simpson's rule on the
+        clipped power, as the other energies; None without motors.
+        """
+        if self.electrical_power is None:
+            return None
+        return float(_cumulative(np.maximum(self.electrical_power, 0.0), self.t)[-1])
+
+    def feasibility_of(self, torques) -> FeasibilityReport | None:
+        """Where another split of the same generalized forces meets this result's limits.
+
+        Parameters
+        ----------
+        torques : array_like, shape (N, n)
+            τ [N·m] at this result's samples (e.g. a row of
+            :func:`~mecanum.allocation.compare_allocations`).
+
+        Returns
+        -------
+        FeasibilityReport or None
+            None when this result has no limits.
+        """
+        lim = self.model.limits
+        if lim is None:
+            return None
+        tau = np.asarray(torques, dtype=float)
+        volts = amps = None
+        if self.model.motors is not None:
+            volts = self.model.voltages(tau, self.wheel_rates)
+            amps = self.model.currents(volts, self.wheel_rates)
+        traction = self.model.dynamics.traction_forces(self.twist_body_dot, tau)
+        return _feasibility(self.robot, lim, self.t, self.wheel_rates, volts, amps, traction)
 
     def check_traction(self, friction_coefficient: float | None = None) -> TractionReport:
         """The no-slip check of the allocated traction forces against μ N_i, (D11).
@@ -220,7 +261,13 @@ def _assemble(
     J = model.dynamics.kinematics.jacobian
     b_scale = max(float(np.max(np.abs(b))), 1e-300)
     d_ke = ke - ke[0]
-    w_scale = max(float(np.max(np.abs(work))), float(np.max(np.abs(d_ke))), 1e-300)
+    # The energy that flows through the wheels, ∫ Σ|τ_i φ̇_i| dt, and T itself: on a steady
+    # motion (a constant-speed circle) W and ΔT are both round-off, and the error is
+    # measured against the energy the wheels exchange, as `simulate`'s check includes T.
+    flow = float(_cumulative(np.sum(np.abs(tau * rates), axis=1), t)[-1]) if len(t) > 1 else 0.0
+    w_scale = max(
+        float(np.max(np.abs(work))), float(np.max(np.abs(d_ke))), float(np.max(ke)), flow, 1e-300
+    )
     checks = {
         "dynamics_residual": float(np.max(np.abs(tau @ J - b)) / b_scale),
         "power_balance_error": float(np.max(np.abs(work - d_ke)) / w_scale),

@@ -37,6 +37,7 @@ for ``equations`` only), and numba is loaded only by the compiled RK4 of
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 from collections.abc import Callable, Sequence
 
@@ -69,6 +70,7 @@ from mecanum.cli._common import (
     Parser,
     join_values,
     lines,
+    missing_extra,
 )
 from mecanum.errors import ComputationError, InputError
 
@@ -153,6 +155,10 @@ def main(argv: Sequence[str] | None = None) -> int:
             return int(exc.code or 0) if not isinstance(exc.code, str) else EXIT_INPUT
         args.argv = argv
         handler: Callable[[argparse.Namespace], int] = args.handler
+        if getattr(args, "out", None) == "-":  # the CSV on stdout, every other line on stderr
+            args.csv_stream = sys.stdout
+            with contextlib.redirect_stdout(sys.stderr):
+                return handler(args)
         return handler(args)
     except InputError as exc:
         if debug:
@@ -174,6 +180,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Exception as exc:  # a bug: say so in one line, never a traceback without --debug
         if debug:
             raise
+        extra = missing_extra(exc)  # a missing optional extra is input to fix: exit 2
+        if extra is not None:
+            _error(extra)
+            return EXIT_INPUT
         _error(
             f"internal error: {type(exc).__name__}: {exc} (run with --debug for the "
             "traceback, and please report it)"

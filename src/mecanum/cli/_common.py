@@ -28,6 +28,7 @@ from mecanum.cli._options import (
 )
 from mecanum.cli._parser import (
     EXIT_COMPUTATION,
+    EXIT_FAULT,
     EXIT_INPUT,
     EXIT_OK,
     MANY,
@@ -39,6 +40,7 @@ from mecanum.cli._parser import (
     UsageError,
     join_values,
     lines,
+    missing_extra,
 )
 from mecanum.cli._translate import (
     Translation,
@@ -59,6 +61,7 @@ from mecanum.jobs.summary import at_most, fmt
 __all__ = [
     "BAG_FLAGS",
     "EXIT_COMPUTATION",
+    "EXIT_FAULT",
     "EXIT_INPUT",
     "EXIT_OK",
     "GRID",
@@ -92,6 +95,7 @@ __all__ = [
     "load_log",
     "load_robot",
     "load_trailer",
+    "missing_extra",
     "number",
     "out_dir",
     "out_path",
