@@ -141,7 +141,7 @@ COMMANDS: list[tuple[str, str, int]] = [
     (
         "mounting-swapped",
         "mounting --robot thesis --log {data}/measured/swapped_2_3.csv --json",
-        0,
+        3,  # the check ran and found a fault
     ),
     (
         "verify-calibrate",
