@@ -305,6 +305,10 @@ def run_scenario(args: argparse.Namespace) -> int:
     out = out_dir(args.out, "--out", problems, force=args.force, names=names)
     if problems:
         raise UsageError(problems=problems)
+    from mecanum.io.plausibility import plausibility_warnings
+
+    for line in plausibility_warnings(scenario.robot, scenario.robot_label):
+        print(f"mecanum: warning: {line}", file=sys.stderr)
     job = scenario_job(scenario)
     found = job.problems()
     if found:
@@ -384,9 +388,13 @@ def _details(result, csv: Path) -> list[str]:
 def _outputs(scenario, done: dict[str, Any], stage: Path, out: Path, args) -> dict[str, bytes]:
     """Every file of the run, by name: CSV, sidecar (with the scenario), figures, report."""
     from mecanum.jobs import write_result
+    from mecanum.jobs.output import csv_size_warning
 
     result = done["result"]
     csv = stage / scenario.outputs.csv
+    big = csv_size_warning(result, dt_name="[analysis] dt_s")
+    if big is not None:  # before the write, which takes a while at this size
+        print(f"mecanum: warning: {scenario.source}: {big}", file=sys.stderr)
     try:
         side_path = write_result(result, csv, command=["mecanum", *args.argv])
     except OSError as exc:
