@@ -40,6 +40,8 @@ STEP = 1e-3
 ROOF_REPEATS = {False: 40_000_000, True: 10_000_000}
 REPEATS = {False: 5, True: 2}
 TARGET_ROBOT_STEPS_PER_S = 5e7
+#: Target share of the floating-point roof measured in the same run (issue 18).
+TARGET_FRACTION_OF_ROOF = 0.8
 #: Ours and the yardstick run the same RK4 stages in a different order of operations (and
 #: ours rotates (cos ψ, sin ψ) instead of calling libm): their final states differ by
 #: round-off accumulated over N_STEPS steps of robots that turn up to ~100 rad, ~1e-13
@@ -241,6 +243,9 @@ def batch_dynamics(quick: bool) -> Result:
         f"robot-step of the kernel ({K.FLOPS_PER_ROBOT_STEP}, counted by executing its Python "
         "source in the tests), against the peak of "
         f"{threads} threads each running {Y.LANES} independent FMA chains in registers.",
+        f"Ours {'meets' if rate['ours'] / roof >= TARGET_FRACTION_OF_ROOF else 'misses'} the "
+        f"target of ≥ {TARGET_FRACTION_OF_ROOF:.0%} of the roof measured in this run "
+        f"({rate['ours'] / roof:.0%}).",
     ]
     return Result("batch.batch_dynamics", "Batch dynamics: many robots in one compiled kernel",
                   rows, metrics, notes)  # fmt: skip

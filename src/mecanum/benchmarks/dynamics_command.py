@@ -78,32 +78,79 @@ def mujoco_realtime_factor(robot: RobotSpec, sim_seconds: float) -> tuple[float 
     )
 
 
+#: Repeats of the former figure, MuJoCo's real-time factor on its own motion (full, quick).
+MUJOCO_REPEAT = {False: 3, True: 2}
+
+
+def _former_mujoco_figure(quick: bool) -> tuple[float | None, str]:
+    """The minimum of :func:`mujoco_realtime_factor` over a few runs (thesis, its own motion)."""
+    best, why = None, ""
+    for _ in range(MUJOCO_REPEAT[quick]):
+        factor, why = mujoco_realtime_factor(preset(ROBOT), MUJOCO_SIM_SECONDS[quick])
+        if factor is None:
+            return None, why
+        best = factor if best is None else max(best, factor)
+    return best, why
+
+
 @benchmark
 def realtime_factor(quick: bool) -> Result:
-    """Simulated seconds per wall second, from the runs of :func:`rk4_vs_naive`, beside MuJoCo."""
+    """Simulated seconds per wall second: ours beside MuJoCo's testbed at equal work."""
+    from mecanum.benchmarks.mujoco_work import EQUAL_WORK_ROBOT, equal_work
+
     m = _measure(quick).metrics
     unit = "sim s / s"
-    mj, why = mujoco_realtime_factor(preset(ROBOT), MUJOCO_SIM_SECONDS[quick])
-    ours_rt = m["ours_realtime_factor"]
-    ratio = None if mj is None else ours_rt / mj
+    eq, eq_note = equal_work(quick)
+    former, why = _former_mujoco_figure(quick)
+    ratio, ratio_cpu = eq["ours_over_mujoco_realtime"], eq["ours_over_mujoco_realtime_cpu"]
+    mj = eq["mujoco_realtime_factor"]
+
+    def times(value, unit_="× MuJoCo"):
+        return "" if value is None else f"{value:,.0f}{unit_}"
+
     rows = [
-        Row("ours: simulate_dynamics(rk4), 10 ms output", ours_rt, unit,
-            "" if ratio is None else f"{ratio:,.0f}× MuJoCo"),
-        Row("ours: simulate_dynamics(rk4), 1 ms output", m["ours_realtime_factor_dt1ms"], unit, ""),
-        Row("ours: the compiled kernel alone", m["kernel_realtime_factor"], unit, ""),
-        Row("naive sympy + KKT RK4", m["naive_realtime_factor"], unit, ""),
-        Row("MuJoCo roller-level model", mj, unit, "" if mj is None else "1×"),
+        Row(f"equal work, {EQUAL_WORK_ROBOT}: ours, simulate_dynamics(rk4, voltages), wall",
+            eq["ours_equal_work_realtime_factor"], unit, times(ratio)),
+        Row(f"equal work, {EQUAL_WORK_ROBOT}: MuJoCo roller-level testbed, wall", mj, unit,
+            "" if mj is None else "1×"),
+        Row("equal work: ours, CPU time of the thread", eq["ours_equal_work_realtime_factor_cpu"],
+            unit, times(ratio_cpu)),
+        Row("equal work: MuJoCo, CPU time of the thread", eq["mujoco_realtime_factor_cpu"], unit,
+            "" if mj is None else "1×"),
+        Row("equal work: ours vs testbed, largest position difference / path",
+            eq["equal_work_position_rel"], "relative", ""),
+        Row("equal work: ours vs testbed, largest heading difference / turn",
+            eq["equal_work_heading_rel"], "relative", ""),
+        Row("  ours with the testbed's strafe factor (tan δ' = η tan δ): position / path",
+            eq["equal_work_strafe_corrected_position_rel"], "relative", ""),
+        Row("  ours with the testbed's strafe factor: heading / turn",
+            eq["equal_work_strafe_corrected_heading_rel"], "relative", ""),
+        Row("equal work: ours vs DOP853 (rtol 1e-12), pose", eq["equal_work_ours_vs_reference_rel"],
+            "relative", ""),
+        Row(f"{ROBOT}: ours, simulate_dynamics(rk4), 10 ms output (the RK4 table's run)",
+            m["ours_realtime_factor"], unit, ""),
+        Row(f"{ROBOT}: ours, 1 ms output", m["ours_realtime_factor_dt1ms"], unit, ""),
+        Row(f"{ROBOT}: ours, the compiled kernel alone", m["kernel_realtime_factor"], unit, ""),
+        Row(f"{ROBOT}: naive sympy + KKT RK4", m["naive_realtime_factor"], unit, ""),
+        Row(f"{ROBOT}: MuJoCo realtime_factor, its own wheel-rate motion (not equal work)",
+            former, unit, ""),
     ]  # fmt: skip
-    notes = [f"RK4 at {STEP * 1e3:g} ms steps, the runs of the table above. {why}."]
+    notes = [eq_note]
+    if former is not None:
+        notes.append(
+            f"Not equal work (the figure this page carried before): {why}, stepping only, "
+            f"best of {MUJOCO_REPEAT[quick]}; a different robot ({ROBOT}, 10 mm wheels) and "
+            "motion (ramped wheel rates for 0.3 m/s) from ours' RK4 table."
+        )
     if ratio is not None:
         verdict = "meets" if ratio >= TARGET_MUJOCO_RATIO else "misses"
         notes.append(
-            f"Ours {verdict} the target of ≥ {TARGET_MUJOCO_RATIO:g}× MuJoCo's real-time "
-            f"factor ({ratio:,.0f}×)."
+            f"At equal work ours {verdict} the target of ≥ {TARGET_MUJOCO_RATIO:g}× MuJoCo's "
+            f"real-time factor ({ratio:,.0f}× in wall time, {ratio_cpu:,.0f}× in CPU time)."
         )
     metrics = {k: m[k] for k in m if "realtime_factor" in k}
-    metrics["mujoco_realtime_factor"] = mj
-    metrics["ours_over_mujoco_realtime"] = ratio
+    metrics.update(eq)
+    metrics["mujoco_realtime_factor_thesis"] = former
     return Result("dynamics.realtime_factor", "Real-time factor", rows, metrics, notes)
 
 
@@ -210,6 +257,7 @@ def simulate_command(quick: bool) -> Result:
         short = Path(tmp) / "short.csv"
         variants = {
             "python_pass_s": [py, "-c", "pass"],
+            "import_numpy_s": [py, "-c", "import numpy"],
             "python_import_mecanum_s": [py, "-c", "import mecanum"],
             "python_import_cli_s": [py, "-c", "import mecanum.cli"],
             "python_import_kernels_s": [py, "-c", "import mecanum.simulate._kernels"],
@@ -250,8 +298,10 @@ def simulate_command(quick: bool) -> Result:
         cold["rk4_cold_cached_first_ms"] - cold["rk4_cold_cached_second_ms"]
     ) / 1e3
     total = m["simulate_command_s"]
+    m["simulate_command_over_import_numpy"] = total / m["import_numpy_s"]
     table = [
         ("python -c pass (interpreter start-up)", "python_pass_s"),
+        ('python -c "import numpy" (the yardstick)', "import_numpy_s"),
         ('python -c "import mecanum"', "python_import_mecanum_s"),
         ('python -c "import mecanum.cli"', "python_import_cli_s"),
         ('python -c "import mecanum.simulate._kernels" (numba)', "python_import_kernels_s"),
@@ -268,7 +318,8 @@ def simulate_command(quick: bool) -> Result:
     rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command") for label, key in table]
     rows += [
         Row("mecanum simulate … --t-end 10 (the whole command)", total, "s",
-            f"target ≤ {TARGET_COMMAND_S:g} s"),
+            f"target ≤ {TARGET_COMMAND_S:g} s; "
+            f"{m['simulate_command_over_import_numpy']:.1f}× import numpy"),
         Row("  its first run in this benchmark (compiling the bytecode)", first, "s", ""),
         Row("  with PYTHONDONTWRITEBYTECODE=1 and no bytecode cache for edited sources",
             m["simulate_command_no_bytecode_cache_s"], "s", ""),
@@ -282,7 +333,9 @@ def simulate_command(quick: bool) -> Result:
         "under a temporary PYTHONPYCACHEPREFIX (an installed package's steady state). "
         f"In-process rows: minimum of {repeat}; the numba row comes from the cold runs of "
         "the RK4 table.",
-        f"The command {verdict} the target of ≤ {TARGET_COMMAND_S:g} s ({total:.2f} s). Its "
+        f"The command {verdict} the target of ≤ {TARGET_COMMAND_S:g} s ({total:.2f} s, "
+        f"{m['simulate_command_over_import_numpy']:.1f}× `python -c \"import numpy\"` "
+        f"measured beside it, {m['import_numpy_s']:.3f} s). Its "
         f"CSV agrees with simulate_dynamics in process to {worst:.1e} relative (x, y, ψ).",
     ]
     return Result("dynamics.simulate_command", title, rows, m, notes)

@@ -28,7 +28,8 @@ QUICK_NAIVE_T_END = 2.0
 #: so the robot turns (ψ̈ ≠ 0) while it drives.
 TORQUE = 1e-4
 TARGET_NAIVE_RATIO = 1000.0
-TARGET_COMMAND_S = 1.0
+#: The whole ``mecanum simulate`` of 10 s at 1 kHz, start-up included [s] (issue 18).
+TARGET_COMMAND_S = 0.25
 #: Relative tolerance of the adaptive reference (DOP853), ten times tighter than the default.
 REFERENCE_RTOL = 1e-13
 #: How long a subprocess benchmark may take before it is abandoned [s].
