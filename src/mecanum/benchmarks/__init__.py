@@ -28,6 +28,7 @@ __all__ = ["MODULES", "REGISTRY", "Result", "Row", "benchmark", "best_time"]
 MODULES: tuple[str, ...] = (
     "mecanum.benchmarks.kinematics",
     "mecanum.benchmarks.dynamics",
+    "mecanum.benchmarks.dynamics_command",  # after dynamics: it reuses that module's runs
     "mecanum.benchmarks.batch",
     "mecanum.benchmarks.sweep",
     "mecanum.benchmarks.following",
