@@ -143,10 +143,13 @@ def realtime_factor(quick: bool) -> Result:
             "motion (ramped wheel rates for 0.3 m/s) from ours' RK4 table."
         )
     if ratio is not None:
-        verdict = "meets" if ratio >= TARGET_MUJOCO_RATIO else "misses"
+        # the lower of the two decides: under load the wall-time ratio flatters ours (MuJoCo's
+        # long runs are descheduled, ours' short ones are not); idle, the two agree
+        verdict = "meets" if min(ratio, ratio_cpu) >= TARGET_MUJOCO_RATIO else "misses"
         notes.append(
             f"At equal work ours {verdict} the target of ≥ {TARGET_MUJOCO_RATIO:g}× MuJoCo's "
-            f"real-time factor ({ratio:,.0f}× in wall time, {ratio_cpu:,.0f}× in CPU time)."
+            f"real-time factor ({ratio:,.0f}× in wall time, {ratio_cpu:,.0f}× in CPU time; "
+            "the lower decides, since under load the wall-time ratio flatters ours)."
         )
     metrics = {k: m[k] for k in m if "realtime_factor" in k}
     metrics.update(eq)
@@ -334,7 +337,7 @@ def simulate_command(quick: bool) -> Result:
         f"In-process rows: minimum of {repeat}; the numba row comes from the cold runs of "
         "the RK4 table.",
         f"The command {verdict} the target of ≤ {TARGET_COMMAND_S:g} s ({total:.2f} s, "
-        f"{m['simulate_command_over_import_numpy']:.1f}× `python -c \"import numpy\"` "
+        f'{m["simulate_command_over_import_numpy"]:.1f}× `python -c "import numpy"` '
         f"measured beside it, {m['import_numpy_s']:.3f} s). Its "
         f"CSV agrees with simulate_dynamics in process to {worst:.1e} relative (x, y, ψ).",
     ]
