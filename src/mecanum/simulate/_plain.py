@@ -12,8 +12,8 @@ double precision without contraction (numba runs with ``fastmath=False``), and t
 cosine and sine come from the same libm through :mod:`math`: the two engines give the same
 numbers, which ``tests/simulate/test_simulate_dynamic.py`` checks bit for bit. The loop's
 source is generated for each run, with the wheel loop and the state updates unrolled and the
-robot's constants written in as literals (:func:`_deriv_source`, :func:`_loop_source`): that
-halves CPython's time per stage (0.28 → 0.15 s for the 10 s at 1 kHz, same bits).
+robot's constants written in as literals, the state and the stages held in local variables
+(:func:`_loop_source`).
 """
 
 from __future__ import annotations
@@ -38,105 +38,112 @@ def _lit(value) -> str:
     return f"({x!r})" if math.isfinite(x) else f"float('{x!r}')"
 
 
-def _deriv_source(
-    n, voltage_drive, has_motor, J, Minv, m, bx, by, cu, cv, ra, ken, kteff, limit
-) -> str:
-    """Source of ``deriv(y, u)``: the kernel's ``_deriv`` with the wheel loop unrolled and the
-    robot's constants written in as literals.
+def _deriv_lines(
+    n, voltage_drive, has_motor, J, Minv, m, bx, by, cu, cv, ra, ken, kteff, limit, state, out, fail
+) -> list[str]:
+    """Source lines of the kernel's ``_deriv`` at the state named ``state(j)``, writing the
+    derivative into locals ``{out}0 …``; a rate over the limit runs ``fail``.
 
-    Why generated: the loop over wheels, the per-wheel tuple unpacking and the lookups of the
-    constants cost more than the arithmetic in CPython; unrolled, a stage takes about half
-    the time. Every operation is the kernel's, in its order: the sums start from 0.0 as the
-    kernel's do (0.0 + (−0.0) is +0.0, so dropping the 0.0 could change a zero's sign),
-    and a rate over the limit returns None before anything is used.
+    The wheel loop is unrolled and the robot's constants are written in as literals. Every
+    operation is the kernel's, in its order: the sums start from 0.0 as the kernel's do
+    (0.0 + (−0.0) is +0.0, so dropping the 0.0 could change a zero's sign).
     """
     L = _lit
-    lines = [
-        "def deriv(y, u):",
-        f"    vx = y[{3 + n}]",
-        f"    vy = y[{4 + n}]",
-        f"    w = y[{5 + n}]",
-    ]
+    ind = "        "
+    lines = [f"{ind}vx = {state(3 + n)}", f"{ind}vy = {state(4 + n)}", f"{ind}w = {state(5 + n)}"]
     for i in range(n):
         a, b, c = (L(v) for v in J[i])
-        lines.append(f"    r{i} = {a} * vx + {b} * vy + {c} * w")
-        lines.append(f"    if abs(r{i}) > {L(limit)}:")
-        lines.append("        return None")
+        lines.append(f"{ind}r{i} = {a} * vx + {b} * vy + {c} * w")
+        lines.append(f"{ind}if abs(r{i}) > {L(limit)}:")
+        lines.append(f"{ind}    {fail}")
         if voltage_drive:
-            lines.append(f"    t{i} = {L(cu[i])} * u[{i}] - {L(cv[i])} * r{i}")
+            lines.append(f"{ind}t{i} = {L(cu[i])} * u[{i}] - {L(cv[i])} * r{i}")
         else:
-            lines.append(f"    t{i} = u[{i}]")
+            lines.append(f"{ind}t{i} = u[{i}]")
         if has_motor:
             if voltage_drive:
-                lines.append(f"    i{i} = (u[{i}] - {L(ken[i])} * r{i}) / {L(ra[i])}")
+                lines.append(f"{ind}i{i} = (u[{i}] - {L(ken[i])} * r{i}) / {L(ra[i])}")
             else:
-                lines.append(f"    i{i} = t{i} / {L(kteff[i])}")
+                lines.append(f"{ind}i{i} = t{i} / {L(kteff[i])}")
     for k in range(3):
         terms = "".join(f" + t{i} * {L(J[i][k])}" for i in range(n))
-        lines.append(f"    g{k} = 0.0{terms}")
-    lines.append("    power = 0.0" + "".join(f" + t{i} * r{i}" for i in range(n)))
+        lines.append(f"{ind}g{k} = 0.0{terms}")
+    lines.append(f"{ind}{out}{6 + n} = 0.0" + "".join(f" + t{i} * r{i}" for i in range(n)))
     if not has_motor:
-        lines.append("    elec = 0.0")
+        elec = "0.0"
     elif voltage_drive:
-        lines.append("    elec = 0.0" + "".join(f" + u[{i}] * i{i}" for i in range(n)))
+        elec = "0.0" + "".join(f" + u[{i}] * i{i}" for i in range(n))
     else:
-        lines.append(
-            "    elec = 0.0"
-            + "".join(f" + ({L(ra[i])} * i{i} + {L(ken[i])} * r{i}) * i{i}" for i in range(n))
+        elec = "0.0" + "".join(
+            f" + ({L(ra[i])} * i{i} + {L(ken[i])} * r{i}) * i{i}" for i in range(n)
         )
-    M, mm, bxx, byy = Minv, L(m), L(bx), L(by)
+    lines.append(f"{ind}{out}{7 + n} = {elec}")
+    mm, bxx, byy = L(m), L(bx), L(by)
     lines += [
-        f"    q0 = g0 - (-{mm} * w * vy - w * w * {byy})",
-        f"    q1 = g1 - ({mm} * w * vx + w * w * {bxx})",
-        f"    q2 = g2 - w * ({byy} * vx - {bxx} * vy)",
-        "    c_ = cos(y[2])",
-        "    s_ = sin(y[2])",
-        "    return [c_ * vx - s_ * vy, s_ * vx + c_ * vy, w, "
-        + "".join(f"r{i}, " for i in range(n))
-        + ", ".join(f"{L(M[k][0])} * q0 + {L(M[k][1])} * q1 + {L(M[k][2])} * q2" for k in range(3))
-        + ", power, elec]",
+        f"{ind}q0 = g0 - (-{mm} * w * vy - w * w * {byy})",
+        f"{ind}q1 = g1 - ({mm} * w * vx + w * w * {bxx})",
+        f"{ind}q2 = g2 - w * ({byy} * vx - {bxx} * vy)",
+        f"{ind}c_ = cos({state(2)})",
+        f"{ind}s_ = sin({state(2)})",
+        f"{ind}{out}0 = c_ * vx - s_ * vy",
+        f"{ind}{out}1 = s_ * vx + c_ * vy",
+        f"{ind}{out}2 = w",
+    ]
+    lines += [f"{ind}{out}{3 + i} = r{i}" for i in range(n)]
+    for k in range(3):
+        row = Minv[k]
+        lines.append(
+            f"{ind}{out}{3 + n + k} = {L(row[0])} * q0 + {L(row[1])} * q1 + {L(row[2])} * q2"
+        )
+    return lines
+
+
+def _loop_source(n, size, *constants) -> str:
+    """Source of ``loop``: the kernel's RK4 over the substeps with the state and the stages
+    held in local variables (``y0 …``; stages ``a``, ``b``, ``c``, ``d``; stage states ``z``).
+
+    Why generated: in CPython the loops over wheels and state components, the lists and the
+    lookups of the constants cost more than the arithmetic; unrolled into locals, a run takes
+    a fraction of the time. The stage states are formed only for the components the
+    derivative reads (ψ and the twist): the kernel's other stage components are never read.
+    """
+    ind = "        "
+    used = (2, 3 + n, 4 + n, 5 + n)
+
+    def deriv(state, out, u, step):
+        fail = f"return DIVERGED, {step}"
+        return [f"{ind}u = {u}", *_deriv_lines(n, *constants, state=state, out=out, fail=fail)]
+
+    def stage(k, f):
+        return [f"{ind}z{j} = y{j} + {f} * {k}{j}" for j in used]
+
+    names = ", ".join(f"y{j}" for j in range(size))
+    lines = [
+        "def loop(tt, us, um, rec, y, rows):",
+        f"    {names}, = y",
+        "    for s in range(len(tt) - 1):",
+        f"{ind}h = tt[s + 1] - tt[s]",
+        f"{ind}half = 0.5 * h",
+        *deriv(lambda j: f"y{j}", "a", "us[s]", "s"),
+        *stage("a", "half"),
+        *deriv(lambda j: f"z{j}", "b", "um[s]", "s"),
+        *stage("b", "half"),
+        *deriv(lambda j: f"z{j}", "c", "um[s]", "s"),
+        *stage("c", "h"),
+        *deriv(lambda j: f"z{j}", "d", "us[s + 1]", "s"),
+        f"{ind}sixth = h / 6.0",
+    ]
+    lines += [
+        f"{ind}y{j} = y{j} + sixth * (a{j} + 2.0 * b{j} + 2.0 * c{j} + d{j})" for j in range(size)
+    ]
+    lines += [
+        f"{ind}if not (" + " and ".join(f"isfinite(y{j})" for j in range(size)) + "):",
+        f"{ind}    return NONFINITE, s + 1",
+        f"{ind}if rec[s + 1]:",
+        f"{ind}    rows.append([{names}])",
+        "    return OK, len(tt) - 1",
     ]
     return "\n".join(lines) + "\n"
-
-
-def _loop_source(size: int) -> str:
-    """Source of the RK4 loop over the substeps with the state updates unrolled."""
-
-    def stage(k: str, f: str) -> str:
-        return "[" + ", ".join(f"y[{j}] + {f} * {k}[{j}]" for j in range(size)) + "]"
-
-    update = (
-        "["
-        + ", ".join(
-            f"y[{j}] + sixth * (k1[{j}] + 2.0 * k2[{j}] + 2.0 * k3[{j}] + k4[{j}])"
-            for j in range(size)
-        )
-        + "]"
-    )
-    return f"""def loop(tt, us, um, rec, y, rows):
-    for s in range(len(tt) - 1):
-        h = tt[s + 1] - tt[s]
-        half = 0.5 * h
-        k1 = deriv(y, us[s])
-        if k1 is None:
-            return DIVERGED, s
-        k2 = deriv({stage("k1", "half")}, um[s])
-        if k2 is None:
-            return DIVERGED, s
-        k3 = deriv({stage("k2", "half")}, um[s])
-        if k3 is None:
-            return DIVERGED, s
-        k4 = deriv({stage("k3", "h")}, us[s + 1])
-        if k4 is None:
-            return DIVERGED, s
-        sixth = h / 6.0
-        y = {update}
-        if not all(map(isfinite, y)):
-            return NONFINITE, s + 1
-        if rec[s + 1]:
-            rows.append(y)
-    return OK, len(tt) - 1
-"""
 
 
 def rk4_dynamics(
@@ -164,22 +171,11 @@ def rk4_dynamics(
     size = y0.shape[0]
     rows_J = [[float(v) for v in row] for row in J]
     rows_M = [[float(v) for v in row] for row in Minv]
-    source = _deriv_source(
-        n,
-        bool(voltage_drive),
-        bool(has_motor),
-        rows_J,
-        rows_M,
-        m,
-        bx,
-        by,
-        cu,
-        cv,
-        ra,
-        ken,
-        kteff,
-        limit,
-    ) + _loop_source(size)
+    if size != 8 + n:  # pose, wheel angles, twist, work, electrical energy
+        raise ValueError(f"state of {size} components for {n} wheels, expected {8 + n}")
+    constants = (bool(voltage_drive), bool(has_motor), rows_J, rows_M, m, bx, by, cu, cv, ra,
+                 ken, kteff, limit)  # fmt: skip
+    source = _loop_source(n, size, *constants)
     namespace = {
         "cos": math.cos,
         "sin": math.sin,
