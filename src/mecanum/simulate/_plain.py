@@ -4,7 +4,7 @@ Why a second copy of the kernel: a single short run (the 10 s at 1 kHz of a comm
 ``mecanum simulate``) spends about 0.3 s importing numba and 0.3–0.5 s loading the cached
 machine code before the first step, while the whole run takes a few milliseconds
 compiled. The same loop on Python floats (no numpy in the loop: scalar numpy operations
-cost ten times a float's) runs about 1.5 µs per stage and wheel, so below
+cost ten times a float's) runs about 3 µs per substep and wheel at load 8, so below
 :data:`PLAIN_MAX_WORK` stage-wheels it finishes before numba would have started.
 
 The arithmetic is the kernel's, operation for operation, in the same order and in IEEE
@@ -25,9 +25,10 @@ import numpy as np
 __all__ = ["PLAIN_MAX_WORK", "rk4_dynamics"]
 
 #: Substeps × wheels up to which a run takes this path rather than the compiled kernel:
-#: 40,000 stage-wheels ≈ 10 s at 1 kHz of a four-wheel robot ≈ 0.3 s here, about what the
-#: compiled kernel needs to load.
-PLAIN_MAX_WORK = 48_000
+#: 160,000 ≈ 40 s at 1 kHz of a four-wheel robot ≈ 0.5 s here at load 8 (0.13 s for 10 s;
+#: about 0.06 s idle, from 0.136 s idle before the loop was generated), below the 0.45–0.75 s
+#: that importing numba and loading the cached kernel take (docs/performance.md).
+PLAIN_MAX_WORK = 160_000
 
 OK, DIVERGED, NONFINITE = 0, 1, 2
 
