@@ -1,0 +1,1 @@
+"""Time-optimal planning within the robot's real limits (draft)."""

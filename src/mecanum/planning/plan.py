@@ -1,0 +1,319 @@
+"""The fastest trajectory through pose waypoints, and the fastest time law along a given path.
+
+:func:`plan` optimises the shape of a :class:`~mecanum.planning.path.HermitePath` through the
+waypoints (the derivatives at each waypoint, and the headings where they are free) for the
+least time of its time-optimal law (:func:`~mecanum.planning.topp.time_optimal`), (P13)–(P14);
+:func:`retime` is that inner time law alone, along a given path. Both return a
+:class:`PlannedTrajectory`: the motion at any time and, through the allocation's bounded
+split, the wheel torques, voltages, currents and traction forces of every output row, checked
+against the limits as given ((P15)).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+
+from mecanum.allocation import ActuatorLimits, AllocationModel
+from mecanum.errors import ComputationError, ConfigError
+from mecanum.geometry import RobotSpec
+from mecanum.planning.limits import DriveLimits
+from mecanum.planning.path import HermitePath, SampledPath
+from mecanum.planning.topp import PathConstraints, TimeLaw, time_optimal
+
+__all__ = ["HEADINGS", "PlannedTrajectory", "plan", "retime"]
+
+#: How the heading is treated between (and at) the waypoints.
+HEADINGS = ("waypoints", "free")
+#: Grid points per waypoint interval of the shape optimisation and of the final time law.
+_COARSE, _FINE = 60, 200
+#: Safety factors on the limits, tried in turn until every output row meets the limits
+#: as given: the time law meets them at its grid points; between them the motion is
+#: interpolated ((P15)).
+_SAFETY = (0.998, 0.99, 0.97, 0.9)
+#: Evaluations of the shape optimisation (scipy's Powell), per free parameter.
+_EVALS_PER_PARAMETER = 24
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class PlannedTrajectory:
+    """A path and its time law: the motion at any time in [0, duration].
+
+    Attributes
+    ----------
+    path : HermitePath or SampledPath
+    law : TimeLaw
+    limits : DriveLimits
+        The limits as given (the plan met a slightly tighter set, see ``safety``).
+    safety : float
+        The factor on the limits the time law was computed with (≤ 1).
+    evaluations : int
+        Time laws computed by the shape optimisation (0 for a re-timing).
+    parameters : ndarray or None
+        The path's shape parameters (``initial`` of :func:`plan`: a warm start); None for a
+        re-timing.
+    """
+
+    path: HermitePath | SampledPath
+    law: TimeLaw
+    limits: DriveLimits
+    safety: float
+    evaluations: int = 0
+    parameters: np.ndarray | None = None
+
+    @property
+    def duration(self) -> float:
+        """T [s]."""
+        return self.law.duration
+
+    def motion(self, t):
+        """Pose, world velocity and world acceleration at the times ``t``, each (N, 3)."""
+        s, sd, sdd = self.law.at(t)
+        q, dq, ddq = self.path.evaluate(s)
+        vel = dq * sd[:, None]
+        acc = ddq * (sd * sd)[:, None] + dq * sdd[:, None]
+        return q, vel, acc
+
+    def sample_times(self, dt: float) -> np.ndarray:
+        """0, dt, 2 dt, … and the end, (N,)."""
+        T = self.duration
+        t = np.arange(0.0, T, dt)
+        if T - t[-1] < 1e-9 * max(T, 1.0):
+            t = t[:-1]
+        return np.append(t, T)
+
+    def rows(self, t):
+        """The motion and its actuation at ``t``: the contract's columns, (P15).
+
+        Returns
+        -------
+        dict
+            ``t``, ``pose``, ``velocity_world`` (N, 3), ``twist_body``, ``twist_body_dot``,
+            ``wheel_rates``, ``torques``, ``voltages``, ``currents``, ``traction`` (N, n),
+            ``solved`` (N,) bool: some split meets every limit as given.
+        """
+        return actuation(self.limits, np.asarray(t, dtype=float), *self.motion(t))
+
+
+def actuation(limits: DriveLimits, t, pose, vel, acc) -> dict:
+    """The bounded energy-optimal split of the wheel torques along a motion, (P15).
+
+    The allocation's own QP (:class:`~mecanum.allocation.AllocationModel`, objective
+    ``"voltage"``) within the limits as given; where none meets them, its least-violating
+    split, marked in ``solved``.
+    """
+    robot = limits.robot
+    res = limits.resolved
+    model = AllocationModel(
+        robot,
+        objective="voltage",
+        limits=ActuatorLimits(
+            voltage=tuple(res.voltage - limits.voltage_margin),
+            current=None if not np.any(np.isfinite(res.current)) else tuple(res.current),
+            wheel_speed=None,
+            friction_coefficient=res.friction_coefficient,
+        ),
+    )
+    dyn = limits.dynamics
+    J = dyn.kinematics.jacobian
+    psi = pose[:, 2]
+    c, s = np.cos(psi), np.sin(psi)
+    nu = np.stack([c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]],
+                  axis=1)
+    nud = np.stack([c * acc[:, 0] + s * acc[:, 1], -s * acc[:, 0] + c * acc[:, 1], acc[:, 2]],
+                   axis=1)
+    nud[:, 0] += nu[:, 2] * nu[:, 1]
+    nud[:, 1] -= nu[:, 2] * nu[:, 0]
+    b = nud @ dyn.reduced_mass.T + dyn.bias(nu)
+    rates = nu @ J.T
+    wacc = nud @ J.T
+    sol = model.solve(b, rates, wacc)
+    volts = model.voltages(sol.torques, rates)
+    amps = model.currents(volts, rates)
+    speed_ok = np.all(np.abs(rates) <= limits.wheel_speed * (1 + 1e-9), axis=1)
+    return {
+        "t": t,
+        "pose": pose,
+        "velocity_world": vel,
+        "twist_body": nu,
+        "twist_body_dot": nud,
+        "wheel_rates": rates,
+        "wheel_accelerations": wacc,
+        "torques": sol.torques,
+        "voltages": volts,
+        "currents": amps,
+        "traction": dyn.traction_forces(nud, sol.torques),
+        "solved": sol.solved & speed_ok,
+        "least_violation": sol.least_violation,
+    }
+
+
+def _law(limits: DriveLimits, path, K: int) -> TimeLaw:
+    s = np.linspace(0.0, path.s_end, K)
+    return time_optimal(PathConstraints.of(limits, s, *path.evaluate(s)))
+
+
+def _certified(limits: DriveLimits, path, K: int, dt: float, evaluations: int):
+    """The time law at the first safety factor whose output rows all meet the limits."""
+    last = None
+    for factor in _SAFETY:
+        law = _law(limits.scaled(factor), path, K)
+        traj = PlannedTrajectory(path=path, law=law, limits=limits, safety=factor,
+                                 evaluations=evaluations)
+        rows = traj.rows(traj.sample_times(dt))
+        if np.all(rows["solved"]):
+            return traj
+        last = rows
+    k = int(np.argmin(last["solved"]))
+    raise ComputationError(
+        f"the planned motion breaks the limits between its grid points at t = "
+        f"{last['t'][k]:.4g} s even with a {100 * (1 - _SAFETY[-1]):.0f} % safety factor",
+        t=float(last["t"][k]), kind="limit")
+
+
+def retime(robot: RobotSpec, path: SampledPath | HermitePath, limits: ActuatorLimits | None = None,
+           *, voltage_margin: float = 0.0, grid: int | None = None,
+           dt: float = 0.01) -> PlannedTrajectory:
+    """The fastest time law along a given path, from rest to rest, back-EMF included.
+
+    Parameters
+    ----------
+    robot : RobotSpec
+        Needs ``[body]`` and motors.
+    path : SampledPath or HermitePath
+    limits : ActuatorLimits, optional
+        Default: the motors' limits and the robot's friction coefficient.
+    voltage_margin : float, default 0
+        [V] kept in reserve.
+    grid : int, optional
+        Grid points of the time law; default the path's own sample count for a
+        :class:`SampledPath` (at least 50), else 200 per unit of s.
+    dt : float, default 0.01
+        Output sampling [s] at which the rows are certified.
+
+    Returns
+    -------
+    PlannedTrajectory
+
+    Raises
+    ------
+    ConfigError
+        Missing ``[body]`` or motors, invalid limits.
+    ComputationError
+        No admissible time law (``kind="limit"``).
+    """
+    lim = DriveLimits.of(robot, limits, voltage_margin=voltage_margin)
+    if grid is None:
+        grid = max(getattr(path, "s", np.zeros(50)).size, 50) if isinstance(
+            path, SampledPath) else int(_FINE * path.s_end) + 1
+    return _certified(lim, path, grid, dt, 0)
+
+
+def _initial_derivatives(points: np.ndarray) -> np.ndarray:
+    """Catmull–Rom tangents at the waypoints, one-sided at the ends, (W, 3)."""
+    V = np.empty_like(points)
+    V[1:-1] = 0.5 * (points[2:] - points[:-2])
+    V[0] = points[1] - points[0]
+    V[-1] = points[-1] - points[-2]
+    return V
+
+
+def plan(robot: RobotSpec, waypoints, *, heading: str = "waypoints",
+         limits: ActuatorLimits | None = None, voltage_margin: float = 0.0, dt: float = 0.01,
+         initial=None, max_evaluations: int | None = None) -> PlannedTrajectory:
+    """The fastest trajectory through pose waypoints, at rest at the first and the last.
+
+    Parameters
+    ----------
+    robot : RobotSpec
+        Needs ``[body]`` and a motor for every wheel.
+    waypoints : array_like, shape (W, 3)
+        (x [m], y [m], ψ [rad]) in the world frame, W ≥ 2, consecutive positions distinct.
+    heading : {"waypoints", "free"}, default "waypoints"
+        ``"waypoints"``: the heading passes through each waypoint's ψ; ``"free"``: the
+        headings are optimised too (the waypoints' ψ are the initial guess).
+    limits : ActuatorLimits, optional
+        Default: the motors' limits and the robot's friction coefficient.
+    voltage_margin : float, default 0
+        [V] kept in reserve below the voltage limit.
+    dt : float, default 0.01
+        Output sampling [s] at which the plan is certified.
+    initial : array_like, optional
+        The shape parameters to start from (``result.parameters`` of an earlier plan: a
+        warm start); default Catmull–Rom tangents, zero second derivatives.
+    max_evaluations : int, optional
+        Budget of time laws of the shape optimisation; default 24 per parameter.
+
+    Returns
+    -------
+    PlannedTrajectory
+
+    Raises
+    ------
+    ConfigError
+        Bad waypoints or heading, missing ``[body]`` or motors, invalid limits.
+    ComputationError
+        No admissible trajectory found (``kind="limit"``), or the optimisation did not
+        converge (``kind="not_converged"``).
+    """
+    from scipy.optimize import minimize
+
+    pts = np.asarray(waypoints, dtype=float)
+    if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 2 or not np.all(np.isfinite(pts)):
+        raise ConfigError(f"waypoints must be finite (x, y, psi) triples, at least 2, got shape "
+                          f"{pts.shape}")
+    gaps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
+    if np.any(gaps <= 1e-9):
+        j = int(np.argmax(gaps <= 1e-9))
+        raise ConfigError(f"waypoints {j + 1} and {j + 2} are at the same position")
+    if heading not in HEADINGS:
+        raise ConfigError(f"heading must be one of {', '.join(HEADINGS)}, got {heading!r}")
+    pts = pts.copy()
+    pts[:, 2] = np.unwrap(pts[:, 2])
+    lim = DriveLimits.of(robot, limits, voltage_margin=voltage_margin)
+    W = pts.shape[0]
+    free_psi = heading == "free"
+
+    def unpack(theta):
+        p = pts.copy()
+        off = 0
+        if free_psi:
+            p[:, 2] = theta[:W]
+            off = W
+        V = theta[off : off + 3 * W].reshape(W, 3)
+        A = theta[off + 3 * W :].reshape(W, 3)
+        return HermitePath(p, V, A)
+
+    theta0 = np.concatenate(
+        ([pts[:, 2]] if free_psi else []) + [_initial_derivatives(pts).ravel(), np.zeros(3 * W)])
+    if initial is not None:
+        init = np.asarray(initial, dtype=float)
+        if init.shape != theta0.shape:
+            raise ConfigError(f"initial must have {theta0.size} parameters, got {init.size}")
+        theta0 = init
+    coarse = lim.scaled(_SAFETY[0])
+    K = _COARSE * (W - 1) + 1
+    count = [0]
+
+    def cost(theta):
+        count[0] += 1
+        try:
+            return _law(coarse, unpack(theta), K).duration
+        except ComputationError:
+            return np.inf
+
+    start = cost(theta0)
+    if not np.isfinite(start):
+        raise ComputationError("no admissible time law along the initial path through the "
+                               "waypoints", kind="limit")
+    budget = max_evaluations or _EVALS_PER_PARAMETER * theta0.size
+    res = minimize(cost, theta0, method="Powell",
+                   options={"maxfev": budget, "xtol": 1e-4, "ftol": 1e-6})
+    if not np.isfinite(res.fun):
+        raise ComputationError("the shape optimisation found no admissible path",
+                               kind="not_converged")
+    path = unpack(res.x)
+    traj = _certified(lim, path, _FINE * (W - 1) + 1, dt, count[0])
+    return dataclasses.replace(traj, parameters=np.asarray(res.x))

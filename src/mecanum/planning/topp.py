@@ -1,0 +1,346 @@
+"""The fastest time law along a given path within the drive limits, back-EMF included, (P7)–(P12).
+
+Along a path q(s) = (x, y, ψ)(s) the motion is fixed by s(t). With x = ṡ² and u = s̈ the body
+twist is ν = a(s) ṡ and its rate ν̇ = a(s) u + b(s) x, and the reduced dynamics
+(``docs/theory/dynamics.md`` (D7)) ask the wheels for J_Bᵀ τ = M_r ν̇ + c(ν), so that every
+admissible torque vector is τ = T_u u + T_x x + Z z, z ∈ R^(n−3) ((P8)). Each limit of
+:class:`~mecanum.planning.limits.DriveLimits` is then a row g_u u + g_z·z ≤ h₀ + h_x x + h_s ṡ;
+the voltage rows carry the back-EMF as the term h_s ṡ, which convex formulations in (u, x)
+cannot hold exactly. At a given ṡ the admissible u form an interval; eliminating z
+(Fourier–Motzkin, exact for the one or two null-space coordinates of four- and five-wheel
+robots) leaves rows in u alone ((P9)), so that the interval [u_min(ṡ), u_max(ṡ)] is a
+minimum and a maximum of quadratics in ṡ — no linear programme per point.
+
+The time law is the reachability scheme of Pham & Pham (toppra, 2018) on this exact
+description: the maximum velocity curve (the largest ṡ with u_min ≤ u_max, by bisection,
+(P10)), the controllable sets backwards from rest at the end (each step solves one
+quadratic per row exactly, (P11)), and the greedy forward pass that takes the largest
+admissible u that stays controllable. Why not toppra itself: toppra's constraints are linear
+in (u, x) (its "second-order" constraint has no term in ṡ = √x), so the back-EMF voltage
+limit could only be approximated by it (the benchmark runs toppra beside this code).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from mecanum.errors import ComputationError, ConfigError
+from mecanum.planning.limits import DriveLimits
+
+__all__ = ["PathConstraints", "TimeLaw", "time_optimal"]
+
+#: A row's coefficient of u counts as zero below this fraction of the largest at that point.
+_ALPHA_RTOL = 1e-12
+#: Fixed-point steps of the end-of-interval check of the forward pass (P12).
+_END_STEPS = 6
+#: Stand-in bound of a row that does not bound u from below at a point (no constraint).
+_FREE = 1e30
+
+
+def _eliminate(gz: np.ndarray, cols: list[np.ndarray]) -> tuple[np.ndarray, list[np.ndarray]]:
+    """Fourier–Motzkin: remove the first null-space coordinate from rows gz·z + ... ≤ ...
+
+    ``gz`` (R, m) is constant along the path; ``cols`` are the (K, R) coefficient arrays
+    (g_u, −h₀, −h_x, −h_s, all on the left-hand side). Returns the rows without z₁.
+    """
+    c = gz[:, 0]
+    scale = np.max(np.abs(c)) if c.size else 0.0
+    tol = 1e-12 * max(scale, 1e-300)
+    pos, neg, nil = np.flatnonzero(c > tol), np.flatnonzero(c < -tol), np.flatnonzero(
+        np.abs(c) <= tol)
+    ip, ineg = np.repeat(pos, neg.size), np.tile(neg, pos.size)
+    wp, wn = 1.0 / c[ip], 1.0 / -c[ineg]
+    gz_new = np.vstack([gz[ip, 1:] * wp[:, None] + gz[ineg, 1:] * wn[:, None], gz[nil, 1:]])
+    out = [np.hstack([a[:, ip] * wp + a[:, ineg] * wn, a[:, nil]]) for a in cols]
+    return gz_new, out
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class PathConstraints:
+    """The admissible path accelerations along a sampled path, (P7)–(P9).
+
+    Build with :meth:`of`. K grid points; rows in u alone, u ≤ f_r(ṡ) (upper) or
+    u ≥ f_r(ṡ) (lower) with f_r = P_r + Q_r ṡ² + S_r ṡ, and rows 0 ≤ P + Q ṡ² + S ṡ.
+
+    Attributes
+    ----------
+    s : ndarray, shape (K,)
+        The grid of the path parameter.
+    upper, lower : tuple of three ndarrays (K, R)
+        (P, Q, S) of the upper and lower rows; rows that do not apply at a point hold
+        +∞ / −1e30.
+    zero : tuple of three ndarrays (K, R)
+        (P, Q, S) of the rows without u; 1 where they do not apply.
+    speed_bound : ndarray, shape (K,)
+        ṡ bound of the wheel-speed limit (inf without one).
+    """
+
+    s: np.ndarray
+    upper: tuple[np.ndarray, np.ndarray, np.ndarray]
+    lower: tuple[np.ndarray, np.ndarray, np.ndarray]
+    zero: tuple[np.ndarray, np.ndarray, np.ndarray]
+    speed_bound: np.ndarray
+
+    @classmethod
+    def of(cls, limits: DriveLimits, s, q, dq, ddq) -> PathConstraints:
+        """The rows of a path sampled at ``s``.
+
+        Parameters
+        ----------
+        limits : DriveLimits
+        s : array_like, shape (K,)
+            Strictly increasing path parameter.
+        q, dq, ddq : array_like, shape (K, 3)
+            Pose (x, y, ψ) [m, m, rad] and its first and second derivatives in s.
+
+        Raises
+        ------
+        ConfigError
+            If the robot has more than two null-space coordinates (more than five wheels
+            of full rank): the exact elimination grows too fast there.
+        """
+        dyn = limits.dynamics
+        J = dyn.kinematics.jacobian
+        n = J.shape[0]
+        m = n - 3
+        if m > 2:
+            raise ConfigError(
+                f"robot {limits.robot.name!r}: planning handles up to five wheels "
+                f"(the robot has {n})"
+            )
+        q, dq, ddq = (np.asarray(a, dtype=float) for a in (q, dq, ddq))
+        psi = q[:, 2]
+        cs, sn = np.cos(psi), np.sin(psi)
+        # (P8): ν = a ṡ and ν̇ = a u + b x, body frame.
+        a = np.stack([cs * dq[:, 0] + sn * dq[:, 1], -sn * dq[:, 0] + cs * dq[:, 1], dq[:, 2]],
+                     axis=1)
+        rx, ry = cs * ddq[:, 0] + sn * ddq[:, 1], -sn * ddq[:, 0] + cs * ddq[:, 1]
+        b = np.stack([rx + dq[:, 2] * a[:, 1], ry - dq[:, 2] * a[:, 0], ddq[:, 2]], axis=1)
+        Mr = dyn.reduced_mass
+        gen_u = a @ Mr.T
+        gen_x = b @ Mr.T + dyn.bias(a)
+        pinv = np.linalg.pinv(J.T)  # (n, 3): torques of least Σ τ² for given J_Bᵀ τ
+        _, _, vt = np.linalg.svd(J.T, full_matrices=True)
+        Z = vt[3:].T  # (n, m)
+        tau_u, tau_x = gen_u @ pinv.T, gen_x @ pinv.T
+        rate = a @ J.T  # φ̇/ṡ
+        acc_x = b @ J.T  # φ̈ per unit x
+        jw = dyn.mass.spin_inertia
+        wheel, sign, _, gu, h0, hx, hs = limits.rows(
+            tau_u, tau_x, limits.emf_damping * rate, jw * rate, jw * acc_x)
+        gz = sign[:, None] * Z[wheel]  # (R, m), constant along the path
+        cols = [gu, -h0, -hx, -hs]
+        for _ in range(m):
+            gz, cols = _eliminate(gz, cols)
+        alpha, P, Q, S = cols[0], -cols[1], -cols[2], -cols[3]
+        tol = _ALPHA_RTOL * np.max(np.abs(alpha), axis=1, keepdims=True)
+        up, lo = alpha > tol, alpha < -tol
+        with np.errstate(divide="ignore", invalid="ignore"):
+            Pa, Qa, Sa = P / alpha, Q / alpha, S / alpha
+        nil = ~(up | lo)
+        upper = _compact(up, (Pa, Qa, Sa), np.inf)
+        lower = _compact(lo, (Pa, Qa, Sa), -_FREE)
+        zero = _compact(nil, (P, Q, S), 1.0)
+        with np.errstate(divide="ignore"):
+            speed = np.min(limits.wheel_speed / np.abs(rate), axis=1)
+        return cls(s=np.asarray(s, dtype=float), upper=upper, lower=lower, zero=zero,
+                   speed_bound=speed)
+
+    def u_bounds(self, sd, index=slice(None)):
+        """(u_min, u_max) at path speed ``sd`` at the points ``index``, (P9)."""
+        sd = np.asarray(sd, dtype=float)[..., None]
+        P, Q, S = (a[index] for a in self.upper)
+        umax = np.min(P + (Q * sd + S) * sd, axis=-1)
+        P, Q, S = (a[index] for a in self.lower)
+        umin = np.max(P + (Q * sd + S) * sd, axis=-1)
+        return umin, umax
+
+    def admissible(self, sd) -> np.ndarray:
+        """Whether some u is admissible at path speed ``sd`` (K,), at every point."""
+        umin, umax = self.u_bounds(sd)
+        sdc = np.asarray(sd, dtype=float)[:, None]
+        P, Q, S = self.zero
+        ok0 = np.all(P + (Q * sdc + S) * sdc >= 0.0, axis=1)
+        return (umin <= umax) & ok0 & (sd <= self.speed_bound)
+
+    def max_velocity(self) -> np.ndarray:
+        """The maximum velocity curve: the largest admissible ṡ at each point, (P10).
+
+        Every pair of an upper row r and a lower row l admits u only while
+        f_r(ṡ) − f_l(ṡ) ≥ 0, a quadratic in ṡ; the curve is the first of their roots
+        (and of the rows without u, and of the wheel-speed bound), found exactly.
+
+        Raises
+        ------
+        ComputationError
+            If the robot cannot even stand still on the path within the limits
+            (``kind="limit"``).
+        """
+        (Pu, Qu, Su), (Pl, Ql, Sl) = self.upper, self.lower
+        with np.errstate(invalid="ignore"):
+            C = Pu[:, :, None] - Pl[:, None, :]
+            A = Qu[:, :, None] - Ql[:, None, :]
+            B = Su[:, :, None] - Sl[:, None, :]
+        K = self.s.size
+        pair = _first_root(A.reshape(K, -1), B.reshape(K, -1), C.reshape(K, -1))
+        P0, Q0, S0 = self.zero
+        nil = _first_root(Q0, S0, P0)
+        mvc = np.minimum(np.minimum(pair.min(axis=1), nil.min(axis=1)), self.speed_bound)
+        if not np.all(mvc > 0):
+            k = int(np.argmin(mvc))
+            raise ComputationError(
+                f"the limits leave no admissible torques at path point {k + 1} of {K} at the "
+                "slightest motion: even holding still breaks them", kind="limit")
+        if not np.all(np.isfinite(mvc)):
+            raise ComputationError("the path speed is unbounded: no limit slows the motion",
+                                   kind="limit")
+        return mvc
+
+
+def _compact(mask: np.ndarray, arrays, pad: float) -> tuple[np.ndarray, ...]:
+    """The entries of each (K, R) array where ``mask`` holds, packed to the left of each row.
+
+    Rows with fewer entries are padded with a row that constrains nothing: P = ``pad``,
+    Q = S = 0.
+    """
+    width = max(int(mask.sum(axis=1).max(initial=0)), 1)
+    order = np.argsort(~mask, axis=1, kind="stable")[:, :width]
+    keep = np.take_along_axis(mask, order, axis=1)
+    out = []
+    for a, fill in zip(arrays, (pad, 0.0, 0.0), strict=True):
+        out.append(np.where(keep, np.take_along_axis(a, order, axis=1), fill))
+    return tuple(out)
+
+
+def _first_root(A: np.ndarray, B: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """The first ṡ ≥ 0 where A ṡ² + B ṡ + C turns negative (inf: never; 0: C < 0).
+
+    The root nearest zero on the positive side is 2C / (−B + √(B² − 4AC)) (the
+    cancellation-free form of the quadratic formula), for every sign of A.
+    """
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        disc = B * B - 4.0 * A * C
+        den = -B + np.sqrt(np.maximum(disc, 0.0))
+        r = np.where((disc >= 0) & (den > 0), 2.0 * C / den, np.inf)
+    r = np.where(np.isnan(r) | (C == np.inf), np.inf, r)
+    return np.where(C < 0, 0.0, r)
+
+
+@dataclass(frozen=True, slots=True, eq=False)
+class TimeLaw:
+    """s(t) along a path: piecewise constant s̈ between the grid points, (P12).
+
+    Attributes
+    ----------
+    s : ndarray, shape (K,)
+        Grid of the path parameter.
+    sd : ndarray, shape (K,)
+        ṡ at the grid points; 0 at both ends.
+    u : ndarray, shape (K − 1,)
+        s̈ on each interval.
+    t : ndarray, shape (K,)
+        Time at the grid points [s], t[0] = 0.
+    max_velocity : ndarray, shape (K,)
+        The maximum velocity curve.
+    """
+
+    s: np.ndarray
+    sd: np.ndarray
+    u: np.ndarray
+    t: np.ndarray
+    max_velocity: np.ndarray
+
+    @property
+    def duration(self) -> float:
+        """T [s]."""
+        return float(self.t[-1])
+
+    def at(self, t) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(s, ṡ, s̈) at the times ``t`` [s] (clipped to [0, T])."""
+        t = np.clip(np.asarray(t, dtype=float), 0.0, self.t[-1])
+        k = np.clip(np.searchsorted(self.t, t, side="right") - 1, 0, self.u.size - 1)
+        tau = t - self.t[k]
+        u = self.u[k]
+        s = self.s[k] + (self.sd[k] + 0.5 * u * tau) * tau
+        sd = np.maximum(self.sd[k] + u * tau, 0.0)
+        return np.minimum(s, self.s[-1]), sd, u
+
+
+def time_optimal(constraints: PathConstraints) -> TimeLaw:
+    """The fastest time law from rest to rest along the path, (P10)–(P12).
+
+    Parameters
+    ----------
+    constraints : PathConstraints
+
+    Returns
+    -------
+    TimeLaw
+
+    Raises
+    ------
+    ComputationError
+        If no admissible time law exists (``kind="limit"``).
+    """
+    c = constraints
+    s = c.s
+    K = s.size
+    mvc = c.max_velocity()
+    d = np.diff(s)
+    sd_max = np.empty(K)
+    sd_max[-1] = 0.0
+    # (P11): x + 2 d u_min(ṡ) ≤ X_{k+1} for every lower row: X − 2dP − (1 + 2dQ) ṡ² − 2dS ṡ ≥ 0.
+    Pl, Ql, Sl = c.lower
+    qa = -(1.0 + 2.0 * d[:, None] * Ql[:-1])
+    qb = -2.0 * d[:, None] * Sl[:-1]
+    qc = -2.0 * d[:, None] * Pl[:-1]
+    opens_down = np.all(qa < 0, axis=1)
+    for k in range(K - 2, -1, -1):
+        A, B, C = qa[k], qb[k], qc[k] + sd_max[k + 1] ** 2
+        if opens_down[k] and C.min() > 0:  # the usual case, (P11) without the special ones
+            root = (2.0 * C / (np.sqrt(B * B - 4.0 * A * C) - B)).min()
+        else:
+            root = _first_root(A, B, C).min()
+        # The interval's s̈ must also be admissible at its end (P12): u ≥ u_min(s_{k+1}, ṡ_{k+1}).
+        w = sd_max[k + 1]
+        u_end = float((Pl[k + 1] + (Ql[k + 1] * w + Sl[k + 1]) * w).max())
+        cap = w * w - 2.0 * d[k] * u_end
+        sd_max[k] = min(mvc[k], float(root), np.sqrt(max(cap, 0.0)))
+    up = c.upper
+    sd = np.zeros(K)
+    u = np.zeros(K - 1)
+    for k in range(K - 1):
+        v = sd[k]
+        umax = float((up[0][k] + (up[1][k] * v + up[2][k]) * v).min())
+        x_next = sd_max[k + 1] ** 2
+        uk = min(umax, (x_next - v * v) / (2.0 * d[k]))
+        # (P12): s̈ is constant over the interval, so it must also be admissible at its end,
+        # u ≤ u_max(s_{k+1}, ṡ_{k+1}(u)); u_max falls as ṡ grows (back-EMF), so a few
+        # fixed-point steps from above settle it.
+        P1, Q1, S1 = up[0][k + 1], up[1][k + 1], up[2][k + 1]
+        for _ in range(_END_STEPS):
+            w = np.sqrt(max(v * v + 2.0 * d[k] * uk, 0.0))
+            u_end = float((P1 + (Q1 * w + S1) * w).min())
+            if u_end >= uk - 1e-12 * abs(uk):
+                break
+            uk = u_end
+        x1 = v * v + 2.0 * d[k] * uk
+        if x1 < -1e-9 * max(x_next, 1e-12):
+            raise ComputationError(
+                f"no admissible time law: the path cannot be followed from rest within the "
+                f"limits (stuck at path point {k})", kind="limit")
+        u[k] = uk
+        sd[k + 1] = np.sqrt(max(x1, 0.0))
+    sd[-1] = 0.0
+    u[-1] = -sd[-2] ** 2 / (2.0 * d[-1])
+    with np.errstate(divide="ignore"):
+        dt = 2.0 * d / (sd[:-1] + sd[1:])
+    if not np.all(np.isfinite(dt)):
+        raise ComputationError("no admissible time law: the path speed is zero inside the path",
+                               kind="limit")
+    t = np.concatenate([[0.0], np.cumsum(dt)])
+    for a in (sd, u, t, mvc):
+        a.setflags(write=False)
+    return TimeLaw(s=s, sd=sd, u=u, t=t, max_velocity=mvc)
