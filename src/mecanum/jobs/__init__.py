@@ -18,6 +18,7 @@ imports the library when it checks or runs.
 from __future__ import annotations
 
 from mecanum.jobs.allocation import AllocateJob
+from mecanum.jobs.planning import CheckJob, PlanJob
 from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
@@ -29,6 +30,7 @@ from mecanum.jobs.verify import MountingJob, TestbedJob, Verification, VerifyJob
 __all__ = [
     "JOBS",
     "AllocateJob",
+    "CheckJob",
     "EquationsJob",
     "ForwardJob",
     "InverseJob",
@@ -38,6 +40,7 @@ __all__ = [
     "LayoutJob",
     "MountingJob",
     "Naming",
+    "PlanJob",
     "Problem",
     "RollerStudyJob",
     "SimulateJob",
@@ -68,6 +71,8 @@ JOBS: dict[str, type[Job]] = {
         VerifyJob,
         MountingJob,
         TestbedJob,
+        PlanJob,
+        CheckJob,
     )
 }
 

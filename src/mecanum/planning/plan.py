@@ -34,7 +34,10 @@ _COARSE, _FINE = 60, 200
 #: interpolated ((P15)).
 _SAFETY = (0.998, 0.99, 0.97, 0.9)
 #: Evaluations of the shape optimisation (scipy's Powell), per free parameter.
-_EVALS_PER_PARAMETER = 24
+_EVALS_PER_PARAMETER = 10
+#: The cost of a path without an admissible time law [s] (finite: Powell's line searches
+#: interpolate costs).
+_PENALTY = 1e6
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -302,16 +305,16 @@ def plan(robot: RobotSpec, waypoints, *, heading: str = "waypoints",
         try:
             return _law(coarse, unpack(theta), K).duration
         except ComputationError:
-            return np.inf
+            return _PENALTY
 
     start = cost(theta0)
-    if not np.isfinite(start):
+    if start >= _PENALTY:
         raise ComputationError("no admissible time law along the initial path through the "
                                "waypoints", kind="limit")
     budget = max_evaluations or _EVALS_PER_PARAMETER * theta0.size
     res = minimize(cost, theta0, method="Powell",
                    options={"maxfev": budget, "xtol": 1e-4, "ftol": 1e-6})
-    if not np.isfinite(res.fun):
+    if not res.fun < _PENALTY:
         raise ComputationError("the shape optimisation found no admissible path",
                                kind="not_converged")
     path = unpack(res.x)

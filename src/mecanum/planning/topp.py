@@ -327,6 +327,8 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
                 break
             uk = u_end
         x1 = v * v + 2.0 * d[k] * uk
+        if x1 < 0 and x_next == 0.0:  # the last interval brakes to rest, whatever the end check
+            uk, x1 = -v * v / (2.0 * d[k]), 0.0
         if x1 < -1e-9 * max(x_next, 1e-12):
             raise ComputationError(
                 f"no admissible time law: the path cannot be followed from rest within the "

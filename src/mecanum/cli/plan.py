@@ -1,0 +1,144 @@
+"""The ``plan`` and ``check`` commands: the fastest drivable trajectory, and can it be driven?
+
+``plan`` translates its flags into a :class:`~mecanum.jobs.PlanJob` and writes the contract
+CSV and sidecar; ``check`` reads a trajectory (mecanum CSV, WPILib JSON, Choreo ``.traj``),
+runs a :class:`~mecanum.jobs.CheckJob` and exits 3 when the robot cannot drive it
+(``docs/cli.md``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from mecanum.cli._common import EXIT_OK, Commands, Translation, add_out, add_robot, flags, wrote
+from mecanum.cli._common import write_csv as _write_csv
+
+__all__ = ["EXIT_FAULT", "add_parser", "run_check", "run_plan"]
+
+#: The check ran and found that the robot cannot drive the trajectory.
+EXIT_FAULT = 3
+
+_LIMIT_HELP = {
+    "--max-voltage": "|U| limit of every motor [V]; default each motor's nominal_voltage_V",
+    "--max-current": "|I| limit of every motor [A]; default each motor's max_current_A "
+    "(none if absent)",
+    "--mu": "friction coefficient, > 0: every traction force within mu*N_i; default the robot "
+    "file's friction_coefficient (none: no traction limit)",
+}
+
+
+def _limit_flags(f) -> None:
+    for flag, text in _LIMIT_HELP.items():
+        f.one(flag, metavar=flag[6:].upper() if flag != "--mu" else "MU", help=text)
+
+
+def add_parser(commands: Commands) -> None:
+    """Add ``plan`` and ``check``."""
+    f = commands.add(
+        "plan",
+        "the fastest trajectory through pose waypoints, within the motors' and tyres' limits",
+        "Plan the fastest motion through the waypoints, at rest at the first and the last, "
+        "within every motor's voltage (back-EMF included) and current, the wheel speeds and "
+        "the traction along each roller axis (docs/theory/planning.md). Writes the contract "
+        "CSV every --dt and at the end (motion, wheel rates, torques, voltages, currents, "
+        "traction forces) and its sidecar with duration_s and where each limit binds.",
+    )
+    add_robot(f)
+    f.many("--waypoints", required=True, metavar="X,Y,PSI",
+           help="poses [m, m, rad], at least two; with --heading free X,Y is enough")
+    f.one("--heading", default="waypoints", choices=("waypoints", "free"),
+          help="waypoints: through each waypoint's heading (default); free: optimised too")
+    _limit_flags(f)
+    f.one("--voltage-margin", metavar="V",
+          help="voltage kept in reserve below the limit [V] (for feedback); default 0")
+    f.one("--dt", default="0.01", metavar="DT", help="output sampling [s]; default 0.01")
+    add_out(f)
+    f.parser.set_defaults(handler=run_plan)
+
+    c = commands.add(
+        "check",
+        "can this robot drive that trajectory? (exit 3 when it cannot)",
+        "For a mecanum CSV (t_s, x_m, y_m, psi_rad, optionally xdot_m_s, ydot_m_s, "
+        "psidot_rad_s), a WPILib trajectory JSON or a Choreo .traj: the best wheel-torque "
+        "split at every sample, where and by how much the limits are exceeded. Exit 0 when "
+        "feasible, 3 when not.",
+    )
+    add_robot(c)
+    c.one("--trajectory", required=True, metavar="F", help="the trajectory file")
+    _limit_flags(c)
+    c.switch("--json", help="print the verdict as JSON")
+    c.parser.set_defaults(handler=run_check)
+
+
+def _waypoints(cli: Translation, texts, heading: str):
+    out = []
+    for text in texts:
+        parts = text.split(",")
+        if len(parts) == 2 and heading == "free":
+            parts.append("0")
+        values = []
+        for p in parts:
+            try:
+                values.append(float(p))
+            except ValueError:
+                values.append(math.nan)
+        if len(parts) != 3 or any(not math.isfinite(v) for v in values):
+            cli.problems.append(
+                f"--waypoints: {text!r} must be X,Y,PSI (three numbers [m, m, rad]"
+                + (", or X,Y with --heading free)" if heading == "free" else ")"))
+            cli.unreadable("waypoints")
+            continue
+        out.append(tuple(values))
+    return tuple(out)
+
+
+def run_plan(args: argparse.Namespace) -> int:
+    """``mecanum plan``: plan, write the CSV and sidecar, print the summary."""
+    from mecanum.jobs import PlanJob
+
+    cli = Translation(args, flags("robot", "waypoints", "heading", "max_voltage", "max_current",
+                                  "mu", "voltage_margin", "dt"))
+    waypoints = _waypoints(cli, args.waypoints, args.heading)
+    numbers = {name: cli.number(name, unit) for name, unit in (
+        ("max_voltage", " [V]"), ("max_current", " [A]"), ("mu", ""),
+        ("voltage_margin", " [V]"), ("dt", " [s]"))}
+    if numbers["voltage_margin"] is None:
+        numbers["voltage_margin"] = 0.0
+    out = cli.out()
+    robot = cli.robot()
+    result = cli.run(lambda: PlanJob(robot=robot, robot_source=args.robot, waypoints=waypoints,
+                                     heading=args.heading, **numbers))
+    _write_csv(out, result, args)
+    for line in result.summary:
+        print(line)
+    print(wrote(out, result))
+    return EXIT_OK
+
+
+def run_check(args: argparse.Namespace) -> int:
+    """``mecanum check``: exit 0 when the robot can drive the trajectory, 3 when not."""
+    from mecanum.errors import InputError
+    from mecanum.io.trajectory_formats import read_trajectory
+    from mecanum.jobs import CheckJob
+
+    cli = Translation(args, flags("robot", "trajectory", "max_voltage", "max_current", "mu"))
+    numbers = {name: cli.number(name, unit) for name, unit in (
+        ("max_voltage", " [V]"), ("max_current", " [A]"), ("mu", ""))}
+    robot = cli.robot()
+    try:
+        trajectory = read_trajectory(args.trajectory)
+    except InputError as exc:
+        cli.problems.append(f"--trajectory {exc}")
+        cli.unreadable("trajectory")
+        trajectory = None
+    result = cli.run(lambda: CheckJob(robot=robot, robot_source=args.robot,
+                                      trajectory=trajectory, trajectory_source=args.trajectory,
+                                      **numbers))
+    if args.json:
+        print(json.dumps(result.value.to_dict(), indent=2, allow_nan=False))
+    else:
+        for line in result.summary:
+            print(line)
+    return EXIT_OK if result.value.feasible else EXIT_FAULT

@@ -1,0 +1,249 @@
+"""The planning jobs: the fastest trajectory through waypoints (``plan``), and ``check``.
+
+:class:`PlanJob` calls :func:`mecanum.planning.plan` and writes the contract CSV (motion,
+wheel rates, torques, voltages, currents, traction forces) every ``dt`` and at the end;
+:class:`CheckJob` calls :func:`mecanum.planning.check_trajectory` on a trajectory read from a
+file. ``docs/theory/planning.md`` has the derivation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from mecanum.jobs._inputs import finite, friction_problems, mass_problems, motor_problem
+from mecanum.jobs.base import JobResult, Naming, Problem
+from mecanum.jobs.bases import SECONDS, RobotJob
+
+__all__ = ["CheckJob", "PlanJob"]
+
+#: The headings, as :data:`mecanum.planning.HEADINGS` (not imported: start-up stays light).
+HEADINGS = ("waypoints", "free")
+
+
+def _limit_problems(job, robot) -> list[Problem]:
+    found = []
+    for name, unit in (("max_voltage", "V"), ("max_current", "A")):
+        value = getattr(job, name)
+        if value is not None and finite(value) and not value > 0:
+            found.append(Problem.about(f"{{{name}}} must be > 0 {unit}, got {{{name}!v}}", job))
+    margin = getattr(job, "voltage_margin", 0.0)
+    if finite(margin) and margin < 0:
+        found.append(Problem.about("{voltage_margin} must be >= 0 V, got {voltage_margin!v}",
+                                   job))
+    found += friction_problems(job, robot, job.mu)[0]
+    if robot is not None:
+        motors = motor_problem(robot, "{robot}", "choose a robot with motors",
+                               reason="planning needs the motors' limits; ")
+        if motors is not None:
+            found.append(motors)
+        elif finite(margin) and margin > 0:
+            volts = [job.max_voltage] if job.max_voltage is not None else [
+                robot.motor_of(i).nominal_voltage for i in range(robot.n_wheels)]
+            if finite(*volts) and margin >= min(volts):
+                found.append(Problem.about(
+                    f"{{voltage_margin}} ({{voltage_margin!v}} V) leaves no voltage below the "
+                    f"limit {min(volts):.4g} V", job))
+    return found
+
+
+def _limits(job):
+    from mecanum.allocation import ActuatorLimits
+
+    mu = job.mu
+    if mu is None and job.robot.friction_coefficient is not None:
+        mu = "robot"
+    return ActuatorLimits(
+        voltage="motor" if job.max_voltage is None else job.max_voltage,
+        current="motor" if job.max_current is None else job.max_current,
+        wheel_speed="motor",
+        friction_coefficient=mu,
+    )
+
+
+def _limits_entry(lim) -> dict[str, Any]:
+    res = lim.resolved
+    fin = lambda a: [float(v) if math.isfinite(v) else None for v in a]  # noqa: E731
+    return {
+        "voltage_V": fin(res.voltage),
+        "voltage_margin_V": lim.voltage_margin,
+        "current_A": fin(res.current),
+        "wheel_speed_rad_s": fin(res.wheel_speed),
+        "friction_coefficient": res.friction_coefficient,
+        "normal_loads_N": None if res.normal_loads is None else fin(res.normal_loads),
+    }
+
+
+def _binding(lim, rows) -> list[dict[str, Any]]:
+    """The limit nearest to binding at each row, merged into runs: which limit binds where."""
+    import numpy as np
+
+    util = {
+        "voltage": np.abs(rows["voltages"]) / (lim.torque_voltage / lim.voltage_gain),
+        "traction": np.abs(rows["traction"]) / (lim.torque_traction
+                                                 * np.abs(lim.dynamics.traction_scale)),
+        "current": np.abs(rows["currents"]) / lim.resolved.current,
+        "wheel_speed": np.abs(rows["wheel_rates"]) / lim.wheel_speed,
+    }
+    names = list(util)
+    stack = np.stack([np.max(util[k], axis=1) for k in names], axis=1)
+    which = np.argmax(stack, axis=1)
+    peak = stack[np.arange(which.size), which]
+    t = rows["t"]
+    runs: list[dict[str, Any]] = []
+    for k in range(t.size):
+        kind = names[which[k]] if peak[k] > 0.99 else None
+        if runs and runs[-1]["limit"] == kind:
+            runs[-1]["t_end_s"] = float(t[k])
+        else:
+            runs.append({"limit": kind, "t_start_s": float(t[k]), "t_end_s": float(t[k])})
+    return runs
+
+
+@dataclass(frozen=True, kw_only=True)
+class PlanJob(RobotJob):
+    """The fastest trajectory through pose waypoints (``mecanum plan``).
+
+    Parameters
+    ----------
+    robot, robot_source
+        The robot (:class:`~mecanum.jobs.bases.RobotJob`); needs [body] and motors.
+    waypoints : tuple of (float, float, float)
+        (x [m], y [m], ψ [rad]), at least two, consecutive positions distinct.
+    heading : {"waypoints", "free"}, default "waypoints"
+    max_voltage, max_current : float, optional
+        [V], [A]; default each motor's own.
+    mu : float, optional
+        Friction coefficient; default the robot file's.
+    voltage_margin : float, default 0
+        [V] kept in reserve below the voltage limit.
+    dt : float, default 0.01
+        Output sampling [s]: rows at 0, dt, … and at the end.
+    """
+
+    kind = "plan"
+    command = "plan"
+
+    waypoints: tuple[tuple[float, float, float], ...]
+    heading: str = "waypoints"
+    max_voltage: float | None = field(default=None, metadata={"unit": "V"})
+    max_current: float | None = field(default=None, metadata={"unit": "A"})
+    mu: float | None = None
+    voltage_margin: float = field(default=0.0, metadata={"unit": "V"})
+    dt: float = field(default=0.01, metadata=SECONDS)
+
+    def problems(self) -> list[Problem]:
+        """The robot, the waypoints, the heading, the limits and dt."""
+        found = self.robot_problems() + mass_problems(self.robot, self.robot_source)
+        wp = self.waypoints
+        if len(wp) < 2:
+            found.append(Problem.about("{waypoints} needs at least 2 poses X,Y,PSI, got "
+                                       f"{len(wp)}"))
+        bad = [i + 1 for i, p in enumerate(wp) if len(p) != 3 or not finite(*p)]
+        if bad:
+            found.append(Problem.about("{waypoints}: waypoint(s) " + ", ".join(map(str, bad))
+                                       + " must be three finite numbers X,Y,PSI"))
+        elif len(wp) >= 2:
+            for i in range(len(wp) - 1):
+                if math.hypot(wp[i + 1][0] - wp[i][0], wp[i + 1][1] - wp[i][1]) <= 1e-9:
+                    found.append(Problem.about(
+                        f"{{waypoints}}: waypoints {i + 1} and {i + 2} are at the same position "
+                        f"({wp[i][0]:g}, {wp[i][1]:g}) m; a turn on the spot is not a path "
+                        "through waypoints"))
+        if self.heading not in HEADINGS:
+            found.append(Problem.about("{heading} must be one of " + ", ".join(HEADINGS)
+                                       + ", got {heading!v}", self))
+        if finite(self.dt) and not self.dt > 0:
+            found.append(Problem.about("{dt} must be > 0 s, got {dt!v}", self))
+        found += _limit_problems(self, self.robot)
+        return found
+
+    def _run(self, naming: Naming) -> JobResult:
+        from mecanum._columns import motion_columns
+        from mecanum.planning import plan
+
+        traj = plan(self.robot, self.waypoints, heading=self.heading, limits=_limits(self),
+                    voltage_margin=self.voltage_margin, dt=self.dt)
+        rows = traj.rows(traj.sample_times(self.dt))
+        columns = motion_columns(rows["t"], rows["pose"], rows["velocity_world"], [
+            ("phidot{}_rad_s", rows["wheel_rates"]),
+            ("M{}_Nm", rows["torques"]),
+            ("U{}_V", rows["voltages"]),
+            ("I{}_A", rows["currents"]),
+            ("lambda{}_N", rows["traction"]),
+        ])
+        sidecar = {
+            **self.start_sidecar(),
+            "waypoints": [list(map(float, p)) for p in self.waypoints],
+            "heading": self.heading,
+            "duration_s": traj.duration,
+            "dt_s": self.dt,
+            "limits": _limits_entry(traj.limits),
+            "planner": {
+                "method": "Hermite path shape (Powell) over the exact phase-plane time law",
+                "grid_points": int(traj.law.s.size),
+                "safety_factor": traj.safety,
+                "time_laws_evaluated": traj.evaluations,
+            },
+            "binding": _binding(traj.limits, rows),
+        }
+        summary = (
+            f"planned {len(self.waypoints)} waypoints in {traj.duration:.4g} s "
+            f"({rows['t'].size} rows; every row within the limits)",
+            f"peak |U| = {abs(rows['voltages']).max():.4g} V, peak |lambda|/(mu N) = "
+            f"{max(abs(rows['traction']).max(axis=0) / (traj.limits.torque_traction * abs(traj.limits.dynamics.traction_scale))):.3g}",
+        )
+        return JobResult(job=self, value=traj, columns=columns, sidecar=sidecar,
+                         summary=summary)
+
+
+@dataclass(frozen=True, kw_only=True)
+class CheckJob(RobotJob):
+    """Can this robot drive that trajectory? (``mecanum check``).
+
+    Parameters
+    ----------
+    robot, robot_source
+        Needs [body] and motors.
+    trajectory : SampledTrajectory
+        Read by :func:`mecanum.io.trajectory_formats.read_trajectory`.
+    trajectory_source : str
+    max_voltage, max_current, mu : float, optional
+        As :class:`PlanJob`.
+    """
+
+    kind = "check"
+    command = "check"
+
+    trajectory: Any
+    trajectory_source: str = ""
+    max_voltage: float | None = field(default=None, metadata={"unit": "V"})
+    max_current: float | None = field(default=None, metadata={"unit": "A"})
+    mu: float | None = None
+
+    def problems(self) -> list[Problem]:
+        """The robot and the limits (the file was checked as it was read)."""
+        found = self.robot_problems() + mass_problems(self.robot, self.robot_source)
+        if self.trajectory is None:
+            found.append(Problem.about("{trajectory}: no trajectory (it could not be read)"))
+        return found + _limit_problems(self, self.robot)
+
+    def _run(self, naming: Naming) -> JobResult:
+        from mecanum.planning import check_trajectory
+
+        tr = self.trajectory
+        res = check_trajectory(self.robot, tr.t, tr.pose, tr.velocity_world,
+                               tr.acceleration_world, limits=_limits(self))
+        verdict = "feasible" if res.feasible else "NOT feasible"
+        lines = [
+            f"{self.trajectory_source or 'trajectory'} ({tr.format}, {tr.t.size} samples, "
+            f"{tr.t[-1] - tr.t[0]:.4g} s): {verdict} for robot {self.robot.name!r}",
+            f"peak |U| = {res.max_voltage:.4g} V, |I| = {res.max_current:.4g} A, "
+            f"|wheel rate| = {res.max_wheel_speed:.4g} rad/s, traction ratio = "
+            f"{res.max_traction_ratio:.3g}",
+        ]
+        lines += [v.describe() for v in res.violations[:20]]
+        if len(res.violations) > 20:
+            lines.append(f"... and {len(res.violations) - 20} more violations (see --json)")
+        return JobResult(job=self, value=res, summary=tuple(lines))
