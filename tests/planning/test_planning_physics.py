@@ -1,0 +1,142 @@
+"""The planner and the re-timing against closed forms and an independent feasibility check.
+
+Every output row of a plan is re-checked with the reduced dynamics and a linear programme of
+its own (scipy's linprog): some torque split meets the voltage (back-EMF included) and the
+traction limits. The time law along a straight line is compared with the bang-bang closed
+form (traction only) and the cruise speed with the motor's free speed (back-EMF).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import linprog
+
+from mecanum.allocation import ActuatorLimits
+from mecanum.dynamics.reduced import DynamicModel
+from mecanum.dynamics.traction import STANDARD_GRAVITY, static_normal_loads
+from mecanum.errors import ComputationError, ConfigError
+from mecanum.geometry import preset
+from mecanum.motor import DriveGains
+from mecanum.planning import SampledPath, check_trajectory, plan, retime
+
+#: Relative slack of the independent LP: the planner's bounded QP lands on active bounds to
+#: ~1e-9; its rows are certified to FEASIBLE_RTOL = 1e-9 of the limits.
+LP_RTOL = 1e-7
+#: The discrete time law converges at first order in the grid spacing: with 400 grid points
+#: on a 4 m line its duration is within this fraction of the continuous optimum.
+GRID_RTOL = 5e-3
+
+WAYPOINTS = [[0.0, 0.0, 0.0], [2.0, 1.0, math.pi / 2], [4.0, 0.0, 0.0]]
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return preset("competition")
+
+
+@pytest.fixture(scope="module")
+def planned(robot):
+    return plan(robot, WAYPOINTS, max_evaluations=30)
+
+
+def independent_split_exists(robot, pose, vel, acc, u_max, mu) -> np.ndarray:
+    """Per row, whether some τ with J_Bᵀ τ = b meets |U| ≤ u_max and |λ| ≤ μ N (own LP)."""
+    dyn = DynamicModel(robot)
+    J = dyn.kinematics.jacobian
+    gains = DriveGains.of(robot)
+    loads = static_normal_loads(robot)
+    jw = np.array([w.inertia_axle for w in robot.wheels])
+    rs = np.array([w.radius * math.sin(w.roller_angle) for w in robot.wheels])
+    ok = []
+    for p, v, a in zip(pose, vel, acc, strict=True):
+        c, s = math.cos(p[2]), math.sin(p[2])
+        R_T = np.array([[c, s, 0], [-s, c, 0], [0, 0, 1.0]])
+        nu = R_T @ v
+        nud = R_T @ a + np.array([nu[2] * nu[1], -nu[2] * nu[0], 0.0])
+        b = dyn.reduced_mass @ nud + dyn.bias(nu)
+        rate, wacc = J @ nu, J @ nud
+        # |τ + c φ̇| ≤ a U and |τ − J_w φ̈| ≤ μ N |R sin δ|: bounds on each τ_i.
+        lo = np.maximum(-gains.a * u_max - gains.c * rate, jw * wacc - mu * loads * np.abs(rs))
+        hi = np.minimum(gains.a * u_max - gains.c * rate, jw * wacc + mu * loads * np.abs(rs))
+        slack = LP_RTOL * np.maximum(np.abs(lo), np.abs(hi))
+        res = linprog(np.zeros(4), A_eq=J.T, b_eq=b,
+                      bounds=list(zip(lo - slack, hi + slack, strict=True)), method="highs")
+        ok.append(res.status == 0)
+    return np.array(ok)
+
+
+def test_every_planned_row_is_drivable(robot, planned):
+    t = planned.sample_times(0.01)
+    pose, vel, acc = planned.motion(t)
+    ok = independent_split_exists(robot, pose, vel, acc, 12.0, 0.8)
+    assert ok.all(), t[~ok]
+
+
+def test_plan_passes_the_waypoints_at_rest_at_the_ends(planned):
+    law = planned.law
+    q, _, _ = planned.path.evaluate(np.array([0.0, 1.0, 2.0]))
+    np.testing.assert_allclose(q, WAYPOINTS, atol=1e-12)
+    assert law.sd[0] == 0.0 and law.sd[-1] == 0.0
+    # Above the 2.242 s of the direct transcription (CasADi/IPOPT, N = 400, issue 15), within
+    # 10 % of it on this test's small budget of 30 time laws, far below WPILib's 4.20 s.
+    assert 2.242 * 0.99 < planned.duration < 2.242 * 1.10
+
+
+def test_rows_bind_a_limit(planned):
+    rows = planned.rows(planned.sample_times(0.01))
+    assert rows["solved"].all()
+    assert abs(rows["voltages"]).max() == pytest.approx(12.0, rel=1e-6)  # time-optimal: binds
+
+
+def test_straight_line_traction_bang_bang(robot):
+    # Traction only (a voltage no motor reaches): a_max = μ g sin δ for straight-ahead
+    # motion with equal loads, λ_i = m a /(4 sin δ); T = 2 √(L / a_max).
+    L = 4.0
+    path = SampledPath(np.linspace(0, 1, 401), np.outer(np.linspace(0, 1, 401), [L, 0, 0]))
+    traj = retime(robot, path, ActuatorLimits(voltage=1e4, friction_coefficient=0.8))
+    a_max = 0.8 * STANDARD_GRAVITY * math.sin(math.pi / 4)
+    assert traj.duration == pytest.approx(2 * math.sqrt(L / a_max), rel=GRID_RTOL)
+
+
+def test_straight_line_cruises_at_the_free_speed(robot):
+    # Voltage only: the cruise speed is the free speed R U/(k_e N), where the back-EMF
+    # takes the whole voltage (no torque needed at constant speed).
+    m = robot.motor_of(0)
+    v_free = robot.wheels[0].radius * 12.0 / (m.back_emf_constant * m.gear_ratio)
+    L = 20.0
+    path = SampledPath(np.linspace(0, 1, 401), np.outer(np.linspace(0, 1, 401), [L, 0, 0]))
+    traj = retime(robot, path, ActuatorLimits(friction_coefficient=None))
+    _, vel, _ = traj.motion(np.linspace(0, traj.duration, 400))
+    assert vel[:, 0].max() == pytest.approx(v_free * traj.safety, rel=1e-3)
+
+
+def test_check_agrees_with_the_plan(robot, planned):
+    t = planned.sample_times(0.01)
+    pose, vel, acc = planned.motion(t)
+    res = check_trajectory(robot, t, pose, vel, acc)
+    assert res.feasible and res.max_traction_ratio <= 1 + 1e-9
+    faster = check_trajectory(robot, t / 1.2, pose, vel * 1.2, acc * 1.44)
+    assert not faster.feasible
+    assert {v.limit for v in faster.violations} <= {"voltage", "traction"}
+    assert faster.max_traction_ratio > 1.0
+
+
+def test_coincident_waypoints_and_no_voltage_are_refused(robot):
+    with pytest.raises(ConfigError, match="same position"):
+        plan(robot, [[0, 0, 0], [0, 0, 1.0]])
+    with pytest.raises(ConfigError, match="leaves no voltage"):
+        plan(robot, WAYPOINTS, voltage_margin=12.0)
+
+
+def test_unbounded_speed_is_a_computation_error():
+    # The kiwi robot has no motors: it cannot be planned at all (an input problem)...
+    with pytest.raises(ConfigError):
+        plan(preset("kiwi"), WAYPOINTS)
+    # ... and a path speed without any bound on it is refused as a computation.
+    robot = preset("competition")
+    path = SampledPath([0.0, 1.0], [[0, 0, 0], [1, 0, 0]])
+    with pytest.raises(ComputationError):
+        retime(robot, path, ActuatorLimits(voltage=None, current=10.0, friction_coefficient=None))
