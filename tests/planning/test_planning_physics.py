@@ -62,8 +62,13 @@ def independent_split_exists(robot, pose, vel, acc, u_max, mu) -> np.ndarray:
         lo = np.maximum(-gains.a * u_max - gains.c * rate, jw * wacc - mu * loads * np.abs(rs))
         hi = np.minimum(gains.a * u_max - gains.c * rate, jw * wacc + mu * loads * np.abs(rs))
         slack = LP_RTOL * np.maximum(np.abs(lo), np.abs(hi))
-        res = linprog(np.zeros(4), A_eq=J.T, b_eq=b,
-                      bounds=list(zip(lo - slack, hi + slack, strict=True)), method="highs")
+        res = linprog(
+            np.zeros(4),
+            A_eq=J.T,
+            b_eq=b,
+            bounds=list(zip(lo - slack, hi + slack, strict=True)),
+            method="highs",
+        )
         ok.append(res.status == 0)
     return np.array(ok)
 

@@ -46,13 +46,24 @@ def add_parser(commands: Commands) -> None:
         "traction forces) and its sidecar with duration_s and where each limit binds.",
     )
     add_robot(f)
-    f.many("--waypoints", required=True, metavar="X,Y,PSI",
-           help="poses [m, m, rad], at least two; with --heading free X,Y is enough")
-    f.one("--heading", default="waypoints", choices=("waypoints", "free"),
-          help="waypoints: through each waypoint's heading (default); free: optimised too")
+    f.many(
+        "--waypoints",
+        required=True,
+        metavar="X,Y,PSI",
+        help="poses [m, m, rad], at least two; with --heading free X,Y is enough",
+    )
+    f.one(
+        "--heading",
+        default="waypoints",
+        choices=("waypoints", "free"),
+        help="waypoints: through each waypoint's heading (default); free: optimised too",
+    )
     _limit_flags(f)
-    f.one("--voltage-margin", metavar="V",
-          help="voltage kept in reserve below the limit [V] (for feedback); default 0")
+    f.one(
+        "--voltage-margin",
+        metavar="V",
+        help="voltage kept in reserve below the limit [V] (for feedback); default 0",
+    )
     f.one("--dt", default="0.01", metavar="DT", help="output sampling [s]; default 0.01")
     add_out(f)
     f.parser.set_defaults(handler=run_plan)
@@ -87,7 +98,8 @@ def _waypoints(cli: Translation, texts, heading: str):
         if len(parts) != 3 or any(not math.isfinite(v) for v in values):
             cli.problems.append(
                 f"--waypoints: {text!r} must be X,Y,PSI (three numbers [m, m, rad]"
-                + (", or X,Y with --heading free)" if heading == "free" else ")"))
+                + (", or X,Y with --heading free)" if heading == "free" else ")")
+            )
             cli.unreadable("waypoints")
             continue
         out.append(tuple(values))
@@ -98,18 +110,43 @@ def run_plan(args: argparse.Namespace) -> int:
     """``mecanum plan``: plan, write the CSV and sidecar, print the summary."""
     from mecanum.jobs import PlanJob
 
-    cli = Translation(args, flags("robot", "waypoints", "heading", "max_voltage", "max_current",
-                                  "mu", "voltage_margin", "dt"))
+    cli = Translation(
+        args,
+        flags(
+            "robot",
+            "waypoints",
+            "heading",
+            "max_voltage",
+            "max_current",
+            "mu",
+            "voltage_margin",
+            "dt",
+        ),
+    )
     waypoints = _waypoints(cli, args.waypoints, args.heading)
-    numbers = {name: cli.number(name, unit) for name, unit in (
-        ("max_voltage", " [V]"), ("max_current", " [A]"), ("mu", ""),
-        ("voltage_margin", " [V]"), ("dt", " [s]"))}
+    numbers = {
+        name: cli.number(name, unit)
+        for name, unit in (
+            ("max_voltage", " [V]"),
+            ("max_current", " [A]"),
+            ("mu", ""),
+            ("voltage_margin", " [V]"),
+            ("dt", " [s]"),
+        )
+    }
     if numbers["voltage_margin"] is None:
         numbers["voltage_margin"] = 0.0
     out = cli.out()
     robot = cli.robot()
-    result = cli.run(lambda: PlanJob(robot=robot, robot_source=args.robot, waypoints=waypoints,
-                                     heading=args.heading, **numbers))
+    result = cli.run(
+        lambda: PlanJob(
+            robot=robot,
+            robot_source=args.robot,
+            waypoints=waypoints,
+            heading=args.heading,
+            **numbers,
+        )
+    )
     _write_csv(out, result, args)
     for line in result.summary:
         print(line)
@@ -124,8 +161,10 @@ def run_check(args: argparse.Namespace) -> int:
     from mecanum.jobs import CheckJob
 
     cli = Translation(args, flags("robot", "trajectory", "max_voltage", "max_current", "mu"))
-    numbers = {name: cli.number(name, unit) for name, unit in (
-        ("max_voltage", " [V]"), ("max_current", " [A]"), ("mu", ""))}
+    numbers = {
+        name: cli.number(name, unit)
+        for name, unit in (("max_voltage", " [V]"), ("max_current", " [A]"), ("mu", ""))
+    }
     robot = cli.robot()
     try:
         trajectory = read_trajectory(args.trajectory)
@@ -133,9 +172,15 @@ def run_check(args: argparse.Namespace) -> int:
         cli.problems.append(f"--trajectory {exc}")
         cli.unreadable("trajectory")
         trajectory = None
-    result = cli.run(lambda: CheckJob(robot=robot, robot_source=args.robot,
-                                      trajectory=trajectory, trajectory_source=args.trajectory,
-                                      **numbers))
+    result = cli.run(
+        lambda: CheckJob(
+            robot=robot,
+            robot_source=args.robot,
+            trajectory=trajectory,
+            trajectory_source=args.trajectory,
+            **numbers,
+        )
+    )
     if args.json:
         print(json.dumps(result.value.to_dict(), indent=2, allow_nan=False))
     else:

@@ -57,7 +57,8 @@ def _floats(name: str, rows: list[dict], keys: tuple[str, ...], where: str) -> n
             except (KeyError, TypeError, ValueError):
                 raise DataFormatError(
                     f"{name}: {where} {i + 1}: {key!r} must be a number, got "
-                    f"{row.get(key) if isinstance(row, dict) else row!r}") from None
+                    f"{row.get(key) if isinstance(row, dict) else row!r}"
+                ) from None
     if not np.all(np.isfinite(out)):
         i = int(np.argmax(~np.all(np.isfinite(out), axis=1)))
         raise DataFormatError(f"{name}: {where} {i + 1}: values must be finite")
@@ -71,13 +72,14 @@ def _read_csv(path: Path) -> SampledTrajectory:
         need = ("t_s", "x_m", "y_m", "psi_rad")
         missing = [k for k in need if k not in header]
         if missing:
-            raise DataFormatError(f"{path}: missing column(s) {', '.join(missing)} (a "
-                                  "trajectory CSV needs t_s, x_m, y_m, psi_rad)")
+            raise DataFormatError(
+                f"{path}: missing column(s) {', '.join(missing)} (a "
+                "trajectory CSV needs t_s, x_m, y_m, psi_rad)"
+            )
         rows = list(reader)
     data = _floats(str(path), rows, need, "row")
     vel_keys = ("xdot_m_s", "ydot_m_s", "psidot_rad_s")
-    vel = (_floats(str(path), rows, vel_keys, "row")
-           if all(k in header for k in vel_keys) else None)
+    vel = _floats(str(path), rows, vel_keys, "row") if all(k in header for k in vel_keys) else None
     return SampledTrajectory(data[:, 0], data[:, 1:], vel, None, "csv")
 
 
@@ -85,18 +87,25 @@ def _read_wpilib(path: Path, states: list) -> SampledTrajectory:
     flat = []
     for i, s in enumerate(states):
         try:
-            flat.append({
-                "time": s["time"], "velocity": s["velocity"],
-                "acceleration": s["acceleration"], "curvature": s["curvature"],
-                "x": s["pose"]["translation"]["x"], "y": s["pose"]["translation"]["y"],
-                "psi": s["pose"]["rotation"]["radians"],
-            })
+            flat.append(
+                {
+                    "time": s["time"],
+                    "velocity": s["velocity"],
+                    "acceleration": s["acceleration"],
+                    "curvature": s["curvature"],
+                    "x": s["pose"]["translation"]["x"],
+                    "y": s["pose"]["translation"]["y"],
+                    "psi": s["pose"]["rotation"]["radians"],
+                }
+            )
         except (KeyError, TypeError):
             raise DataFormatError(
                 f"{path}: state {i + 1} is not a WPILib trajectory state (time, velocity, "
-                "acceleration, curvature, pose.translation.x/y, pose.rotation.radians)") from None
-    d = _floats(str(path), flat, ("time", "velocity", "acceleration", "curvature", "x", "y",
-                                  "psi"), "state")
+                "acceleration, curvature, pose.translation.x/y, pose.rotation.radians)"
+            ) from None
+    d = _floats(
+        str(path), flat, ("time", "velocity", "acceleration", "curvature", "x", "y", "psi"), "state"
+    )
     t, v, a, k, psi = d[:, 0], d[:, 1], d[:, 2], d[:, 3], np.unwrap(d[:, 6])
     c, s = np.cos(psi), np.sin(psi)
     vel = np.stack([v * c, v * s, v * k], axis=1)

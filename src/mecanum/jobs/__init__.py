@@ -18,11 +18,11 @@ imports the library when it checks or runs.
 from __future__ import annotations
 
 from mecanum.jobs.allocation import AllocateJob
-from mecanum.jobs.planning import CheckJob, PlanJob
 from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
 from mecanum.jobs.output import write_result
+from mecanum.jobs.planning import CheckJob, PlanJob
 from mecanum.jobs.studies import RollerStudyJob
 from mecanum.jobs.trailer import TowingJob, TrailerAnalysisJob, TrailerJob
 from mecanum.jobs.verify import MountingJob, TestbedJob, Verification, VerifyJob

@@ -30,21 +30,31 @@ def _limit_problems(job, robot) -> list[Problem]:
             found.append(Problem.about(f"{{{name}}} must be > 0 {unit}, got {{{name}!v}}", job))
     margin = getattr(job, "voltage_margin", 0.0)
     if finite(margin) and margin < 0:
-        found.append(Problem.about("{voltage_margin} must be >= 0 V, got {voltage_margin!v}",
-                                   job))
+        found.append(Problem.about("{voltage_margin} must be >= 0 V, got {voltage_margin!v}", job))
     found += friction_problems(job, robot, job.mu)[0]
     if robot is not None:
-        motors = motor_problem(robot, "{robot}", "choose a robot with motors",
-                               reason="planning needs the motors' limits; ")
+        motors = motor_problem(
+            robot,
+            "{robot}",
+            "choose a robot with motors",
+            reason="planning needs the motors' limits; ",
+        )
         if motors is not None:
             found.append(motors)
         elif finite(margin) and margin > 0:
-            volts = [job.max_voltage] if job.max_voltage is not None else [
-                robot.motor_of(i).nominal_voltage for i in range(robot.n_wheels)]
+            volts = (
+                [job.max_voltage]
+                if job.max_voltage is not None
+                else [robot.motor_of(i).nominal_voltage for i in range(robot.n_wheels)]
+            )
             if finite(*volts) and margin >= min(volts):
-                found.append(Problem.about(
-                    f"{{voltage_margin}} ({{voltage_margin!v}} V) leaves no voltage below the "
-                    f"limit {min(volts):.4g} V", job))
+                found.append(
+                    Problem.about(
+                        f"{{voltage_margin}} ({{voltage_margin!v}} V) leaves no voltage below the "
+                        f"limit {min(volts):.4g} V",
+                        job,
+                    )
+                )
     return found
 
 
@@ -81,8 +91,8 @@ def _binding(lim, rows) -> list[dict[str, Any]]:
 
     util = {
         "voltage": np.abs(rows["voltages"]) / (lim.torque_voltage / lim.voltage_gain),
-        "traction": np.abs(rows["traction"]) / (lim.torque_traction
-                                                 * np.abs(lim.dynamics.traction_scale)),
+        "traction": np.abs(rows["traction"])
+        / (lim.torque_traction * np.abs(lim.dynamics.traction_scale)),
         "current": np.abs(rows["currents"]) / lim.resolved.current,
         "wheel_speed": np.abs(rows["wheel_rates"]) / lim.wheel_speed,
     }
@@ -138,22 +148,35 @@ class PlanJob(RobotJob):
         found = self.robot_problems() + mass_problems(self.robot, self.robot_source)
         wp = self.waypoints
         if len(wp) < 2:
-            found.append(Problem.about("{waypoints} needs at least 2 poses X,Y,PSI, got "
-                                       f"{len(wp)}"))
+            found.append(
+                Problem.about(f"{{waypoints}} needs at least 2 poses X,Y,PSI, got {len(wp)}")
+            )
         bad = [i + 1 for i, p in enumerate(wp) if len(p) != 3 or not finite(*p)]
         if bad:
-            found.append(Problem.about("{waypoints}: waypoint(s) " + ", ".join(map(str, bad))
-                                       + " must be three finite numbers X,Y,PSI"))
+            found.append(
+                Problem.about(
+                    "{waypoints}: waypoint(s) "
+                    + ", ".join(map(str, bad))
+                    + " must be three finite numbers X,Y,PSI"
+                )
+            )
         elif len(wp) >= 2:
             for i in range(len(wp) - 1):
                 if math.hypot(wp[i + 1][0] - wp[i][0], wp[i + 1][1] - wp[i][1]) <= 1e-9:
-                    found.append(Problem.about(
-                        f"{{waypoints}}: waypoints {i + 1} and {i + 2} are at the same position "
-                        f"({wp[i][0]:g}, {wp[i][1]:g}) m; a turn on the spot is not a path "
-                        "through waypoints"))
+                    found.append(
+                        Problem.about(
+                            f"{{waypoints}}: waypoints {i + 1} and {i + 2} are at the same "
+                            f"position ({wp[i][0]:g}, {wp[i][1]:g}) m; a turn on the spot is "
+                            "not a path "
+                            "through waypoints"
+                        )
+                    )
         if self.heading not in HEADINGS:
-            found.append(Problem.about("{heading} must be one of " + ", ".join(HEADINGS)
-                                       + ", got {heading!v}", self))
+            found.append(
+                Problem.about(
+                    "{heading} must be one of " + ", ".join(HEADINGS) + ", got {heading!v}", self
+                )
+            )
         if finite(self.dt) and not self.dt > 0:
             found.append(Problem.about("{dt} must be > 0 s, got {dt!v}", self))
         found += _limit_problems(self, self.robot)
@@ -163,16 +186,27 @@ class PlanJob(RobotJob):
         from mecanum._columns import motion_columns
         from mecanum.planning import plan
 
-        traj = plan(self.robot, self.waypoints, heading=self.heading, limits=_limits(self),
-                    voltage_margin=self.voltage_margin, dt=self.dt)
+        traj = plan(
+            self.robot,
+            self.waypoints,
+            heading=self.heading,
+            limits=_limits(self),
+            voltage_margin=self.voltage_margin,
+            dt=self.dt,
+        )
         rows = traj.rows(traj.sample_times(self.dt))
-        columns = motion_columns(rows["t"], rows["pose"], rows["velocity_world"], [
-            ("phidot{}_rad_s", rows["wheel_rates"]),
-            ("M{}_Nm", rows["torques"]),
-            ("U{}_V", rows["voltages"]),
-            ("I{}_A", rows["currents"]),
-            ("lambda{}_N", rows["traction"]),
-        ])
+        columns = motion_columns(
+            rows["t"],
+            rows["pose"],
+            rows["velocity_world"],
+            [
+                ("phidot{}_rad_s", rows["wheel_rates"]),
+                ("M{}_Nm", rows["torques"]),
+                ("U{}_V", rows["voltages"]),
+                ("I{}_A", rows["currents"]),
+                ("lambda{}_N", rows["traction"]),
+            ],
+        )
         sidecar = {
             **self.start_sidecar(),
             "waypoints": [list(map(float, p)) for p in self.waypoints],
@@ -188,14 +222,15 @@ class PlanJob(RobotJob):
             },
             "binding": _binding(traj.limits, rows),
         }
+        lim = traj.limits
+        grip = lim.torque_traction * abs(lim.dynamics.traction_scale)  # μ N_i [N]
+        ratio = float((abs(rows["traction"]) / grip).max())
         summary = (
             f"planned {len(self.waypoints)} waypoints in {traj.duration:.4g} s "
             f"({rows['t'].size} rows; every row within the limits)",
-            f"peak |U| = {abs(rows['voltages']).max():.4g} V, peak |lambda|/(mu N) = "
-            f"{max(abs(rows['traction']).max(axis=0) / (traj.limits.torque_traction * abs(traj.limits.dynamics.traction_scale))):.3g}",
+            f"peak |U| = {abs(rows['voltages']).max():.4g} V, peak |lambda|/(mu N) = {ratio:.3g}",
         )
-        return JobResult(job=self, value=traj, columns=columns, sidecar=sidecar,
-                         summary=summary)
+        return JobResult(job=self, value=traj, columns=columns, sidecar=sidecar, summary=summary)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -233,8 +268,14 @@ class CheckJob(RobotJob):
         from mecanum.planning import check_trajectory
 
         tr = self.trajectory
-        res = check_trajectory(self.robot, tr.t, tr.pose, tr.velocity_world,
-                               tr.acceleration_world, limits=_limits(self))
+        res = check_trajectory(
+            self.robot,
+            tr.t,
+            tr.pose,
+            tr.velocity_world,
+            tr.acceleration_world,
+            limits=_limits(self),
+        )
         verdict = "feasible" if res.feasible else "NOT feasible"
         lines = [
             f"{self.trajectory_source or 'trajectory'} ({tr.format}, {tr.t.size} samples, "

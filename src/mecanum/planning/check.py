@@ -53,8 +53,9 @@ def min_traction_ratio(limits: DriveLimits, rows: dict) -> np.ndarray:
     if m == 0:
         return np.max(np.abs(a), axis=1)
     # rows: a + G z − r ≤ 0 and −a − G z − r ≤ 0, per sample; variables (z_s, r_s).
-    blk = sparse.csr_matrix(np.vstack([np.hstack([G, -np.ones((n, 1))]),
-                                       np.hstack([-G, -np.ones((n, 1))])]))
+    blk = sparse.csr_matrix(
+        np.vstack([np.hstack([G, -np.ones((n, 1))]), np.hstack([-G, -np.ones((n, 1))])])
+    )
     A = sparse.kron(sparse.eye(N, format="csr"), blk, format="csr")
     b = np.concatenate([-a, a], axis=1).ravel()
     c = np.tile(np.concatenate([np.zeros(m), [1.0]]), N)
@@ -99,13 +100,19 @@ class CheckResult:
             "max_voltage_V": self.max_voltage,
             "max_current_A": self.max_current,
             "max_wheel_speed_rad_s": self.max_wheel_speed,
-            "max_traction_ratio": (None if not np.isfinite(self.max_traction_ratio)
-                                   else self.max_traction_ratio),
+            "max_traction_ratio": (
+                None if not np.isfinite(self.max_traction_ratio) else self.max_traction_ratio
+            ),
             "violations": [
                 {
-                    "limit": v.limit, "wheel": v.wheel, "t_start_s": v.t_start,
-                    "t_end_s": v.t_end, "peak_time_s": v.peak_time, "peak": v.peak_value,
-                    "limit_value": v.limit_value, "unit": v.unit,
+                    "limit": v.limit,
+                    "wheel": v.wheel,
+                    "t_start_s": v.t_start,
+                    "t_end_s": v.t_end,
+                    "peak_time_s": v.peak_time,
+                    "peak": v.peak_value,
+                    "limit_value": v.limit_value,
+                    "unit": v.unit,
                     "excess_percent": v.excess_percent,
                 }
                 for v in self.violations
@@ -113,9 +120,16 @@ class CheckResult:
         }
 
 
-def check_trajectory(robot: RobotSpec, t, pose, velocity_world=None, acceleration_world=None,
-                     limits: ActuatorLimits | None = None, *,
-                     voltage_margin: float = 0.0) -> CheckResult:
+def check_trajectory(
+    robot: RobotSpec,
+    t,
+    pose,
+    velocity_world=None,
+    acceleration_world=None,
+    limits: ActuatorLimits | None = None,
+    *,
+    voltage_margin: float = 0.0,
+) -> CheckResult:
     """The best torque split at every sample of a trajectory, and the limits it breaks.
 
     Parameters
@@ -148,25 +162,33 @@ def check_trajectory(robot: RobotSpec, t, pose, velocity_world=None, acceleratio
     t = np.asarray(t, dtype=float)
     pose = np.asarray(pose, dtype=float)
     if t.ndim != 1 or t.size < 2 or pose.shape != (t.size, 3):
-        raise ConfigError(f"a trajectory needs N >= 2 times and (N, 3) poses, got {t.shape} "
-                          f"and {pose.shape}")
+        raise ConfigError(
+            f"a trajectory needs N >= 2 times and (N, 3) poses, got {t.shape} and {pose.shape}"
+        )
     if np.any(np.diff(t) <= 0):
         i = int(np.argmax(np.diff(t) <= 0)) + 2
         raise ConfigError(f"the trajectory's times must increase: sample {i} does not")
     pose = pose.copy()
     pose[:, 2] = np.unwrap(pose[:, 2])
     vel = _derivative(t, pose) if velocity_world is None else np.asarray(velocity_world, float)
-    acc = (_derivative(t, vel) if acceleration_world is None
-           else np.asarray(acceleration_world, dtype=float))
+    acc = (
+        _derivative(t, vel)
+        if acceleration_world is None
+        else np.asarray(acceleration_world, dtype=float)
+    )
     lim = DriveLimits.of(robot, limits, voltage_margin=voltage_margin)
     rows = actuation(lim, t, pose, vel, acc)
     res = lim.resolved
-    shown = type(res)(voltage=res.voltage - lim.voltage_margin, current=res.current,
-                      wheel_speed=res.wheel_speed,
-                      friction_coefficient=res.friction_coefficient,
-                      normal_loads=res.normal_loads)
-    report = _feasibility(robot, shown, t, rows["wheel_rates"], rows["voltages"],
-                          rows["currents"], rows["traction"])
+    shown = type(res)(
+        voltage=res.voltage - lim.voltage_margin,
+        current=res.current,
+        wheel_speed=res.wheel_speed,
+        friction_coefficient=res.friction_coefficient,
+        normal_loads=res.normal_loads,
+    )
+    report = _feasibility(
+        robot, shown, t, rows["wheel_rates"], rows["voltages"], rows["currents"], rows["traction"]
+    )
     ratio = min_traction_ratio(lim, rows)
     return CheckResult(
         rows=rows,

@@ -193,14 +193,21 @@ class DriveLimits:
         for i in range(n):
             entries = []
             if np.isfinite(self.torque_voltage[i]):
-                entries.append(("voltage", tau_u[:, i], tau_x[:, i], emf_rate[:, i],
-                                self.torque_voltage[i]))
+                entries.append(
+                    ("voltage", tau_u[:, i], tau_x[:, i], emf_rate[:, i], self.torque_voltage[i])
+                )
             if np.isfinite(self.torque_current[i]):
-                entries.append(("current", tau_u[:, i], tau_x[:, i], zero,
-                                self.torque_current[i]))
+                entries.append(("current", tau_u[:, i], tau_x[:, i], zero, self.torque_current[i]))
             if np.isfinite(self.torque_traction[i]):
-                entries.append(("traction", tau_u[:, i] - spin_u[:, i],
-                                tau_x[:, i] - spin_x[:, i], zero, self.torque_traction[i]))
+                entries.append(
+                    (
+                        "traction",
+                        tau_u[:, i] - spin_u[:, i],
+                        tau_x[:, i] - spin_x[:, i],
+                        zero,
+                        self.torque_traction[i],
+                    )
+                )
             for name, cu, cx, cs, half in entries:
                 for sg in (1.0, -1.0):
                     wheel.append(i)
@@ -211,5 +218,12 @@ class DriveLimits:
                     hx.append(-sg * cx)
                     hs.append(-sg * cs)
         stack = lambda a: np.stack(a, axis=1)  # noqa: E731
-        return (np.array(wheel), np.array(sign), tuple(kind), stack(gu), stack(h0), stack(hx),
-                stack(hs))
+        return (
+            np.array(wheel),
+            np.array(sign),
+            tuple(kind),
+            stack(gu),
+            stack(h0),
+            stack(hx),
+            stack(hs),
+        )

@@ -25,30 +25,39 @@ def _quintic_basis(sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarra
     """
     t = sigma
     t2, t3, t4, t5 = t * t, t**3, t**4, t**5
-    h = np.stack([
-        1 - 10 * t3 + 15 * t4 - 6 * t5,
-        t - 6 * t3 + 8 * t4 - 3 * t5,
-        0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5,
-        10 * t3 - 15 * t4 + 6 * t5,
-        -4 * t3 + 7 * t4 - 3 * t5,
-        0.5 * t3 - t4 + 0.5 * t5,
-    ], axis=-1)
-    dh = np.stack([
-        -30 * t2 + 60 * t3 - 30 * t4,
-        1 - 18 * t2 + 32 * t3 - 15 * t4,
-        t - 4.5 * t2 + 6 * t3 - 2.5 * t4,
-        30 * t2 - 60 * t3 + 30 * t4,
-        -12 * t2 + 28 * t3 - 15 * t4,
-        1.5 * t2 - 4 * t3 + 2.5 * t4,
-    ], axis=-1)
-    ddh = np.stack([
-        -60 * t + 180 * t2 - 120 * t3,
-        -36 * t + 96 * t2 - 60 * t3,
-        1 - 9 * t + 18 * t2 - 10 * t3,
-        60 * t - 180 * t2 + 120 * t3,
-        -24 * t + 84 * t2 - 60 * t3,
-        3 * t - 12 * t2 + 10 * t3,
-    ], axis=-1)
+    h = np.stack(
+        [
+            1 - 10 * t3 + 15 * t4 - 6 * t5,
+            t - 6 * t3 + 8 * t4 - 3 * t5,
+            0.5 * t2 - 1.5 * t3 + 1.5 * t4 - 0.5 * t5,
+            10 * t3 - 15 * t4 + 6 * t5,
+            -4 * t3 + 7 * t4 - 3 * t5,
+            0.5 * t3 - t4 + 0.5 * t5,
+        ],
+        axis=-1,
+    )
+    dh = np.stack(
+        [
+            -30 * t2 + 60 * t3 - 30 * t4,
+            1 - 18 * t2 + 32 * t3 - 15 * t4,
+            t - 4.5 * t2 + 6 * t3 - 2.5 * t4,
+            30 * t2 - 60 * t3 + 30 * t4,
+            -12 * t2 + 28 * t3 - 15 * t4,
+            1.5 * t2 - 4 * t3 + 2.5 * t4,
+        ],
+        axis=-1,
+    )
+    ddh = np.stack(
+        [
+            -60 * t + 180 * t2 - 120 * t3,
+            -36 * t + 96 * t2 - 60 * t3,
+            1 - 9 * t + 18 * t2 - 10 * t3,
+            60 * t - 180 * t2 + 120 * t3,
+            -24 * t + 84 * t2 - 60 * t3,
+            3 * t - 12 * t2 + 10 * t3,
+        ],
+        axis=-1,
+    )
     return h, dh, ddh
 
 
@@ -117,7 +126,8 @@ class SampledPath:
         if s.ndim != 1 or s.size < 2 or poses.shape != (s.size, 3):
             raise ShapeError(
                 f"a sampled path needs N >= 2 parameter values and (N, 3) poses, got "
-                f"{s.shape} and {poses.shape}")
+                f"{s.shape} and {poses.shape}"
+            )
         if not (np.all(np.isfinite(s)) and np.all(np.isfinite(poses))):
             raise DomainError("a sampled path needs finite parameter values and poses")
         if np.any(np.diff(s) <= 0):
@@ -137,7 +147,8 @@ class SampledPath:
         """q, dq/ds, d²q/ds² at ``s`` (K,), each shape (K, 3)."""
         from scipy.interpolate import CubicSpline
 
-        spline = CubicSpline(self.s, self.poses, axis=0, bc_type="not-a-knot"
-                             if self.s.size > 3 else "natural")
+        spline = CubicSpline(
+            self.s, self.poses, axis=0, bc_type="not-a-knot" if self.s.size > 3 else "natural"
+        )
         s = np.asarray(s, dtype=float)
         return spline(s), spline(s, 1), spline(s, 2)

@@ -123,10 +123,12 @@ def actuation(limits: DriveLimits, t, pose, vel, acc) -> dict:
     J = dyn.kinematics.jacobian
     psi = pose[:, 2]
     c, s = np.cos(psi), np.sin(psi)
-    nu = np.stack([c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]],
-                  axis=1)
-    nud = np.stack([c * acc[:, 0] + s * acc[:, 1], -s * acc[:, 0] + c * acc[:, 1], acc[:, 2]],
-                   axis=1)
+    nu = np.stack(
+        [c * vel[:, 0] + s * vel[:, 1], -s * vel[:, 0] + c * vel[:, 1], vel[:, 2]], axis=1
+    )
+    nud = np.stack(
+        [c * acc[:, 0] + s * acc[:, 1], -s * acc[:, 0] + c * acc[:, 1], acc[:, 2]], axis=1
+    )
     nud[:, 0] += nu[:, 2] * nu[:, 1]
     nud[:, 1] -= nu[:, 2] * nu[:, 0]
     b = nud @ dyn.reduced_mass.T + dyn.bias(nu)
@@ -163,8 +165,9 @@ def _certified(limits: DriveLimits, path, K: int, dt: float, evaluations: int):
     last = None
     for factor in _SAFETY:
         law = _law(limits.scaled(factor), path, K)
-        traj = PlannedTrajectory(path=path, law=law, limits=limits, safety=factor,
-                                 evaluations=evaluations)
+        traj = PlannedTrajectory(
+            path=path, law=law, limits=limits, safety=factor, evaluations=evaluations
+        )
         rows = traj.rows(traj.sample_times(dt))
         if np.all(rows["solved"]):
             return traj
@@ -173,12 +176,20 @@ def _certified(limits: DriveLimits, path, K: int, dt: float, evaluations: int):
     raise ComputationError(
         f"the planned motion breaks the limits between its grid points at t = "
         f"{last['t'][k]:.4g} s even with a {100 * (1 - _SAFETY[-1]):.0f} % safety factor",
-        t=float(last["t"][k]), kind="limit")
+        t=float(last["t"][k]),
+        kind="limit",
+    )
 
 
-def retime(robot: RobotSpec, path: SampledPath | HermitePath, limits: ActuatorLimits | None = None,
-           *, voltage_margin: float = 0.0, grid: int | None = None,
-           dt: float = 0.01) -> PlannedTrajectory:
+def retime(
+    robot: RobotSpec,
+    path: SampledPath | HermitePath,
+    limits: ActuatorLimits | None = None,
+    *,
+    voltage_margin: float = 0.0,
+    grid: int | None = None,
+    dt: float = 0.01,
+) -> PlannedTrajectory:
     """The fastest time law along a given path, from rest to rest, back-EMF included.
 
     Parameters
@@ -209,8 +220,11 @@ def retime(robot: RobotSpec, path: SampledPath | HermitePath, limits: ActuatorLi
     """
     lim = DriveLimits.of(robot, limits, voltage_margin=voltage_margin)
     if grid is None:
-        grid = max(getattr(path, "s", np.zeros(50)).size, 50) if isinstance(
-            path, SampledPath) else int(_FINE * path.s_end) + 1
+        grid = (
+            max(getattr(path, "s", np.zeros(50)).size, 50)
+            if isinstance(path, SampledPath)
+            else int(_FINE * path.s_end) + 1
+        )
     return _certified(lim, path, grid, dt, 0)
 
 
@@ -223,9 +237,17 @@ def _initial_derivatives(points: np.ndarray) -> np.ndarray:
     return V
 
 
-def plan(robot: RobotSpec, waypoints, *, heading: str = "waypoints",
-         limits: ActuatorLimits | None = None, voltage_margin: float = 0.0, dt: float = 0.01,
-         initial=None, max_evaluations: int | None = None) -> PlannedTrajectory:
+def plan(
+    robot: RobotSpec,
+    waypoints,
+    *,
+    heading: str = "waypoints",
+    limits: ActuatorLimits | None = None,
+    voltage_margin: float = 0.0,
+    dt: float = 0.01,
+    initial=None,
+    max_evaluations: int | None = None,
+) -> PlannedTrajectory:
     """The fastest trajectory through pose waypoints, at rest at the first and the last.
 
     Parameters
@@ -265,8 +287,9 @@ def plan(robot: RobotSpec, waypoints, *, heading: str = "waypoints",
 
     pts = np.asarray(waypoints, dtype=float)
     if pts.ndim != 2 or pts.shape[1] != 3 or pts.shape[0] < 2 or not np.all(np.isfinite(pts)):
-        raise ConfigError(f"waypoints must be finite (x, y, psi) triples, at least 2, got shape "
-                          f"{pts.shape}")
+        raise ConfigError(
+            f"waypoints must be finite (x, y, psi) triples, at least 2, got shape {pts.shape}"
+        )
     gaps = np.hypot(*np.diff(pts[:, :2], axis=0).T)
     if np.any(gaps <= 1e-9):
         j = int(np.argmax(gaps <= 1e-9))
@@ -290,7 +313,8 @@ def plan(robot: RobotSpec, waypoints, *, heading: str = "waypoints",
         return HermitePath(p, V, A)
 
     theta0 = np.concatenate(
-        ([pts[:, 2]] if free_psi else []) + [_initial_derivatives(pts).ravel(), np.zeros(3 * W)])
+        ([pts[:, 2]] if free_psi else []) + [_initial_derivatives(pts).ravel(), np.zeros(3 * W)]
+    )
     if initial is not None:
         init = np.asarray(initial, dtype=float)
         if init.shape != theta0.shape:
@@ -309,14 +333,17 @@ def plan(robot: RobotSpec, waypoints, *, heading: str = "waypoints",
 
     start = cost(theta0)
     if start >= _PENALTY:
-        raise ComputationError("no admissible time law along the initial path through the "
-                               "waypoints", kind="limit")
+        raise ComputationError(
+            "no admissible time law along the initial path through the waypoints", kind="limit"
+        )
     budget = max_evaluations or _EVALS_PER_PARAMETER * theta0.size
-    res = minimize(cost, theta0, method="Powell",
-                   options={"maxfev": budget, "xtol": 1e-4, "ftol": 1e-6})
+    res = minimize(
+        cost, theta0, method="Powell", options={"maxfev": budget, "xtol": 1e-4, "ftol": 1e-6}
+    )
     if not res.fun < _PENALTY:
-        raise ComputationError("the shape optimisation found no admissible path",
-                               kind="not_converged")
+        raise ComputationError(
+            "the shape optimisation found no admissible path", kind="not_converged"
+        )
     path = unpack(res.x)
     traj = _certified(lim, path, _FINE * (W - 1) + 1, dt, count[0])
     return dataclasses.replace(traj, parameters=np.asarray(res.x))

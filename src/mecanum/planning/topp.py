@@ -48,8 +48,11 @@ def _eliminate(gz: np.ndarray, cols: list[np.ndarray]) -> tuple[np.ndarray, list
     c = gz[:, 0]
     scale = np.max(np.abs(c)) if c.size else 0.0
     tol = 1e-12 * max(scale, 1e-300)
-    pos, neg, nil = np.flatnonzero(c > tol), np.flatnonzero(c < -tol), np.flatnonzero(
-        np.abs(c) <= tol)
+    pos, neg, nil = (
+        np.flatnonzero(c > tol),
+        np.flatnonzero(c < -tol),
+        np.flatnonzero(np.abs(c) <= tol),
+    )
     ip, ineg = np.repeat(pos, neg.size), np.tile(neg, pos.size)
     wp, wn = 1.0 / c[ip], 1.0 / -c[ineg]
     gz_new = np.vstack([gz[ip, 1:] * wp[:, None] + gz[ineg, 1:] * wn[:, None], gz[nil, 1:]])
@@ -114,8 +117,9 @@ class PathConstraints:
         psi = q[:, 2]
         cs, sn = np.cos(psi), np.sin(psi)
         # (P8): ν = a ṡ and ν̇ = a u + b x, body frame.
-        a = np.stack([cs * dq[:, 0] + sn * dq[:, 1], -sn * dq[:, 0] + cs * dq[:, 1], dq[:, 2]],
-                     axis=1)
+        a = np.stack(
+            [cs * dq[:, 0] + sn * dq[:, 1], -sn * dq[:, 0] + cs * dq[:, 1], dq[:, 2]], axis=1
+        )
         rx, ry = cs * ddq[:, 0] + sn * ddq[:, 1], -sn * ddq[:, 0] + cs * ddq[:, 1]
         b = np.stack([rx + dq[:, 2] * a[:, 1], ry - dq[:, 2] * a[:, 0], ddq[:, 2]], axis=1)
         Mr = dyn.reduced_mass
@@ -129,7 +133,8 @@ class PathConstraints:
         acc_x = b @ J.T  # φ̈ per unit x
         jw = dyn.mass.spin_inertia
         wheel, sign, _, gu, h0, hx, hs = limits.rows(
-            tau_u, tau_x, limits.emf_damping * rate, jw * rate, jw * acc_x)
+            tau_u, tau_x, limits.emf_damping * rate, jw * rate, jw * acc_x
+        )
         gz = sign[:, None] * Z[wheel]  # (R, m), constant along the path
         cols = [gu, -h0, -hx, -hs]
         for _ in range(m):
@@ -145,8 +150,9 @@ class PathConstraints:
         zero = _compact(nil, (P, Q, S), 1.0)
         with np.errstate(divide="ignore"):
             speed = np.min(limits.wheel_speed / np.abs(rate), axis=1)
-        return cls(s=np.asarray(s, dtype=float), upper=upper, lower=lower, zero=zero,
-                   speed_bound=speed)
+        return cls(
+            s=np.asarray(s, dtype=float), upper=upper, lower=lower, zero=zero, speed_bound=speed
+        )
 
     def u_bounds(self, sd, index=slice(None)):
         """(u_min, u_max) at path speed ``sd`` at the points ``index``, (P9)."""
@@ -192,10 +198,13 @@ class PathConstraints:
             k = int(np.argmin(mvc))
             raise ComputationError(
                 f"the limits leave no admissible torques at path point {k + 1} of {K} at the "
-                "slightest motion: even holding still breaks them", kind="limit")
+                "slightest motion: even holding still breaks them",
+                kind="limit",
+            )
         if not np.all(np.isfinite(mvc)):
-            raise ComputationError("the path speed is unbounded: no limit slows the motion",
-                                   kind="limit")
+            raise ComputationError(
+                "the path speed is unbounded: no limit slows the motion", kind="limit"
+            )
         return mvc
 
 
@@ -332,16 +341,19 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
         if x1 < -1e-9 * max(x_next, 1e-12):
             raise ComputationError(
                 f"no admissible time law: the path cannot be followed from rest within the "
-                f"limits (stuck at path point {k})", kind="limit")
+                f"limits (stuck at path point {k})",
+                kind="limit",
+            )
         u[k] = uk
         sd[k + 1] = np.sqrt(max(x1, 0.0))
     sd[-1] = 0.0
-    u[-1] = -sd[-2] ** 2 / (2.0 * d[-1])
+    u[-1] = -(sd[-2] ** 2) / (2.0 * d[-1])
     with np.errstate(divide="ignore"):
         dt = 2.0 * d / (sd[:-1] + sd[1:])
     if not np.all(np.isfinite(dt)):
-        raise ComputationError("no admissible time law: the path speed is zero inside the path",
-                               kind="limit")
+        raise ComputationError(
+            "no admissible time law: the path speed is zero inside the path", kind="limit"
+        )
     t = np.concatenate([[0.0], np.cumsum(dt)])
     for a in (sd, u, t, mvc):
         a.setflags(write=False)
