@@ -16,7 +16,6 @@ file gives them, world-frame velocities and accelerations — for
 
 from __future__ import annotations
 
-import csv
 import json
 from dataclasses import dataclass
 from pathlib import Path
@@ -66,20 +65,23 @@ def _floats(name: str, rows: list[dict], keys: tuple[str, ...], where: str) -> n
 
 
 def _read_csv(path: Path) -> SampledTrajectory:
-    with path.open(newline="") as fh:
-        reader = csv.DictReader(fh)
-        header = reader.fieldnames or []
-        need = ("t_s", "x_m", "y_m", "psi_rad")
-        missing = [k for k in need if k not in header]
-        if missing:
-            raise DataFormatError(
-                f"{path}: missing column(s) {', '.join(missing)} (a "
-                "trajectory CSV needs t_s, x_m, y_m, psi_rad)"
-            )
-        rows = list(reader)
-    data = _floats(str(path), rows, need, "row")
+    from mecanum.io.results import read_timeseries_csv
+
+    cols = read_timeseries_csv(path)
+    need = ("t_s", "x_m", "y_m", "psi_rad")
+    missing = [k for k in need if k not in cols]
+    if missing:
+        raise DataFormatError(
+            f"{path}: missing column(s) {', '.join(missing)} (a "
+            "trajectory CSV needs t_s, x_m, y_m, psi_rad)"
+        )
+    data = np.column_stack([cols[k] for k in need])
     vel_keys = ("xdot_m_s", "ydot_m_s", "psidot_rad_s")
-    vel = _floats(str(path), rows, vel_keys, "row") if all(k in header for k in vel_keys) else None
+    vel = np.column_stack([cols[k] for k in vel_keys]) if all(k in cols for k in vel_keys) else None
+    for name, arr in (("pose", data), ("velocity", vel)):
+        if arr is not None and not np.all(np.isfinite(arr)):
+            row = int(np.argmax(~np.all(np.isfinite(arr), axis=1))) + 1
+            raise DataFormatError(f"{path}: row {row}: the {name} must be finite")
     return SampledTrajectory(data[:, 0], data[:, 1:], vel, None, "csv")
 
 

@@ -138,6 +138,28 @@ class SampledPath:
         object.__setattr__(self, "s", s)
         object.__setattr__(self, "poses", poses)
 
+    @classmethod
+    def by_arc_length(cls, poses, length_scale: float = 0.3) -> SampledPath:
+        """The path through ``poses`` (N, 3) parameterised by the length of its polygon.
+
+        s_k = Σ √(Δx² + Δy² + (ρ Δψ)²) with ρ = ``length_scale`` [m] (a turn of 1 rad counts
+        as ρ metres), so that the path's tangent never vanishes — also where the samples
+        come from a motion at rest (a time parameter would make dq/ds = 0 there). Repeated
+        samples (no motion between them) are dropped.
+        """
+        poses = np.asarray(poses, dtype=float)
+        if poses.ndim != 2 or poses.shape[1] != 3:
+            raise ShapeError(f"poses must be (N, 3), got {poses.shape}")
+        psi = np.unwrap(poses[:, 2])
+        step = np.sqrt(
+            np.sum(np.diff(poses[:, :2], axis=0) ** 2, axis=1) + (length_scale * np.diff(psi)) ** 2
+        )
+        scale = max(float(step.sum()), 1e-300)
+        keep = np.concatenate([[True], step > 1e-12 * scale])
+        s = np.concatenate([[0.0], np.cumsum(step)])[keep]
+        q = np.column_stack([poses[:, :2], psi])[keep]
+        return cls(s, q)
+
     @property
     def s_end(self) -> float:
         """The last parameter value."""
