@@ -30,6 +30,7 @@ MODULES: tuple[str, ...] = (
     "mecanum.benchmarks.dynamics",
     "mecanum.benchmarks.batch",
     "mecanum.benchmarks.sweep",
+    "mecanum.benchmarks.planning",
 )
 
 

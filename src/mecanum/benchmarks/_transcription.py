@@ -20,8 +20,9 @@ from mecanum.planning import DriveLimits
 __all__ = ["transcription"]
 
 
-def transcription(robot, waypoints, N: int, *, init=None, voltage_margin: float = 0.0,
-                  print_level: int = 0) -> dict:
+def transcription(
+    robot, waypoints, N: int, *, init=None, voltage_margin: float = 0.0, print_level: int = 0
+) -> dict:
     """Solve the minimum-time problem by direct transcription; the times and the solution.
 
     Parameters
@@ -60,11 +61,15 @@ def transcription(robot, waypoints, N: int, *, init=None, voltage_margin: float 
         vx = c * x[3] + s * x[4]
         vy = -s * x[3] + c * x[4]
         w = x[5]
-        bias = ca.vertcat(-m * w * vy - w * w * by, m * w * vx + w * w * bx, w * (by * vx - bx * vy))
+        bias = ca.vertcat(
+            -m * w * vy - w * w * by, m * w * vx + w * w * bx, w * (by * vx - bx * vy)
+        )
         nud = ca.mtimes(Minv, ca.mtimes(J.T, tau) - bias)
         ax_b, ay_b = nud[0] - w * vy, nud[1] + w * vx
         return ca.vertcat(x[3], x[4], x[5], c * ax_b - s * ay_b, s * ax_b + c * ay_b, nud[2]), (
-            ca.vertcat(vx, vy, w), nud)
+            ca.vertcat(vx, vy, w),
+            nud,
+        )
 
     opti = ca.Opti()
     X = opti.variable(6, N + 1)
@@ -90,8 +95,11 @@ def transcription(robot, waypoints, N: int, *, init=None, voltage_margin: float 
             acc = ca.mtimes(J, nud)
             for i in range(n):
                 volt = (U[i, j] + c_gain[i] * rate[i]) / a_gain[i]
-                opti.subject_to(opti.bounded(-lim.torque_voltage[i] / a_gain[i], volt,
-                                             lim.torque_voltage[i] / a_gain[i]))
+                opti.subject_to(
+                    opti.bounded(
+                        -lim.torque_voltage[i] / a_gain[i], volt, lim.torque_voltage[i] / a_gain[i]
+                    )
+                )
                 if np.isfinite(lim.torque_traction[i]):
                     lam = (U[i, j] - jw[i] * acc[i]) * scale[i]
                     cap = lim.torque_traction[i] * abs(scale[i])
@@ -109,8 +117,11 @@ def transcription(robot, waypoints, N: int, *, init=None, voltage_margin: float 
     opti.set_initial(X, np.asarray(init["X"]).T)
     opti.set_initial(U, np.asarray(init["U"]).T)
     opti.set_initial(T, np.asarray(init["T"]))
-    opti.solver("ipopt", {"print_time": False}, {"print_level": print_level, "max_iter": 3000,
-                                                  "tol": 1e-8, "sb": "yes"})
+    opti.solver(
+        "ipopt",
+        {"print_time": False},
+        {"print_level": print_level, "max_iter": 3000, "tol": 1e-8, "sb": "yes"},
+    )
     t1 = time.perf_counter()
     try:
         sol = opti.solve()

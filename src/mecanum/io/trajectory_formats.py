@@ -111,8 +111,10 @@ def _read_wpilib(path: Path, states: list) -> SampledTrajectory:
     t, v, a, k, psi = d[:, 0], d[:, 1], d[:, 2], d[:, 3], np.unwrap(d[:, 6])
     c, s = np.cos(psi), np.sin(psi)
     vel = np.stack([v * c, v * s, v * k], axis=1)
-    # a_t along the tangent, v² κ towards the centre; ψ̈ = a κ (κ' not in the file).
-    acc = np.stack([a * c - v * v * k * s, a * s + v * v * k * c, a * k], axis=1)
+    # a_t along the tangent, v² κ towards the centre; ψ̈ = d(v κ)/dt differentiated (the
+    # file has no dκ/ds, and a κ alone misses v² dκ/ds).
+    psi_dd = np.gradient(v * k, t, edge_order=2) if t.size > 2 else np.zeros_like(t)
+    acc = np.stack([a * c - v * v * k * s, a * s + v * v * k * c, psi_dd], axis=1)
     return SampledTrajectory(t, np.stack([d[:, 4], d[:, 5], psi], axis=1), vel, acc, "wpilib")
 
 

@@ -28,11 +28,11 @@ __all__ = ["HEADINGS", "PlannedTrajectory", "plan", "retime"]
 #: How the heading is treated between (and at) the waypoints.
 HEADINGS = ("waypoints", "free")
 #: Grid points per waypoint interval of the shape optimisation and of the final time law.
-_COARSE, _FINE = 60, 200
+_COARSE, _FINE = 60, 400
 #: Safety factors on the limits, tried in turn until every output row meets the limits
 #: as given: the time law meets them at its grid points; between them the motion is
 #: interpolated ((P15)).
-_SAFETY = (0.998, 0.99, 0.97, 0.9)
+_SAFETY = (0.998, 0.995, 0.99, 0.97, 0.9)
 #: Evaluations of the shape optimisation (scipy's Powell), per free parameter.
 _EVALS_PER_PARAMETER = 10
 #: The cost of a path without an admissible time law [s] (finite: Powell's line searches
@@ -203,7 +203,7 @@ def retime(
         [V] kept in reserve.
     grid : int, optional
         Grid points of the time law; default the path's own sample count for a
-        :class:`SampledPath` (at least 50), else 200 per unit of s.
+        :class:`SampledPath` (at least 50), else 400 per unit of s.
     dt : float, default 0.01
         Output sampling [s] at which the rows are certified.
 

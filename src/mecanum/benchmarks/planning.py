@@ -1,0 +1,325 @@
+"""Planning benchmarks: the planner against a direct transcription, the peers' trajectories
+through ``check``, and the re-timing against toppra, each side by side in one run.
+
+The robot is the preset ``competition`` (40 kg, NEO at 12:1 per wheel, 12 V, μ = 0.8) and the
+waypoints those of issue 15, (0, 0, 0) → (2, 1, π/2) → (4, 0, 0).
+
+Targets (issue 15): within 1 % of the converged optimum (a CasADi/IPOPT direct transcription
+refined to N = 400, :mod:`mecanum.benchmarks._transcription`); the same optimum from five
+initial guesses; ≤ 0.3 s cold and ≤ 0.1 s warm; re-timing 200 samples ≤ 10 ms (toppra, without
+back-EMF, beside it).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from mecanum.benchmarks import Result, Row, benchmark, best_time
+from mecanum.geometry import preset
+
+WAYPOINTS = ((0.0, 0.0, 0.0), (2.0, 1.0, math.pi / 2), (4.0, 0.0, 0.0))
+TARGET_GAP = 0.01
+TARGET_COLD_S = 0.3
+TARGET_WARM_S = 0.1
+TARGET_RETIME_S = 0.010
+
+
+def _refined_transcription(robot, quick: bool) -> list[dict]:
+    """N = 100, then (full runs) 200 and 400, each warm-started from the coarser solution."""
+    from mecanum.benchmarks._transcription import transcription
+
+    out = [transcription(robot, WAYPOINTS, 100)]
+    for N in () if quick else (200, 400):
+        prev = out[-1]
+        s_old, s = np.linspace(0, 1, prev["X"].shape[0]), np.linspace(0, 1, N + 1)
+        X = np.column_stack([np.interp(s, s_old, c) for c in prev["X"].T])
+        su, s2 = np.linspace(0, 1, prev["U"].shape[0]), np.linspace(0, 1, N)
+        U = np.column_stack([np.interp(s2, su, c) for c in prev["U"].T])
+        out.append(transcription(robot, WAYPOINTS, N, init={"X": X, "U": U, "T": prev["T"]}))
+    for res, N in zip(out, (100, 200, 400), strict=False):
+        res["N"] = N
+    return out
+
+
+@benchmark
+def plan_optimum(quick: bool) -> Result:
+    """The planned duration and time against the transcription, and five initial guesses."""
+    from mecanum.planning import plan
+
+    robot = preset("competition")
+    t0 = time.perf_counter()
+    first = plan(robot, WAYPOINTS)
+    cold = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    warm_plan = plan(robot, WAYPOINTS, initial=first.parameters, max_evaluations=40)
+    warm = time.perf_counter() - t0
+    rng = np.random.default_rng(5)
+    guesses = []
+    for _ in range(2 if quick else 5):
+        theta = plan_initial(robot)
+        theta = theta * (1 + 0.3 * rng.standard_normal(theta.size))
+        guesses.append(plan(robot, WAYPOINTS, initial=theta).duration)
+    try:
+        yard = _refined_transcription(robot, quick)
+    except ImportError:
+        yard = []
+    best = yard[-1]["duration_s"] if yard else None
+    gap = None if best is None else first.duration / best - 1.0
+    rows = [
+        Row("planned duration", first.duration, "s", f"{first.evaluations} time laws"),
+        Row("plan, cold call", cold, "s", f"target ≤ {TARGET_COLD_S} s"),
+        Row(
+            "plan, warm start", warm, "s", f"{warm_plan.duration:.4f} s; target ≤ {TARGET_WARM_S} s"
+        ),
+        Row(
+            "five initial guesses: spread",
+            max(guesses) - min(guesses),
+            "s",
+            ", ".join(f"{g:.4f}" for g in guesses),
+        ),
+    ]
+    for res in yard:
+        rows.append(
+            Row(
+                f"CasADi/IPOPT N = {res['N']}",
+                res["duration_s"],
+                "s",
+                f"{res['status']}, solve {res['solve_s']:.2f} s, setup {res['setup_s']:.2f} s",
+            )
+        )
+    if gap is not None:
+        rows.append(
+            Row(
+                "gap to the finest transcription",
+                100 * gap,
+                "%",
+                f"target ≤ {100 * TARGET_GAP:.0f} %",
+            )
+        )
+    metrics = {
+        "plan_duration_s": first.duration,
+        "plan_cold_s": cold,
+        "plan_warm_s": warm,
+        "plan_guess_spread_s": max(guesses) - min(guesses),
+        "transcription_duration_s": best,
+        "plan_gap_to_transcription": gap,
+    }
+    return Result("plan_optimum", "Planning: time-optimal through three waypoints", rows, metrics)
+
+
+def plan_initial(robot):
+    """The planner's default initial shape parameters for :data:`WAYPOINTS`."""
+    from mecanum.planning.plan import _initial_derivatives
+
+    pts = np.array(WAYPOINTS)
+    return np.concatenate([_initial_derivatives(pts).ravel(), np.zeros(pts.size)])
+
+
+def _wpilib(max_v: float, max_a: float):
+    """WPILib's trajectory through the waypoints' positions, with a heading profile of its own.
+
+    WPILib's generator takes the pose rotations as the directions of travel; a holonomic robot
+    is given its heading separately (as HolonomicDriveController users do). The directions of
+    travel are those of the polygon's chords; the heading is (π/2) sin²(π t/T): 0 at the ends,
+    π/2 half-way, where the path passes (2, 1).
+    """
+    from wpimath.geometry import Pose2d, Rotation2d
+    from wpimath.trajectory import TrajectoryConfig, TrajectoryGenerator
+
+    tangent = math.atan2(1, 2)
+    poses = [
+        Pose2d(0, 0, Rotation2d(tangent)),
+        Pose2d(2, 1, Rotation2d(0)),
+        Pose2d(4, 0, Rotation2d(-tangent)),
+    ]
+    cfg = TrajectoryConfig(max_v, max_a)
+    t0 = time.perf_counter()
+    traj = TrajectoryGenerator.generateTrajectory(poses, cfg)
+    took = time.perf_counter() - t0
+    T = traj.totalTime()
+    t = np.linspace(0, T, max(int(T / 0.01), 2) + 1)
+    st = [traj.sample(x) for x in t]
+    v, a, k = (
+        np.array([getattr(x, n) for x in st]) for n in ("velocity", "acceleration", "curvature")
+    )
+    theta = np.unwrap([x.pose.rotation().radians() for x in st])
+    w = np.pi / T
+    psi = 0.5 * np.pi * np.sin(w * t) ** 2
+    psid = 0.5 * np.pi * w * np.sin(2 * w * t)
+    psidd = np.pi * w * w * np.cos(2 * w * t)
+    pose = np.column_stack([[x.pose.X() for x in st], [x.pose.Y() for x in st], psi])
+    c, s_ = np.cos(theta), np.sin(theta)
+    vel = np.column_stack([v * c, v * s_, psid])
+    acc = np.column_stack([a * c - v * v * k * s_, a * s_ + v * v * k * c, psidd])
+    return T, took, t, pose, vel, acc
+
+
+def _pathplanner(robot):
+    from pathplannerlib.config import DCMotor, ModuleConfig, RobotConfig
+    from pathplannerlib.path import (
+        GoalEndState,
+        IdealStartingState,
+        PathConstraints,
+        PathPlannerPath,
+        RotationTarget,
+    )
+    from wpimath.geometry import Pose2d, Rotation2d, Translation2d
+    from wpimath.kinematics import ChassisSpeeds
+
+    tangent = math.atan2(1, 2)
+    poses = [
+        Pose2d(0, 0, Rotation2d(tangent)),
+        Pose2d(2, 1, Rotation2d(0)),
+        Pose2d(4, 0, Rotation2d(-tangent)),
+    ]
+    m = robot.motor_of(0)
+    free = robot.wheels[0].radius * m.nominal_voltage / (m.back_emf_constant * m.gear_ratio)
+    path = PathPlannerPath(
+        PathPlannerPath.waypointsFromPoses(poses),
+        PathConstraints(free, 8.0, 4 * math.pi, 8 * math.pi),
+        IdealStartingState(0.0, Rotation2d(0)),
+        GoalEndState(0.0, Rotation2d(0)),
+        holonomic_rotations=[RotationTarget(1.0, Rotation2d(math.pi / 2))],
+    )
+    module = ModuleConfig(
+        robot.wheels[0].radius, free, 0.8, DCMotor.NEO(1).withReduction(m.gear_ratio), 80.0, 1
+    )
+    cfg = RobotConfig(40.0, 1.9, module, [Translation2d(w.x, w.y) for w in robot.wheels])
+    t0 = time.perf_counter()
+    traj = path.generateTrajectory(ChassisSpeeds(), Rotation2d(0), cfg)
+    took = time.perf_counter() - t0
+    T = traj.getTotalTimeSeconds()
+    t = np.linspace(0, T, max(int(T / 0.01), 2) + 1)
+    states = [traj.sample(x) for x in t]
+    pose = np.column_stack(
+        [
+            [s.pose.X() for s in states],
+            [s.pose.Y() for s in states],
+            np.unwrap([s.pose.rotation().radians() for s in states]),
+        ]
+    )
+    vel = np.column_stack(
+        [
+            [s.fieldSpeeds.vx for s in states],
+            [s.fieldSpeeds.vy for s in states],
+            [s.fieldSpeeds.omega for s in states],
+        ]
+    )
+    return T, took, t, pose, vel
+
+
+@benchmark
+def peers_checked(quick: bool) -> Result:
+    """WPILib's and PathPlanner's trajectories on the same waypoints, through ``check``."""
+    from mecanum.planning import check_trajectory
+
+    robot = preset("competition")
+    rows, metrics = [], {}
+    try:
+        for label, (v, a) in (
+            ("WPILib 3 m/s, 3 m/s²", (3.0, 3.0)),
+            ("WPILib 2 m/s, 2 m/s²", (2.0, 2.0)),
+        ):
+            T, took, t, pose, vel, acc = _wpilib(v, a)
+            res = check_trajectory(robot, t, pose, vel, acc)
+            rows.append(
+                Row(
+                    label,
+                    T,
+                    "s",
+                    f"generated in {1e3 * took:.2f} ms; check: "
+                    f"{'feasible' if res.feasible else 'NOT feasible'}, peak |U| "
+                    f"{res.max_voltage:.3g} V, traction ratio {res.max_traction_ratio:.3g}",
+                )
+            )
+            metrics[f"wpilib_{v:g}_{a:g}_duration_s"] = T
+            metrics[f"wpilib_{v:g}_{a:g}_traction_ratio"] = res.max_traction_ratio
+    except ImportError:
+        metrics["wpilib_duration_s"] = None
+    try:
+        T, took, t, pose, vel = _pathplanner(robot)
+        res = check_trajectory(robot, t, pose, vel)
+        rows.append(
+            Row(
+                "PathPlanner (free speed, 8 m/s²)",
+                T,
+                "s",
+                f"generated in {1e3 * took:.2f} ms; check: "
+                f"{'feasible' if res.feasible else 'NOT feasible'}, peak |U| "
+                f"{res.max_voltage:.3g} V, traction ratio {res.max_traction_ratio:.3g}",
+            )
+        )
+        metrics["pathplanner_duration_s"] = T
+        metrics["pathplanner_max_voltage_V"] = res.max_voltage
+        metrics["pathplanner_traction_ratio"] = res.max_traction_ratio
+    except ImportError:
+        metrics["pathplanner_duration_s"] = None
+    return Result("peers_checked", "Planning: the peers' trajectories through check", rows, metrics)
+
+
+@benchmark
+def retime_speed(quick: bool) -> Result:
+    """Re-timing a 200-sample path with back-EMF, beside toppra (without it)."""
+    from mecanum.planning import DriveLimits, PathConstraints, SampledPath, time_optimal
+
+    robot = preset("competition")
+    s = np.linspace(0.0, 1.0, 200)
+    poses = np.column_stack([4 * s, np.sin(np.pi * s), 0.5 * np.pi * np.sin(np.pi * s)])
+    path = SampledPath.by_arc_length(poses)
+    lim = DriveLimits.of(robot)
+    grid = np.linspace(0, path.s_end, 200)
+    q = path.evaluate(grid)
+
+    def ours():
+        return time_optimal(PathConstraints.of(lim, grid, *q))
+
+    repeat = 5 if quick else 20
+    t_ours = best_time("ours()", globals={"ours": ours}, number=1, repeat=repeat)
+    T = ours().duration
+    rows = [
+        Row(
+            "mecanum re-timing, 200 samples",
+            1e3 * t_ours,
+            "ms",
+            f"T = {T:.4f} s; target ≤ {1e3 * TARGET_RETIME_S:.0f} ms",
+        )
+    ]
+    metrics = {"retime_200_s": t_ours, "toppra_200_s": None}
+    try:
+        import toppra
+        import toppra.algorithm as algo
+        import toppra.constraint as constraint
+
+        spline = toppra.SplineInterpolator(path.s, path.poses)
+        vlim = np.array([[-3.8, 3.8], [-3.8, 3.8], [-10.0, 10.0]])
+        alim = np.array([[-5.5, 5.5], [-5.5, 5.5], [-20.0, 20.0]])
+        cons = [
+            constraint.JointVelocityConstraint(vlim),
+            constraint.JointAccelerationConstraint(alim),
+        ]
+
+        def theirs():
+            inst = algo.TOPPRA(
+                cons,
+                spline,
+                gridpoints=np.linspace(0, path.s_end, 200),
+                parametrizer="ParametrizeConstAccel",
+            )
+            return inst.compute_trajectory()
+
+        t_them = best_time("theirs()", globals={"theirs": theirs}, number=1, repeat=repeat)
+        rows.append(
+            Row(
+                "toppra, 200 grid points (box limits, no back-EMF)",
+                1e3 * t_them,
+                "ms",
+                "joint velocity and acceleration constraints",
+            )
+        )
+        metrics["toppra_200_s"] = t_them
+    except ImportError:
+        pass
+    return Result("retime_speed", "Planning: re-timing a given path", rows, metrics)
