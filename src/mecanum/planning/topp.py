@@ -22,6 +22,7 @@ limit could only be approximated by it (the benchmark runs toppra beside this co
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -33,6 +34,10 @@ __all__ = ["PathConstraints", "TimeLaw", "time_optimal"]
 
 #: A row's coefficient of u counts as zero below this fraction of the largest at that point.
 _ALPHA_RTOL = 1e-12
+#: Bisection steps of the maximum velocity curve before its exact polish: 2⁻⁴⁰ of the bracket.
+_BISECT = 40
+#: Doublings of the bracket of the maximum velocity curve where no bound is known.
+_DOUBLINGS = 200
 #: Fixed-point steps of the end-of-interval check of the forward pass (P12).
 _END_STEPS = 6
 #: Stand-in bound of a row that does not bound u from below at a point (no constraint).
@@ -175,8 +180,10 @@ class PathConstraints:
         """The maximum velocity curve: the largest admissible ṡ at each point, (P10).
 
         Every pair of an upper row r and a lower row l admits u only while
-        f_r(ṡ) − f_l(ṡ) ≥ 0, a quadratic in ṡ; the curve is the first of their roots
-        (and of the rows without u, and of the wheel-speed bound), found exactly.
+        f_r(ṡ) − f_l(ṡ) ≥ 0, a quadratic in ṡ; the curve is where the first pair fails
+        (and the rows without u, and the wheel-speed bound). Bisection on
+        u_max(ṡ) − u_min(ṡ) ≥ 0 finds the failing pair — cheaper than solving all R² pairs —
+        and the exact root of that pair's quadratic gives the curve to round-off.
 
         Raises
         ------
@@ -184,16 +191,44 @@ class PathConstraints:
             If the robot cannot even stand still on the path within the limits
             (``kind="limit"``).
         """
-        (Pu, Qu, Su), (Pl, Ql, Sl) = self.upper, self.lower
-        with np.errstate(invalid="ignore"):
-            C = Pu[:, :, None] - Pl[:, None, :]
-            A = Qu[:, :, None] - Ql[:, None, :]
-            B = Su[:, :, None] - Sl[:, None, :]
         K = self.s.size
-        pair = _first_root(A.reshape(K, -1), B.reshape(K, -1), C.reshape(K, -1))
         P0, Q0, S0 = self.zero
-        nil = _first_root(Q0, S0, P0)
-        mvc = np.minimum(np.minimum(pair.min(axis=1), nil.min(axis=1)), self.speed_bound)
+        hi = np.minimum(_first_root(Q0, S0, P0).min(axis=1), self.speed_bound)
+
+        def gap(sd):
+            umin, umax = self.u_bounds(sd)
+            return umax - umin
+
+        unknown = ~np.isfinite(hi)
+        probe = np.where(unknown, 1.0, hi)
+        for _ in range(_DOUBLINGS):
+            grow = unknown & (gap(probe) >= 0)
+            if not np.any(grow):
+                break
+            probe = np.where(grow, 2.0 * probe, probe)
+        else:
+            raise ComputationError(
+                "the path speed is unbounded: no limit slows the motion", kind="limit"
+            )
+        hi = probe
+        ok_hi = gap(hi) >= 0
+        lo = np.where(ok_hi, hi, 0.0)
+        for _ in range(_BISECT):
+            mid = 0.5 * (lo + hi)
+            ok = gap(mid) >= 0
+            lo, hi = np.where(ok, mid, lo), np.where(ok, hi, mid)
+        # Polish: the exact first root of the pair that fails just above the curve.
+        rows = np.arange(K)
+        sd = hi[:, None]
+        (Pu, Qu, Su), (Pl, Ql, Sl) = self.upper, self.lower
+        r = np.argmin(Pu + (Qu * sd + Su) * sd, axis=1)
+        q = np.argmax(Pl + (Ql * sd + Sl) * sd, axis=1)
+        with np.errstate(invalid="ignore"):
+            root = _first_root(
+                Qu[rows, r] - Ql[rows, q], Su[rows, r] - Sl[rows, q], Pu[rows, r] - Pl[rows, q]
+            )
+        exact = (root >= lo) & (root <= hi)
+        mvc = np.where(ok_hi, lo, np.where(exact, root, lo))
         if not np.all(mvc > 0):
             k = int(np.argmin(mvc))
             raise ComputationError(
@@ -306,38 +341,45 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
     qb = -2.0 * d[:, None] * Sl[:-1]
     qc = -2.0 * d[:, None] * Pl[:-1]
     opens_down = np.all(qa < 0, axis=1)
+    b2, a4 = qb * qb, 4.0 * qa
+    dl = d.tolist()
+    mv = mvc.tolist()
     for k in range(K - 2, -1, -1):
-        A, B, C = qa[k], qb[k], qc[k] + sd_max[k + 1] ** 2
-        if opens_down[k] and C.min() > 0:  # the usual case, (P11) without the special ones
-            root = (2.0 * C / (np.sqrt(B * B - 4.0 * A * C) - B)).min()
-        else:
-            root = _first_root(A, B, C).min()
-        # The interval's s̈ must also be admissible at its end (P12): u ≥ u_min(s_{k+1}, ṡ_{k+1}).
         w = sd_max[k + 1]
-        u_end = float((Pl[k + 1] + (Ql[k + 1] * w + Sl[k + 1]) * w).max())
-        cap = w * w - 2.0 * d[k] * u_end
-        sd_max[k] = min(mvc[k], float(root), np.sqrt(max(cap, 0.0)))
+        C = qc[k] + w * w
+        if opens_down[k] and C.min() > 0:  # the usual case, (P11) without the special ones
+            root = (2.0 * C / (np.sqrt(b2[k] - a4[k] * C) - qb[k])).min()
+        else:
+            root = _first_root(qa[k], qb[k], C).min()
+        # The interval's s̈ must also be admissible at its end (P12): u ≥ u_min(s_{k+1}, ṡ_{k+1}).
+        u_end = (Pl[k + 1] + (Ql[k + 1] * w + Sl[k + 1]) * w).max()
+        cap = w * w - 2.0 * dl[k] * u_end
+        sd_max[k] = min(mv[k], root, math.sqrt(cap) if cap > 0 else 0.0)
     up = c.upper
     sd = np.zeros(K)
     u = np.zeros(K - 1)
+    Pu, Qu, Su = up
+    sdm = sd_max.tolist()
+    v = 0.0
     for k in range(K - 1):
-        v = sd[k]
-        umax = float((up[0][k] + (up[1][k] * v + up[2][k]) * v).min())
-        x_next = sd_max[k + 1] ** 2
-        uk = min(umax, (x_next - v * v) / (2.0 * d[k]))
+        umax = (Pu[k] + (Qu[k] * v + Su[k]) * v).min()
+        x_next = sdm[k + 1] ** 2
+        dk = dl[k]
+        uk = min(umax, (x_next - v * v) / (2.0 * dk))
         # (P12): s̈ is constant over the interval, so it must also be admissible at its end,
         # u ≤ u_max(s_{k+1}, ṡ_{k+1}(u)); u_max falls as ṡ grows (back-EMF), so a few
         # fixed-point steps from above settle it.
-        P1, Q1, S1 = up[0][k + 1], up[1][k + 1], up[2][k + 1]
+        P1, Q1, S1 = Pu[k + 1], Qu[k + 1], Su[k + 1]
         for _ in range(_END_STEPS):
-            w = np.sqrt(max(v * v + 2.0 * d[k] * uk, 0.0))
-            u_end = float((P1 + (Q1 * w + S1) * w).min())
+            x1 = v * v + 2.0 * dk * uk
+            w = math.sqrt(x1) if x1 > 0 else 0.0
+            u_end = (P1 + (Q1 * w + S1) * w).min()
             if u_end >= uk - 1e-12 * abs(uk):
                 break
             uk = u_end
-        x1 = v * v + 2.0 * d[k] * uk
+        x1 = v * v + 2.0 * dk * uk
         if x1 < 0 and x_next == 0.0:  # the last interval brakes to rest, whatever the end check
-            uk, x1 = -v * v / (2.0 * d[k]), 0.0
+            uk, x1 = -v * v / (2.0 * dk), 0.0
         if x1 < -1e-9 * max(x_next, 1e-12):
             raise ComputationError(
                 f"no admissible time law: the path cannot be followed from rest within the "
@@ -345,7 +387,8 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
                 kind="limit",
             )
         u[k] = uk
-        sd[k + 1] = np.sqrt(max(x1, 0.0))
+        v = math.sqrt(x1) if x1 > 0 else 0.0
+        sd[k + 1] = v
     sd[-1] = 0.0
     u[-1] = -(sd[-2] ** 2) / (2.0 * d[-1])
     with np.errstate(divide="ignore"):
