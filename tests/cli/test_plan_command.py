@@ -200,3 +200,32 @@ def test_check_bad_file(capsys, tmp_path):
         str(bad),
         expect="missing column(s) y_m, psi_rad",
     )
+
+
+def test_plan_path_retimes_a_given_path(capsys, plan_csv, tmp_path):
+    # The plan's own path, re-timed along its poses: about as fast as the plan (the spline
+    # through the samples is not the planner's Hermite path), and every row within the limits.
+    out = tmp_path / "retimed.csv"
+    code, printed, _ = run(
+        capsys, "plan", "--robot", "competition", "--path", str(plan_csv), "--out", str(out)
+    )
+    assert code == 0 and printed.startswith("re-timed")
+    planned = json.loads(plan_csv.with_name("plan.csv.json").read_text())["duration_s"]
+    retimed = json.loads((tmp_path / "retimed.csv.json").read_text())
+    assert retimed["duration_s"] == pytest.approx(planned, rel=0.02)
+    assert retimed["planner"]["time_laws_evaluated"] == 0
+    data = np.loadtxt(out, delimiter=",", skiprows=1)
+    assert np.abs(data[:, 15:19]).max() <= 12.0 * (1 + 1e-9)
+
+
+def test_plan_needs_waypoints_or_a_path(capsys, tmp_path):
+    assert_input_error(
+        capsys,
+        tmp_path,
+        "plan",
+        "--robot",
+        "competition",
+        "--out",
+        str(tmp_path / "p.csv"),
+        expect="give either --waypoints",
+    )

@@ -8,6 +8,7 @@ from mecanum.jobs import JOBS, CheckJob, PlanJob, job_for
 
 def test_registered():
     assert JOBS["plan"] is PlanJob and JOBS["check"] is CheckJob
+    assert JOBS["retime"].command == "plan"
 
 
 def test_plan_problems_all_at_once():

@@ -48,7 +48,6 @@ def add_parser(commands: Commands) -> None:
     add_robot(f)
     f.many(
         "--waypoints",
-        required=True,
         metavar="X,Y,PSI",
         help="poses [m, m, rad], at least two; with --heading free X,Y is enough",
     )
@@ -57,6 +56,12 @@ def add_parser(commands: Commands) -> None:
         default="waypoints",
         choices=("waypoints", "free"),
         help="waypoints: through each waypoint's heading (default); free: optimised too",
+    )
+    f.one(
+        "--path",
+        metavar="F",
+        help="instead of --waypoints: re-time this path (a CSV with t_s, x_m, y_m, psi_rad, a "
+        "WPILib JSON or a Choreo .traj; only its poses are used): the fastest time law along it",
     )
     _limit_flags(f)
     f.one(
@@ -107,23 +112,26 @@ def _waypoints(cli: Translation, texts, heading: str):
 
 
 def run_plan(args: argparse.Namespace) -> int:
-    """``mecanum plan``: plan, write the CSV and sidecar, print the summary."""
-    from mecanum.jobs import PlanJob
+    """``mecanum plan``: plan (or re-time ``--path``), write the CSV and sidecar, summarise."""
+    from mecanum.errors import InputError
+    from mecanum.io.trajectory_formats import read_trajectory
+    from mecanum.jobs import PlanJob, RetimeJob
 
-    cli = Translation(
-        args,
-        flags(
-            "robot",
-            "waypoints",
-            "heading",
-            "max_voltage",
-            "max_current",
-            "mu",
-            "voltage_margin",
-            "dt",
-        ),
+    names = flags(
+        "robot",
+        "waypoints",
+        "heading",
+        "max_voltage",
+        "max_current",
+        "mu",
+        "voltage_margin",
+        "dt",
+        "path",
     )
-    waypoints = _waypoints(cli, args.waypoints, args.heading)
+    cli = Translation(args, names)
+    if (args.waypoints is None) == (args.path is None):
+        cli.problems.append("give either --waypoints X,Y,PSI ... or --path F (not both)")
+    waypoints = _waypoints(cli, args.waypoints or (), args.heading)
     numbers = {
         name: cli.number(name, unit)
         for name, unit in (
@@ -138,15 +146,30 @@ def run_plan(args: argparse.Namespace) -> int:
         numbers["voltage_margin"] = 0.0
     out = cli.out()
     robot = cli.robot()
-    result = cli.run(
-        lambda: PlanJob(
-            robot=robot,
-            robot_source=args.robot,
-            waypoints=waypoints,
-            heading=args.heading,
-            **numbers,
+    if args.path is not None:
+        try:
+            path = read_trajectory(args.path)
+        except InputError as exc:
+            cli.problems.append(f"--path {exc}")
+            cli.unreadable("path")
+            path = None
+        result = cli.run(
+            lambda: RetimeJob(
+                robot=robot, robot_source=args.robot, path=path, path_source=args.path, **numbers
+            )
         )
-    )
+    else:
+        if args.waypoints is None:
+            cli.unreadable("waypoints")
+        result = cli.run(
+            lambda: PlanJob(
+                robot=robot,
+                robot_source=args.robot,
+                waypoints=waypoints,
+                heading=args.heading,
+                **numbers,
+            )
+        )
     _write_csv(out, result, args)
     for line in result.summary:
         print(line)

@@ -22,7 +22,7 @@ from mecanum.jobs.base import Job, JobInputError, JobResult, Naming, Problem
 from mecanum.jobs.dynamic import EquationsJob, SimulateJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
 from mecanum.jobs.output import write_result
-from mecanum.jobs.planning import CheckJob, PlanJob
+from mecanum.jobs.planning import CheckJob, PlanJob, RetimeJob
 from mecanum.jobs.studies import RollerStudyJob
 from mecanum.jobs.trailer import TowingJob, TrailerAnalysisJob, TrailerJob
 from mecanum.jobs.verify import MountingJob, TestbedJob, Verification, VerifyJob
@@ -42,6 +42,7 @@ __all__ = [
     "Naming",
     "PlanJob",
     "Problem",
+    "RetimeJob",
     "RollerStudyJob",
     "SimulateJob",
     "TestbedJob",
@@ -72,6 +73,7 @@ JOBS: dict[str, type[Job]] = {
         MountingJob,
         TestbedJob,
         PlanJob,
+        RetimeJob,
         CheckJob,
     )
 }

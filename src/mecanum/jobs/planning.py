@@ -16,7 +16,7 @@ from mecanum.jobs._inputs import finite, friction_problems, mass_problems, motor
 from mecanum.jobs.base import JobResult, Naming, Problem
 from mecanum.jobs.bases import SECONDS, RobotJob
 
-__all__ = ["CheckJob", "PlanJob"]
+__all__ = ["CheckJob", "PlanJob", "RetimeJob"]
 
 #: The headings, as :data:`mecanum.planning.HEADINGS` (not imported: start-up stays light).
 HEADINGS = ("waypoints", "free")
@@ -183,7 +183,6 @@ class PlanJob(RobotJob):
         return found
 
     def _run(self, naming: Naming) -> JobResult:
-        from mecanum._columns import motion_columns
         from mecanum.planning import plan
 
         traj = plan(
@@ -194,43 +193,106 @@ class PlanJob(RobotJob):
             voltage_margin=self.voltage_margin,
             dt=self.dt,
         )
-        rows = traj.rows(traj.sample_times(self.dt))
-        columns = motion_columns(
-            rows["t"],
-            rows["pose"],
-            rows["velocity_world"],
-            [
-                ("phidot{}_rad_s", rows["wheel_rates"]),
-                ("M{}_Nm", rows["torques"]),
-                ("U{}_V", rows["voltages"]),
-                ("I{}_A", rows["currents"]),
-                ("lambda{}_N", rows["traction"]),
-            ],
-        )
-        sidecar = {
-            **self.start_sidecar(),
+        extra = {
             "waypoints": [list(map(float, p)) for p in self.waypoints],
             "heading": self.heading,
-            "duration_s": traj.duration,
-            "dt_s": self.dt,
-            "limits": _limits_entry(traj.limits),
-            "planner": {
-                "method": "Hermite path shape (Powell) over the exact phase-plane time law",
-                "grid_points": int(traj.law.s.size),
-                "safety_factor": traj.safety,
-                "time_laws_evaluated": traj.evaluations,
-            },
-            "binding": _binding(traj.limits, rows),
         }
-        lim = traj.limits
-        grip = lim.torque_traction * abs(lim.dynamics.traction_scale)  # μ N_i [N]
-        ratio = float((abs(rows["traction"]) / grip).max())
-        summary = (
-            f"planned {len(self.waypoints)} waypoints in {traj.duration:.4g} s "
-            f"({rows['t'].size} rows; every row within the limits)",
-            f"peak |U| = {abs(rows['voltages']).max():.4g} V, peak |lambda|/(mu N) = {ratio:.3g}",
+        what = f"planned {len(self.waypoints)} waypoints"
+        return _planned_result(self, traj, extra, what)
+
+
+def _planned_result(job, traj, extra: dict, what: str) -> JobResult:
+    """The contract columns, sidecar and summary of a planned or re-timed trajectory."""
+    from mecanum._columns import motion_columns
+
+    rows = traj.rows(traj.sample_times(job.dt))
+    columns = motion_columns(
+        rows["t"],
+        rows["pose"],
+        rows["velocity_world"],
+        [
+            ("phidot{}_rad_s", rows["wheel_rates"]),
+            ("M{}_Nm", rows["torques"]),
+            ("U{}_V", rows["voltages"]),
+            ("I{}_A", rows["currents"]),
+            ("lambda{}_N", rows["traction"]),
+        ],
+    )
+    lim = traj.limits
+    sidecar = {
+        **job.start_sidecar(),
+        **extra,
+        "duration_s": traj.duration,
+        "dt_s": job.dt,
+        "limits": _limits_entry(lim),
+        "planner": {
+            "method": "Hermite path shape (Powell) over the exact phase-plane time law"
+            if traj.evaluations
+            else "exact phase-plane time law along the given path",
+            "grid_points": int(traj.law.s.size),
+            "safety_factor": traj.safety,
+            "time_laws_evaluated": traj.evaluations,
+        },
+        "binding": _binding(lim, rows),
+    }
+    grip = lim.torque_traction * abs(lim.dynamics.traction_scale)  # μ N_i [N]
+    ratio = float((abs(rows["traction"]) / grip).max())
+    summary = (
+        f"{what} in {traj.duration:.4g} s ({rows['t'].size} rows; every row within the limits)",
+        f"peak |U| = {abs(rows['voltages']).max():.4g} V, peak |lambda|/(mu N) = {ratio:.3g}",
+    )
+    return JobResult(job=job, value=traj, columns=columns, sidecar=sidecar, summary=summary)
+
+
+@dataclass(frozen=True, kw_only=True)
+class RetimeJob(RobotJob):
+    """The fastest time law along a given path (``mecanum plan --path``).
+
+    Parameters
+    ----------
+    robot, robot_source
+        Needs [body] and motors.
+    path : SampledTrajectory
+        The path's poses (read by :func:`mecanum.io.trajectory_formats.read_trajectory`; its
+        times are not used: the path is parameterised by its length, rotations included).
+    path_source : str
+    max_voltage, max_current, mu, voltage_margin, dt
+        As :class:`PlanJob`.
+    """
+
+    kind = "retime"
+    command = "plan"
+
+    path: Any
+    path_source: str = ""
+    max_voltage: float | None = field(default=None, metadata={"unit": "V"})
+    max_current: float | None = field(default=None, metadata={"unit": "A"})
+    mu: float | None = None
+    voltage_margin: float = field(default=0.0, metadata={"unit": "V"})
+    dt: float = field(default=0.01, metadata=SECONDS)
+
+    def problems(self) -> list[Problem]:
+        """The robot, the limits and dt (the path was checked as it was read)."""
+        found = self.robot_problems() + mass_problems(self.robot, self.robot_source)
+        if self.path is None:
+            found.append(Problem.about("{path}: no path (it could not be read)"))
+        if finite(self.dt) and not self.dt > 0:
+            found.append(Problem.about("{dt} must be > 0 s, got {dt!v}", self))
+        return found + _limit_problems(self, self.robot)
+
+    def _run(self, naming: Naming) -> JobResult:
+        from mecanum.errors import ConfigError
+        from mecanum.planning import SampledPath, retime
+
+        try:
+            path = SampledPath.by_arc_length(self.path.pose)
+        except ConfigError as exc:
+            raise ConfigError(f"{self.path_source}: {exc}") from None
+        traj = retime(
+            self.robot, path, _limits(self), voltage_margin=self.voltage_margin, dt=self.dt
         )
-        return JobResult(job=self, value=traj, columns=columns, sidecar=sidecar, summary=summary)
+        extra = {"path_source": self.path_source}
+        return _planned_result(self, traj, extra, f"re-timed {self.path.t.size} poses")
 
 
 @dataclass(frozen=True, kw_only=True)
