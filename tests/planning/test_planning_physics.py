@@ -145,3 +145,25 @@ def test_unbounded_speed_is_a_computation_error():
     path = SampledPath([0.0, 1.0], [[0, 0, 0], [1, 0, 0]])
     with pytest.raises(ComputationError):
         retime(robot, path, ActuatorLimits(voltage=None, current=10.0, friction_coefficient=None))
+
+
+def test_straight_line_current_and_wheel_speed(robot):
+    # Current and wheel speed only: a = 4 η N k_t I_max /(R M_xx) (M_xx = m + Σ J_w/R²) up to
+    # v = ω_max R, then cruise, then brake: T = L/v + v/a (trapezoidal profile).
+    m = robot.motor_of(0)
+    R = robot.wheels[0].radius
+    i_max, w_max, L = 40.0, 30.0, 6.0
+    m_xx = DynamicModel(robot).reduced_mass[0, 0]
+    a = 4 * m.efficiency * m.gear_ratio * m.torque_constant * i_max / (R * m_xx)
+    v = w_max * R
+    path = SampledPath(np.linspace(0, 1, 801), np.outer(np.linspace(0, 1, 801), [L, 0, 0]))
+    traj = retime(
+        robot,
+        path,
+        ActuatorLimits(voltage=None, current=i_max, wheel_speed=w_max, friction_coefficient=None),
+    )
+    expected = L / (v * traj.safety) + v * traj.safety / (a * traj.safety)
+    assert traj.duration == pytest.approx(expected, rel=GRID_RTOL)
+    rows = traj.rows(traj.sample_times(0.01))
+    assert np.abs(rows["currents"]).max() <= i_max * (1 + 1e-9)
+    assert np.abs(rows["wheel_rates"]).max() <= w_max * (1 + 1e-9)

@@ -113,7 +113,9 @@ def actuation(limits: DriveLimits, t, pose, vel, acc) -> dict:
         robot,
         objective="voltage",
         limits=ActuatorLimits(
-            voltage=tuple(res.voltage - limits.voltage_margin),
+            voltage=None
+            if not np.any(np.isfinite(res.voltage))
+            else tuple(res.voltage - limits.voltage_margin),
             current=None if not np.any(np.isfinite(res.current)) else tuple(res.current),
             wheel_speed=None,
             friction_coefficient=res.friction_coefficient,
