@@ -29,6 +29,12 @@ LP_RTOL = 1e-7
 #: on a 4 m line its duration is within this fraction of the continuous optimum.
 GRID_RTOL = 5e-3
 
+#: The time-optimal duration through WAYPOINTS [s]: CasADi/IPOPT direct transcription, N = 200.
+OPTIMUM_S = 2.185
+#: The transcription enforces the limits at its nodes only: it may undercut a motion feasible at
+#: every instant by about its discretisation error (2.187 s at N = 100, 2.185 s at N = 200).
+TRANSCRIPTION_RTOL = 5e-3
+
 WAYPOINTS = [[0.0, 0.0, 0.0], [2.0, 1.0, math.pi / 2], [4.0, 0.0, 0.0]]
 
 
@@ -85,9 +91,11 @@ def test_plan_passes_the_waypoints_at_rest_at_the_ends(planned):
     q, _, _ = planned.path.evaluate(np.array([0.0, 1.0, 2.0]))
     np.testing.assert_allclose(q, WAYPOINTS, atol=1e-12)
     assert law.sd[0] == 0.0 and law.sd[-1] == 0.0
-    # Above the 2.242 s of the direct transcription (CasADi/IPOPT, N = 400, issue 15), within
-    # 10 % of it on this test's small budget of 30 time laws, far below WPILib's 4.20 s.
-    assert 2.242 * 0.99 < planned.duration < 2.242 * 1.10
+    # Not below the optimum, 2.185 s by direct transcription (benchmarks/_transcription.py,
+    # CasADi/IPOPT at N = 200; the rows here are feasible, so they cannot beat it by more than
+    # the transcription's node-only constraints allow), within 12 % of it on this test's small
+    # budget of 30 time laws, and far below WPILib's 2.52 s at 3 m/s, 3 m/s² (infeasible).
+    assert OPTIMUM_S * (1 - TRANSCRIPTION_RTOL) < planned.duration < OPTIMUM_S * 1.12
 
 
 def test_rows_bind_a_limit(planned):
