@@ -38,6 +38,9 @@ _ALPHA_RTOL = 1e-12
 _BISECT = 40
 #: Doublings of the bracket of the maximum velocity curve where no bound is known.
 _DOUBLINGS = 200
+#: The reductions of the sequential passes, without the wrappers of ndarray.min/max (they
+#: run once or twice per grid point, where the wrapper costs as much as the reduction).
+_min, _max = np.minimum.reduce, np.maximum.reduce
 #: Fixed-point steps of the end-of-interval check of the forward pass (P12).
 _END_STEPS = 6
 #: Stand-in bound of a row that does not bound u from below at a point (no constraint).
@@ -347,12 +350,12 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
     for k in range(K - 2, -1, -1):
         w = sd_max[k + 1]
         C = qc[k] + w * w
-        if opens_down[k] and C.min() > 0:  # the usual case, (P11) without the special ones
-            root = (2.0 * C / (np.sqrt(b2[k] - a4[k] * C) - qb[k])).min()
+        if opens_down[k] and _min(C) > 0:  # the usual case, (P11) without the special ones
+            root = _min(2.0 * C / (np.sqrt(b2[k] - a4[k] * C) - qb[k]))
         else:
-            root = _first_root(qa[k], qb[k], C).min()
+            root = _min(_first_root(qa[k], qb[k], C))
         # The interval's s̈ must also be admissible at its end (P12): u ≥ u_min(s_{k+1}, ṡ_{k+1}).
-        u_end = (Pl[k + 1] + (Ql[k + 1] * w + Sl[k + 1]) * w).max()
+        u_end = _max(Pl[k + 1] + (Ql[k + 1] * w + Sl[k + 1]) * w)
         cap = w * w - 2.0 * dl[k] * u_end
         sd_max[k] = min(mv[k], root, math.sqrt(cap) if cap > 0 else 0.0)
     up = c.upper
@@ -362,7 +365,7 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
     sdm = sd_max.tolist()
     v = 0.0
     for k in range(K - 1):
-        umax = (Pu[k] + (Qu[k] * v + Su[k]) * v).min()
+        umax = _min(Pu[k] + (Qu[k] * v + Su[k]) * v)
         x_next = sdm[k + 1] ** 2
         dk = dl[k]
         uk = min(umax, (x_next - v * v) / (2.0 * dk))
@@ -373,7 +376,7 @@ def time_optimal(constraints: PathConstraints) -> TimeLaw:
         for _ in range(_END_STEPS):
             x1 = v * v + 2.0 * dk * uk
             w = math.sqrt(x1) if x1 > 0 else 0.0
-            u_end = (P1 + (Q1 * w + S1) * w).min()
+            u_end = _min(P1 + (Q1 * w + S1) * w)
             if u_end >= uk - 1e-12 * abs(uk):
                 break
             uk = u_end
