@@ -229,3 +229,21 @@ def test_plan_needs_waypoints_or_a_path(capsys, tmp_path):
         str(tmp_path / "p.csv"),
         expect="give either --waypoints",
     )
+
+
+def test_waypoint_inside_a_keep_out_region(capsys, tmp_path):
+    assert_input_error(
+        capsys,
+        tmp_path,
+        "plan",
+        "--robot",
+        "competition",
+        "--waypoints",
+        "0,0,0",
+        "3,0,0",
+        "--keep-out-rect",
+        "2.5,-1,3.5,1",
+        "--out",
+        str(tmp_path / "p.csv"),
+        expect="--waypoints: waypoint 2 (3, 0) lies inside keep-out rectangle 1",
+    )

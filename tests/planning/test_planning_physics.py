@@ -175,3 +175,16 @@ def test_straight_line_current_and_wheel_speed(robot):
     rows = traj.rows(traj.sample_times(0.01))
     assert np.abs(rows["currents"]).max() <= i_max * (1 + 1e-9)
     assert np.abs(rows["wheel_rates"]).max() <= w_max * (1 + 1e-9)
+
+
+def test_keep_out_circle_is_avoided(robot):
+    from mecanum.planning import KeepOut
+
+    keep = KeepOut(circles=((1.5, 0.1, 0.5),))
+    traj = plan(robot, [[0, 0, 0], [3, 0, 0]], keep_out=keep, max_evaluations=60)
+    q = traj.path.evaluate(np.linspace(0, 1, 2001))[0]
+    assert keep.depth(q[:, :2]).max() == 0.0
+    straight = 2 * math.sqrt(3.0 / (0.8 * STANDARD_GRAVITY * math.sin(math.pi / 4)))
+    assert traj.duration > straight  # the detour costs time
+    with pytest.raises(ConfigError, match="waypoint 1 lies inside keep-out circle 1"):
+        plan(robot, [[1.5, 0, 0], [3, 0, 0]], keep_out=keep)

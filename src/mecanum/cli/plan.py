@@ -57,6 +57,17 @@ def add_parser(commands: Commands) -> None:
         choices=("waypoints", "free"),
         help="waypoints: through each waypoint's heading (default); free: optimised too",
     )
+    f.many(
+        "--keep-out-circle",
+        metavar="X,Y,R",
+        help="a circle [m] the centre of mass stays out of (inflate it by the robot's radius); "
+        "repeatable",
+    )
+    f.many(
+        "--keep-out-rect",
+        metavar="XMIN,YMIN,XMAX,YMAX",
+        help="an axis-aligned rectangle [m] the centre of mass stays out of; repeatable",
+    )
     f.one(
         "--path",
         metavar="F",
@@ -111,6 +122,21 @@ def _waypoints(cli: Translation, texts, heading: str):
     return tuple(out)
 
 
+def _regions(cli: Translation, texts, flag: str, size: int, form: str):
+    out = []
+    for text in texts or ():
+        try:
+            values = tuple(float(p) for p in text.split(","))
+        except ValueError:
+            values = ()
+        if len(values) != size or not all(math.isfinite(v) for v in values):
+            cli.problems.append(f"{flag}: {text!r} must be {form} ({size} numbers [m])")
+            cli.unreadable("keep_out")
+            continue
+        out.append(values)
+    return tuple(out)
+
+
 def run_plan(args: argparse.Namespace) -> int:
     """``mecanum plan``: plan (or re-time ``--path``), write the CSV and sidecar, summarise."""
     from mecanum.errors import InputError
@@ -128,10 +154,13 @@ def run_plan(args: argparse.Namespace) -> int:
         "dt",
         "path",
     )
+    names["keep_out"] = "--keep-out-circle/--keep-out-rect"
     cli = Translation(args, names)
     if (args.waypoints is None) == (args.path is None):
         cli.problems.append("give either --waypoints X,Y,PSI ... or --path F (not both)")
     waypoints = _waypoints(cli, args.waypoints or (), args.heading)
+    circles = _regions(cli, args.keep_out_circle, "--keep-out-circle", 3, "X,Y,R")
+    rects = _regions(cli, args.keep_out_rect, "--keep-out-rect", 4, "XMIN,YMIN,XMAX,YMAX")
     numbers = {
         name: cli.number(name, unit)
         for name, unit in (
@@ -167,6 +196,8 @@ def run_plan(args: argparse.Namespace) -> int:
                 robot_source=args.robot,
                 waypoints=waypoints,
                 heading=args.heading,
+                keep_out_circles=circles,
+                keep_out_rectangles=rects,
                 **numbers,
             )
         )

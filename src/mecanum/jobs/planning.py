@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from mecanum.jobs._inputs import finite, friction_problems, mass_problems, motor_problem
-from mecanum.jobs.base import JobResult, Naming, Problem
+from mecanum.jobs.base import JobResult, Naming, Problem, literal
 from mecanum.jobs.bases import SECONDS, RobotJob
 
 __all__ = ["CheckJob", "PlanJob", "RetimeJob"]
@@ -130,6 +130,10 @@ class PlanJob(RobotJob):
         [V] kept in reserve below the voltage limit.
     dt : float, default 0.01
         Output sampling [s]: rows at 0, dt, … and at the end.
+    keep_out_circles : tuple of (x, y, r), default ()
+        Circles [m] the centre of mass stays out of.
+    keep_out_rectangles : tuple of (x_min, y_min, x_max, y_max), default ()
+        Axis-aligned rectangles [m] the centre of mass stays out of.
     """
 
     kind = "plan"
@@ -142,9 +146,37 @@ class PlanJob(RobotJob):
     mu: float | None = None
     voltage_margin: float = field(default=0.0, metadata={"unit": "V"})
     dt: float = field(default=0.01, metadata=SECONDS)
+    keep_out_circles: tuple[tuple[float, float, float], ...] = ()
+    keep_out_rectangles: tuple[tuple[float, float, float, float], ...] = ()
+
+    def keep_out(self):
+        """The :class:`~mecanum.planning.KeepOut` of the regions (ConfigError if invalid)."""
+        from mecanum.planning.keepout import KeepOut
+
+        return KeepOut(circles=self.keep_out_circles, rectangles=self.keep_out_rectangles)
+
+    def _keep_out_problems(self) -> list[Problem]:
+        from mecanum.errors import ConfigError
+
+        try:
+            keep = self.keep_out()
+        except ConfigError as exc:
+            return [Problem.about("{keep_out}: " + literal(p)) for p in exc.problems]
+        found = []
+        for j, wp in enumerate(self.waypoints):
+            if len(wp) == 3 and finite(*wp):
+                region = keep.region_of(wp)
+                if region is not None:
+                    found.append(
+                        Problem.about(
+                            f"{{waypoints}}: waypoint {j + 1} ({wp[0]:g}, {wp[1]:g}) lies inside "
+                            f"{literal(region)}"
+                        )
+                    )
+        return found
 
     def problems(self) -> list[Problem]:
-        """The robot, the waypoints, the heading, the limits and dt."""
+        """The robot, the waypoints, the keep-out regions, the heading, the limits and dt."""
         found = self.robot_problems() + mass_problems(self.robot, self.robot_source)
         wp = self.waypoints
         if len(wp) < 2:
@@ -179,6 +211,7 @@ class PlanJob(RobotJob):
             )
         if finite(self.dt) and not self.dt > 0:
             found.append(Problem.about("{dt} must be > 0 s, got {dt!v}", self))
+        found += self._keep_out_problems()
         found += _limit_problems(self, self.robot)
         return found
 
@@ -192,10 +225,15 @@ class PlanJob(RobotJob):
             limits=_limits(self),
             voltage_margin=self.voltage_margin,
             dt=self.dt,
+            keep_out=self.keep_out(),
         )
         extra = {
             "waypoints": [list(map(float, p)) for p in self.waypoints],
             "heading": self.heading,
+            "keep_out": {
+                "circles": [list(c) for c in self.keep_out_circles],
+                "rectangles": [list(r) for r in self.keep_out_rectangles],
+            },
         }
         what = f"planned {len(self.waypoints)} waypoints"
         return _planned_result(self, traj, extra, what)

@@ -10,6 +10,7 @@
 
 The package: :mod:`~mecanum.planning.limits` (the limits as torque rows),
 :mod:`~mecanum.planning.topp` (the phase-plane time law), :mod:`~mecanum.planning.path`,
+:mod:`~mecanum.planning.keepout`,
 :mod:`~mecanum.planning.plan` and :mod:`~mecanum.planning.check`.
 
 Examples
@@ -25,6 +26,7 @@ True
 from __future__ import annotations
 
 from mecanum.planning.check import CheckResult, check_trajectory, min_traction_ratio
+from mecanum.planning.keepout import KeepOut
 from mecanum.planning.limits import DriveLimits
 from mecanum.planning.path import HermitePath, SampledPath
 from mecanum.planning.plan import HEADINGS, PlannedTrajectory, actuation, plan, retime
@@ -35,6 +37,7 @@ __all__ = [
     "CheckResult",
     "DriveLimits",
     "HermitePath",
+    "KeepOut",
     "PathConstraints",
     "PlannedTrajectory",
     "SampledPath",

@@ -19,6 +19,7 @@ import numpy as np
 from mecanum.allocation import ActuatorLimits, AllocationModel
 from mecanum.errors import ComputationError, ConfigError
 from mecanum.geometry import RobotSpec
+from mecanum.planning.keepout import KeepOut
 from mecanum.planning.limits import DriveLimits
 from mecanum.planning.path import HermitePath, SampledPath
 from mecanum.planning.topp import PathConstraints, TimeLaw, time_optimal
@@ -38,6 +39,9 @@ _EVALS_PER_PARAMETER = 10
 #: The cost of a path without an admissible time law [s] (finite: Powell's line searches
 #: interpolate costs).
 _PENALTY = 1e6
+#: The keep-out penalty of the search [s per metre of depth, summed over the grid], and the
+#: growth of the regions during the search [m] so that the optimum clears them.
+_KEEP_OUT_WEIGHT, _KEEP_OUT_GROWTH = 100.0, 0.01
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -249,6 +253,7 @@ def plan(
     dt: float = 0.01,
     initial=None,
     max_evaluations: int | None = None,
+    keep_out: KeepOut | None = None,
 ) -> PlannedTrajectory:
     """The fastest trajectory through pose waypoints, at rest at the first and the last.
 
@@ -271,7 +276,11 @@ def plan(
         The shape parameters to start from (``result.parameters`` of an earlier plan: a
         warm start); default Catmull–Rom tangents, zero second derivatives.
     max_evaluations : int, optional
-        Budget of time laws of the shape optimisation; default 24 per parameter.
+        Budget of time laws of the shape optimisation; default 10 per parameter.
+    keep_out : KeepOut, optional
+        Circles and rectangles the centre of mass stays out of (inflate them by the
+        robot's radius). Penalised during the search (grown by 1 cm), checked exactly on the
+        final path.
 
     Returns
     -------
@@ -280,10 +289,11 @@ def plan(
     Raises
     ------
     ConfigError
-        Bad waypoints or heading, missing ``[body]`` or motors, invalid limits.
+        Bad waypoints or heading, a waypoint inside a keep-out region, missing ``[body]`` or
+        motors, invalid limits.
     ComputationError
         No admissible trajectory found (``kind="limit"``), or the optimisation did not
-        converge (``kind="not_converged"``).
+        converge or found no path around the keep-out regions (``kind="not_converged"``).
     """
     from scipy.optimize import minimize
 
@@ -322,16 +332,28 @@ def plan(
         if init.shape != theta0.shape:
             raise ConfigError(f"initial must have {theta0.size} parameters, got {init.size}")
         theta0 = init
+    keep = keep_out if keep_out else None
+    if keep is not None:
+        inside = [(j, keep.region_of(p)) for j, p in enumerate(pts)]
+        inside = [f"waypoint {j + 1} lies inside {r}" for j, r in inside if r is not None]
+        if inside:
+            raise ConfigError(problems=inside)
     coarse = lim.scaled(_SAFETY[0])
     K = _COARSE * (W - 1) + 1
+    s_check = np.linspace(0.0, W - 1, K)
     count = [0]
 
     def cost(theta):
         count[0] += 1
+        path = unpack(theta)
         try:
-            return _law(coarse, unpack(theta), K).duration
+            T = _law(coarse, path, K).duration
         except ComputationError:
             return _PENALTY
+        if keep is not None:
+            depth = keep.depth(path.evaluate(s_check)[0][:, :2], _KEEP_OUT_GROWTH)
+            T += _KEEP_OUT_WEIGHT * float(depth.sum())
+        return T
 
     start = cost(theta0)
     if start >= _PENALTY:
@@ -347,5 +369,17 @@ def plan(
             "the shape optimisation found no admissible path", kind="not_converged"
         )
     path = unpack(res.x)
+    if keep is not None:
+        s_fine = np.linspace(0.0, W - 1, _FINE * (W - 1) + 1)
+        q_fine = path.evaluate(s_fine)[0]
+        depth = keep.depth(q_fine[:, :2])
+        if np.any(depth > 0):
+            k = int(np.argmax(depth))
+            raise ComputationError(
+                f"no path around the keep-out regions found: the best passes "
+                f"{1e3 * depth[k]:.3g} mm inside {keep.region_of(q_fine[k])} at "
+                f"({q_fine[k, 0]:.4g}, {q_fine[k, 1]:.4g}) m",
+                kind="not_converged",
+            )
     traj = _certified(lim, path, _FINE * (W - 1) + 1, dt, count[0])
     return dataclasses.replace(traj, parameters=np.asarray(res.x))
