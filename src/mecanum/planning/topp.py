@@ -34,8 +34,9 @@ __all__ = ["PathConstraints", "TimeLaw", "time_optimal"]
 
 #: A row's coefficient of u counts as zero below this fraction of the largest at that point.
 _ALPHA_RTOL = 1e-12
-#: Bisection steps of the maximum velocity curve before its exact polish: 2⁻⁴⁰ of the bracket.
-_BISECT = 40
+#: Bisection steps of the maximum velocity curve before its exact polish: 2⁻²⁸ of the bracket,
+#: enough to tell the failing pair of rows, whose root then gives the curve to round-off.
+_BISECT = 28
 #: Doublings of the bracket of the maximum velocity curve where no bound is known.
 _DOUBLINGS = 200
 #: The reductions of the sequential passes, without the wrappers of ndarray.min/max (they
