@@ -756,5 +756,5 @@ def doc_examples() -> list[str]:
 def test_cli_doc_has_examples_of_every_command():
     assert {a[1] for a in doc_examples()} == {
         "forward", "inverse", "simulate", "allocate", "trailer", "equations", "layout",
-        "roller-study", "demo", "mounting", "verify", "testbed",
+        "roller-study", "demo", "mounting", "verify", "testbed", "plan", "check",
     }  # fmt: skip

@@ -14,6 +14,7 @@ from mecanum.io.trailer_file import load_trailer
 from mecanum.jobs import (
     JOBS,
     AllocateJob,
+    CheckJob,
     EquationsJob,
     ForwardJob,
     InverseJob,
@@ -21,7 +22,9 @@ from mecanum.jobs import (
     LayoutJob,
     MountingJob,
     Naming,
+    PlanJob,
     Problem,
+    RetimeJob,
     RollerStudyJob,
     SimulateJob,
     TestbedJob,
@@ -175,6 +178,20 @@ def _jobs(thesis):
             LayoutJob(robot=None),
             ["robot: no robot"],
         ),
+        (
+            PlanJob(robot=thesis, waypoints=((0, 0, 0), (0, 0, 1.0)), heading="sideways",
+                    max_voltage=-1.0, dt=0.0),
+            ["waypoints 1 and 2 are at the same position", "heading must be one of",
+             "dt must be > 0", "max_voltage must be > 0 V"],
+        ),
+        (
+            RetimeJob(robot=thesis, path=None, dt=0.0, voltage_margin=-1.0),
+            ["path: no path", "dt must be > 0", "voltage_margin must be >= 0 V"],
+        ),
+        (
+            CheckJob(robot=BARE, trajectory=None, mu=-1.0),
+            ["[body]", "trajectory: no trajectory", "mu must be > 0", "has no motor"],
+        ),
     ]  # fmt: skip
 
 
@@ -183,7 +200,7 @@ def test_every_kind_of_job_is_covered(thesis):
     assert covered == set(JOBS.values())
 
 
-@pytest.mark.parametrize("i", range(15))
+@pytest.mark.parametrize("i", range(18))
 def test_every_job_reports_its_problems_together(thesis, i):
     job, pieces = _jobs(thesis)[i]
     found = [str(p) for p in job.problems()]
