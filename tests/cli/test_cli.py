@@ -757,4 +757,5 @@ def test_cli_doc_has_examples_of_every_command():
     assert {a[1] for a in doc_examples()} == {
         "forward", "inverse", "simulate", "allocate", "trailer", "equations", "layout",
         "roller-study", "demo", "mounting", "verify", "testbed", "follow", "odometry",
+        "plan", "check",
     }  # fmt: skip

@@ -33,6 +33,7 @@ MODULES: tuple[str, ...] = (
     "mecanum.benchmarks.sweep",
     "mecanum.benchmarks.following",
     "mecanum.benchmarks.estimation",
+    "mecanum.benchmarks.planning",
 )
 
 

@@ -25,6 +25,7 @@ from mecanum.jobs.follow import FollowJob
 from mecanum.jobs.kinematic import ForwardJob, InverseJob, LayoutJob
 from mecanum.jobs.odometry import OdometryJob
 from mecanum.jobs.output import write_result
+from mecanum.jobs.planning import CheckJob, PlanJob, RetimeJob
 from mecanum.jobs.studies import RollerStudyJob
 from mecanum.jobs.trailer import TowingJob, TrailerAnalysisJob, TrailerJob
 from mecanum.jobs.verify import MountingJob, TestbedJob, Verification, VerifyJob
@@ -32,6 +33,7 @@ from mecanum.jobs.verify import MountingJob, TestbedJob, Verification, VerifyJob
 __all__ = [
     "JOBS",
     "AllocateJob",
+    "CheckJob",
     "EquationsJob",
     "ExportJob",
     "FollowJob",
@@ -45,7 +47,9 @@ __all__ = [
     "MountingJob",
     "Naming",
     "OdometryJob",
+    "PlanJob",
     "Problem",
+    "RetimeJob",
     "RollerStudyJob",
     "SimulateJob",
     "TestbedJob",
@@ -79,6 +83,9 @@ JOBS: dict[str, type[Job]] = {
         ExportJob,
         ImportJob,
         OdometryJob,
+        PlanJob,
+        RetimeJob,
+        CheckJob,
     )
 }
 
