@@ -175,7 +175,7 @@ def simulate_dynamics(
         With ``method="rk4"``, run the compiled kernel (numba); False runs the same
         RK4 in Python (the reference the kernel is tested against). The first short run of
         a process that has not loaded numba (at most ``_plain.PLAIN_MAX_WORK`` substeps ×
-        wheels: 40 s at 1 kHz of four wheels) runs the kernel's loop on plain Python floats
+        wheels: 10 s at 1 kHz of four wheels) runs the kernel's loop on plain Python floats
         instead, with the same results bit for bit, because that ends before numba would
         have loaded; ``solver["engine"]`` says which ran ("compiled" or "python").
         A run with ``friction`` takes the Python RK4.
