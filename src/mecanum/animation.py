@@ -468,6 +468,8 @@ def _draw_setup(scene: Scene, ax):
         art["rods"] = scene.trailer.rod(scene.pose)
         (art["rod"],) = ax.plot([], [], color="0.3", lw=1.5)
         (art["axle"],) = ax.plot([], [], color="tab:purple", lw=2.0)
+        # The trailer's tongue, T to the joint J (trailer_hitch_m ahead of the axle).
+        (art["tongue"],) = ax.plot([], [], color="tab:purple", lw=2.0)
         art["twheels"] = [ax.add_patch(Polygon(np.zeros((4, 2)), closed=True, fc="0.35"))
                           for _ in scene.trailer.outline["wheels"]]  # fmt: skip
     (art["body"],) = ax.plot([], [], color="0.2", lw=1.4)
@@ -504,6 +506,8 @@ def _draw_frame(scene: Scene, art: dict[str, Any], k: int, scale: float, flagged
         tx, ty, th = float(tr.centre[k, 0]), float(tr.centre[k, 1]), float(tr.theta[k])
         axle = _world(tr.outline["axle"], tx, ty, th)
         art["axle"].set_data(axle[:, 0], axle[:, 1])
+        tongue = _world(tr.outline["tongue"], tx, ty, th)
+        art["tongue"].set_data(tongue[:, 0], tongue[:, 1])
         for j, patch in enumerate(art["twheels"]):
             patch.set_xy(_world(tr.outline["wheels"][j], tx, ty, th))
     art["time"].set_text(f"t = {float(scene.t[k]):.3f} s")

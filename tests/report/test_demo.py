@@ -10,7 +10,6 @@ zero torque of uniform motion (S12) and an independent time scaling.
 
 from __future__ import annotations
 
-import base64
 import dataclasses
 import html
 import json
@@ -168,14 +167,19 @@ def test_report_has_every_section(page):
     assert page.tags[0] == "html" and "body" in page.tags
 
 
-def test_report_inlines_one_image_per_figure(page, out):
-    srcs = [v for tag, k, v in page.attrs if tag == "img" and k == "src"]
-    assert len(srcs) == len(KEYS)
-    for src, key in zip(srcs, KEYS, strict=True):
-        assert src.startswith("data:image/png;base64,")
-        data = base64.b64decode(src.split(",", 1)[1])
-        assert data.startswith(_PNG)
-        assert data == (out / f"{key}.png").read_bytes()
+def _static_pngs(body: str) -> list[str]:
+    """The PNG files a page (or section) links as the static figure of its plots."""
+    return re.findall(r'<p class="static-link">Static figure: <a href="([^"]+)">', body)
+
+
+def test_report_links_one_image_per_figure(page, out):
+    # The page draws each figure interactively; the PNG is linked beside it, not inlined
+    # (issue 17: 4.9 MB of the 16 MB page were PNGs repeating the plots).
+    assert [v for tag, k, v in page.attrs if tag == "img" and k == "src"] == []
+    text = (out / "report.html").read_text(encoding="utf-8")
+    assert _static_pngs(text) == [f"{key}.png" for key in KEYS]
+    for key in KEYS:
+        assert (out / f"{key}.png").read_bytes().startswith(_PNG)
 
 
 def test_report_is_self_contained(page, out):
@@ -607,10 +611,8 @@ def dcx16s_robot_for_test(gear_ratio: float = 1.0):
 @pytest.mark.parametrize("key", list(S25_SECTIONS))
 def test_section_2_5_has_its_figure(out, key):
     body = _section(out, S25_SECTIONS[key])
-    srcs = [m.split('"', 1)[0] for m in body.split('<img src="')[1:]]
-    assert len(srcs) == 1
-    data = base64.b64decode(srcs[0].split(",", 1)[1])
-    assert data == (out / f"{key}.png").read_bytes() and data.startswith(_PNG)
+    assert _static_pngs(body) == [f"{key}.png"]
+    assert (out / f"{key}.png").read_bytes().startswith(_PNG)
     assert f'href="{key}.csv"' in body
 
 
@@ -876,10 +878,8 @@ def _tables(out, start: str) -> list[dict]:
 @pytest.mark.parametrize("key", list(S26_SECTIONS))
 def test_section_2_6_has_its_figure(out, key):
     body = _section(out, S26_SECTIONS[key])
-    srcs = [m.split('"', 1)[0] for m in body.split('<img src="')[1:]]
-    assert len(srcs) == 1
-    data = base64.b64decode(srcs[0].split(",", 1)[1])
-    assert data == (out / f"{key}.png").read_bytes() and data.startswith(_PNG)
+    assert _static_pngs(body) == [f"{key}.png"]
+    assert (out / f"{key}.png").read_bytes().startswith(_PNG)
     assert f'href="{key}.csv"' in body
 
 
@@ -1158,10 +1158,8 @@ TOWING_TITLE = "A dynamic towing example: where does the trailer go?"
 
 def test_towing_section_has_its_figure(out):
     body = _section(out, TOWING_TITLE)
-    srcs = [m.split('"', 1)[0] for m in body.split('<img src="')[1:]]
-    assert len(srcs) == 1
-    data = base64.b64decode(srcs[0].split(",", 1)[1])
-    assert data == (out / "towing.png").read_bytes() and data.startswith(_PNG)
+    assert _static_pngs(body) == ["towing.png"]
+    assert (out / "towing.png").read_bytes().startswith(_PNG)
     assert 'href="towing.csv"' in body
 
 

@@ -10,9 +10,12 @@ named ``</script>`` must not create or end any element). The browser checks are 
 
 from __future__ import annotations
 
+import base64
 import dataclasses
+import gzip
 import json
 import math
+import re
 from html.parser import HTMLParser
 from pathlib import Path
 
@@ -291,7 +294,12 @@ def test_with_plotly_the_pngs_fold_away_and_plotly_is_inlined():
     )
     page = r.render()
     assert 'class="plot"' in page and '<details class="static">' in page
-    assert interactive.plotly_source()[:2000] in page and "static-notice" not in page
+    # plotly.js is inlined gzipped (report.js unpacks it after the page has loaded): the
+    # page holds the installed bundle byte for byte.
+    packed = re.search(r'window\.mecanumPlotlyGzip = "([A-Za-z0-9+/=]+)";', page)
+    assert packed and "static-notice" not in page
+    unpacked = gzip.decompress(base64.b64decode(packed[1])).decode("utf-8")
+    assert unpacked == interactive.plotly_source()
 
 
 # -- mecanum report: inputs ----------------------------------------------------------------

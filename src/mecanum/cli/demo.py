@@ -20,6 +20,10 @@ def add_parser(commands: Commands) -> None:
     )
     f.one("--out", default="out", metavar="DIR", help="output directory; default out")
     add_force(f)
+    f.switch(
+        "--embed-png",
+        help="also inline the PNGs in the page (they are beside it anyway; ~10 MB instead of 5)",
+    )
     f.parser.set_defaults(handler=run_demo)
 
 
@@ -57,7 +61,7 @@ def run_demo(args: argparse.Namespace) -> int:
             started.append(stage)
             bar.set_description_str(stage)
 
-        report = build_demo(out, progress=progress)
+        report = build_demo(out, progress=progress, embed_png=args.embed_png)
         bar.update()
     print(f"wrote {report}")
     return EXIT_OK

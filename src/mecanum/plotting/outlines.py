@@ -168,7 +168,8 @@ def trailer_outline(trailer: TrailerSpec) -> dict[str, np.ndarray]:
         no wheel width); ``"rollers"``: (2, 2, 2) segments
         1.2R_t long along each ground roller's axis (sin δ, −cos δ) for a Mecanum trailer,
         shape (0, 2, 2) for conventional wheels; ``"joint"``: (2,), the rod's joint
-        J = (c, 0).
+        J = (c, 0); ``"tongue"``: (2, 2), the trailer's own drawbar from T to J (both
+        points T when the joint is on the axle, c = 0).
 
     Examples
     --------
@@ -194,6 +195,7 @@ def trailer_outline(trailer: TrailerSpec) -> dict[str, np.ndarray]:
         "wheels": np.array(wheels),
         "rollers": np.array(rollers).reshape(-1, 2, 2),
         "joint": np.array([float(trailer.trailer_hitch), 0.0]),
+        "tongue": np.array([[0.0, 0.0], [float(trailer.trailer_hitch), 0.0]]),
     }
 
 

@@ -15,13 +15,14 @@ TR1–TR11), the singular configuration of scenario 1 (TR3), Figs 2.16–2.18 (s
 with the printed +l row's run, TR4) and Figs 2.19–2.21 (scenario 4) — checks each
 against its closed form or the power balance, and writes into one directory
 
-* ``report.html``: one self-contained offline page (figures, scripts and data inlined,
-  no external resources) with, per figure, what the thesis printed, what the model
-  gives and the closed-form checks computed in this run, the robot's parameters and
-  Table 2.1 beside the model; each section has the id of the thesis figure or table it
+* ``report.html``: one self-contained offline page under 5 MB (scripts and data inlined,
+  no external resources; the PNGs linked beside it unless ``embed_png``) with, per
+  figure, what the thesis printed, what the model gives and the closed-form checks
+  computed in this run, the robot's parameters and Table 2.1 beside the model; each section has the id of the thesis figure or table it
   reproduces (``fig-2-4`` … ``fig-2-21``, ``table-2-1``, :data:`THESIS_IDS`),
   interactive plotly versions of its figures (the thesis figures on their own, then
-  every column of its CSV) with the PNG folded beneath, and, where the run has a pose,
+  every column of its CSV, drawn lazily: those on screen first, after the page has loaded)
+  with a link to the PNG beside it, and, where the run has a pose,
   an animation of the robot (and trailer) driving it (:mod:`mecanum.report.interactive`);
 * ``<figure>.png``: the same figures as files;
 * ``<figure>.csv`` + ``<figure>.csv.json``: the data behind each figure, in the
@@ -302,6 +303,7 @@ def _anchor(p: Piece) -> str:
 def _differences(report: Report, pieces: list[Piece]) -> None:
     titles = {_anchor(p): p.title for p in pieces}
     rows = [[fig, what, ids, titles.get(anchor, anchor)] for fig, what, ids, anchor in DIFFERENCES]
+    links = {(i, 3): f"#{anchor}" for i, (*_, anchor) in enumerate(DIFFERENCES)}
     report.add_section(
         "Where the printed thesis differs — a summary",
         [
@@ -313,7 +315,9 @@ def _differences(report: Report, pieces: list[Piece]) -> None:
             ReportTable(
                 ["thesis", "what differs", "ERRATA", "section"],
                 rows,
-                caption="The printed thesis against the corrected model",
+                caption="The printed thesis against the corrected model (the section "
+                "column links to the section that shows it)",
+                links=links,
             )
         ],
         anchor="differences",
@@ -344,8 +348,9 @@ def _intro(report: Report, robot: RobotSpec) -> None:
             "unless a column says mm or degrees.",
             "Reading this page: each section has the id of the thesis figure or table it "
             "reproduces (report.html#fig-2-12); its interactive plots zoom when you drag, show "
-            "values when you hover and reset on a double-click; the PNG under 'Static figure' is "
-            "what prints. The animations show the robot (and trailer) driving the run, to "
+            "values when you hover and reset on a double-click; the PNG linked under each "
+            "('Static figure', beside this page) is what prints. The animations show the "
+            "robot (and trailer) driving the run, to "
             "scale, with each wheel's rolling speed as an arrow and the wheels that slip or "
             "whose motor is at its limit highlighted: play, pause, drag the slider, change the "
             "speed, or follow the robot (docs/report.md). The page needs no network.",
@@ -396,6 +401,7 @@ def build_demo(
     dt: float = DEMO_DT,
     dpi: int = DEFAULT_DPI,
     progress: Callable[[str], None] | None = None,
+    embed_png: bool = False,
 ) -> Path:
     """Reproduce thesis chapter 2 (§2.2–2.6) with the corrected model into ``out_dir``.
 
@@ -426,6 +432,10 @@ def build_demo(
     progress : callable, optional
         Called with the name of each stage (:data:`STAGES`) as it starts (the command line
         shows a progress bar with it).
+    embed_png : bool
+        Also inline the PNGs in the page (``mecanum demo --embed-png``); by default the
+        page links them beside it, as it draws every figure interactively (the page stays
+        under 5 MB; with the PNGs ~10 MB).
 
     Returns
     -------
@@ -448,6 +458,7 @@ def build_demo(
         "study (§2.3, Table 2.1), its dynamics (§2.4, Figs 2.10–2.11) and its inverse "
         "dynamics with energy-optimal torques and voltages within the motor's limits (§2.5, "
         "'Figure 11', Figs 2.12–2.14), and the robot towing a trailer (§2.6, Figs 2.16–2.21)",
+        embed_png=embed_png,
     )
     _intro(report, robot)
     _differences(report, pieces)

@@ -28,7 +28,7 @@ import base64
 import html
 import os
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -37,6 +37,7 @@ from mecanum.report.interactive import (
     AnimationBlock,
     InteractiveFigure,
     inline_script,
+    plotly_gzip_base64,
     plotly_source,
     static_text,
 )
@@ -84,6 +85,14 @@ class ReportFigure:
         if not isinstance(self.png, bytes) or not self.png.startswith(b"\x89PNG\r\n\x1a\n"):
             raise ValueError("ReportFigure.png must be the bytes of a PNG image")
 
+    def render_link(self) -> str:
+        """A line linking the PNG file beside the page, for a figure the page also draws."""
+        return (
+            f'<p class="static-link">Static figure: <a href="{_esc(_relative(self.file))}">'
+            f"{_esc(self.file)}</a> — {_esc(self.caption)} (the PNG beside this page, for "
+            "printing and slides)</p>"
+        )
+
     def render(self) -> str:
         """The ``<figure>`` element."""
         data = base64.b64encode(self.png).decode("ascii")
@@ -113,10 +122,16 @@ class ReportTable:
         (row, column) indices, 0-based over ``rows``, of cells to highlight (e.g. the
         entries in which two versions of a matrix differ); say in the caption what the
         highlight means.
+    links : mapping of (int, int) to str
+        (row, column) → where the cell links to: ``#anchor`` (a section of the page) or a
+        relative path beside it.
 
     Examples
     --------
     >>> ReportTable(("a", "b"), [("1", "2")], marked=[(0, 1)]).render().count('class="num marked"')
+    1
+    >>> linked = ReportTable(("a",), [("Fig 2.4",)], links={(0, 0): "#fig-2-4"})
+    >>> linked.render().count('<a href="#fig-2-4">Fig 2.4</a>')
     1
     """
 
@@ -124,6 +139,7 @@ class ReportTable:
     rows: Sequence[Sequence[str]]
     caption: str = ""
     marked: frozenset[tuple[int, int]] = frozenset()
+    links: Mapping[tuple[int, int], str] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "header", tuple(str(h) for h in self.header))
@@ -144,6 +160,13 @@ class ReportTable:
                 f"{len(rows)} × {len(self.header)} cells"
             )
         object.__setattr__(self, "marked", marked)
+        links = {(int(i), int(j)): str(h) for (i, j), h in dict(self.links).items()}
+        for (i, j), href in links.items():
+            if not (0 <= i < len(rows) and 0 <= j < len(self.header)):
+                raise ValueError(f"table {self.caption!r}: link of cell {(i, j)} is outside it")
+            if not href.startswith("#"):
+                _relative(href)
+        object.__setattr__(self, "links", links)
 
     def render(self) -> str:
         """The ``<table>`` element."""
@@ -162,7 +185,10 @@ class ReportTable:
                 if (i, j) in self.marked:
                     classes.append("marked")
                 cls = f' class="{" ".join(classes)}"' if classes else ""
-                cells.append(f"<td{cls}>{_esc(c)}</td>")
+                text = _esc(c)
+                if (i, j) in self.links:
+                    text = f'<a href="{_esc(self.links[(i, j)])}">{text}</a>'
+                cells.append(f"<td{cls}>{text}</td>")
             parts.append("<tr>" + "".join(cells) + "</tr>")
         parts.append("</tbody></table>")
         return "".join(parts)
@@ -188,12 +214,14 @@ class ReportSection:
     plots: tuple[InteractiveFigure, ...] = ()
     animations: tuple[AnimationBlock, ...] = ()
 
-    def render(self, *, interactive: bool = False) -> str:
+    def render(self, *, interactive: bool = False, embed_png: bool = False) -> str:
         """The ``<section>`` element.
 
-        With ``interactive`` the plotly figures come before the PNGs, which fold into a
-        "static figure" box (opened for printing); without, the plotly figures are left
-        out and the PNGs shown.
+        With ``interactive`` the plotly figures come first; a PNG that is a file beside the
+        page (``ReportFigure.file``) is then linked, not inlined — it would repeat the
+        interactive figure — unless ``embed_png``; the other PNGs fold into a "static
+        figure" box (opened for printing). Without ``interactive`` the plotly figures are
+        left out and the PNGs shown.
         """
         parts = [f'<section id="{_esc(self.anchor)}"><h2>{_esc(self.title)}</h2>']
         parts += [f"<p>{_esc(p)}</p>" for p in self.paragraphs]
@@ -201,12 +229,15 @@ class ReportSection:
         parts += [a.render(f"{self.anchor}--anim{k}") for k, a in enumerate(self.animations)]
         if interactive and self.plots:
             parts += [p.render(f"{self.anchor}--plot{k}") for k, p in enumerate(self.plots)]
-            if self.figures:
+            linked = [f for f in self.figures if f.file and not embed_png]
+            parts += [f.render_link() for f in linked]
+            folded = [f for f in self.figures if f not in linked]
+            if folded:
                 parts.append(
                     '<details class="static"><summary>Static figure (PNG, also used for '
                     "printing)</summary>"
                 )
-                parts += [f.render() for f in self.figures]
+                parts += [f.render() for f in folded]
                 parts.append("</details>")
         else:
             parts += [f.render() for f in self.figures]
@@ -232,6 +263,9 @@ class Report:
         A line under the heading.
     footer : str
         Small print at the end (e.g. the version that made the report).
+    embed_png : bool
+        Inline every PNG, also those the page draws interactively and links beside it
+        (the page then prints without the files beside it, at ~250 kB a figure).
 
     Examples
     --------
@@ -241,8 +275,11 @@ class Report:
     ('first', True)
     """
 
-    def __init__(self, title: str, *, subtitle: str = "", footer: str = "") -> None:
+    def __init__(
+        self, title: str, *, subtitle: str = "", footer: str = "", embed_png: bool = False
+    ) -> None:
         self.title = str(title)
+        self.embed_png = bool(embed_png)
         self.subtitle = str(subtitle)
         self.footer = str(footer)
         self._sections: list[ReportSection] = []
@@ -335,12 +372,14 @@ class Report:
                 f'<li><a href="#{_esc(s.anchor)}">{_esc(s.title)}</a></li>' for s in self._sections
             ]
             parts.append("</ol></nav>")
-        parts += [s.render(interactive=interactive) for s in self._sections]
+        parts += [
+            s.render(interactive=interactive, embed_png=self.embed_png) for s in self._sections
+        ]
         if self.footer:
             parts.append(f"<footer>{_esc(self.footer)}</footer>")
         parts.append("</main>")
         if interactive:
-            parts.append(inline_script(plotly_source()))
+            parts.append(f'<script>window.mecanumPlotlyGzip = "{plotly_gzip_base64()}";</script>')
             parts.append(inline_script(static_text("report.js")))
         if has_animations:
             parts.append(inline_script(static_text("animation.js")))

@@ -14,7 +14,8 @@ Data travel in ``<script type="application/json">`` elements, escaped by
 * :class:`PlotSpec` — one panel: columns against a column (``"series"``), or a path
   y(x) with equal axes (``"path"``);
 * :class:`InteractiveFigure` — one plotly figure of one or more panels, from a table of
-  columns; its data are decimated to :data:`PLOT_MAX_POINTS` rows and written with
+  columns, laid out and cut to what its screen shows by :mod:`mecanum.report.screen`
+  (the rows that draw the same lines, round-off drawn as zero) and written with
   :data:`PLOT_DIGITS` significant digits (the CSV beside holds every row exactly);
 * :func:`panels_from_columns`, :func:`figures_from_columns` — the panels of whatever
   columns a result has (pose, velocities, wheel rates, torques, voltages, currents,
@@ -45,6 +46,8 @@ from typing import Any
 
 import numpy as np
 
+from mecanum.report import screen
+
 __all__ = [
     "PLOT_DIGITS",
     "PLOT_MAX_POINTS",
@@ -53,17 +56,24 @@ __all__ = [
     "PlotSpec",
     "figures_from_columns",
     "panels_from_columns",
+    "plotly_gzip_base64",
     "plotly_source",
     "scene_json",
     "script_json",
     "static_text",
 ]
 
-#: Rows of a result shown per plotted line, at most: the lines stay smooth and the page
-#: light (the demo's 20 figures would otherwise embed ~12 MB of numbers).
+#: A table of at most this many rows is plotted row by row; a longer one is cut to the rows
+#: that draw the same lines on the page (:func:`mecanum.report.screen.screen_rows`: within a
+#: quarter pixel), so that a page embeds what its screen shows — the demo's 63 figures
+#: embedded 4.8 MB of numbers at 600 rows each, 0.8 MB cut to the screen.
 PLOT_MAX_POINTS = 600
-#: Significant digits of plotted values: more than hover read-outs and the eye need.
-PLOT_DIGITS = 7
+#: Significant digits of plotted values, at least: a line that varies by 3 % of its size
+#: (a torque of 0.0105 ± 0.0003 N·m) still steps by < 0.1 px on a 200 px axis; hover
+#: read-outs need 5 (the CSV beside holds every value exactly). A column far from zero
+#: against its range (t = 1000.000 … 1000.002 s) gets the digits its range needs
+#: (:func:`_digits`).
+PLOT_DIGITS = 6
 #: Panels per figure at most; a result with more groups gets another figure.
 MAX_PANELS = 12
 #: Height of one row of panels [px], and of a figure of one path (equal axes need room).
@@ -110,6 +120,21 @@ def plotly_source() -> str | None:
     except (ModuleNotFoundError, FileNotFoundError, OSError):
         return None
     return text
+
+
+@functools.cache
+def plotly_gzip_base64() -> str | None:
+    """:func:`plotly_source` gzipped and in base64 (1.96 MB for plotly.js' 4.8 MB), for
+    ``report.js`` to unpack with the browser's ``DecompressionStream``; None without plotly.
+    ``mtime=0``: the same bytes on every build."""
+    import base64
+    import gzip
+
+    source = plotly_source()
+    if source is None:
+        return None
+    packed = gzip.compress(source.encode("utf-8"), compresslevel=9, mtime=0)
+    return base64.b64encode(packed).decode("ascii")
 
 
 def static_text(name: str) -> str:
@@ -289,15 +314,32 @@ def panels_from_columns(columns: Mapping[str, Any]) -> list[PlotSpec]:
     return panels
 
 
-def _decimation(n_rows: int, max_points: int) -> np.ndarray:
-    if n_rows <= max_points:
-        return np.arange(n_rows)
-    return np.unique(np.round(np.linspace(0, n_rows - 1, max_points)).astype(np.int64))
+def _floats(values: Any) -> np.ndarray:
+    """A column as floats (booleans and integers too: a flag column is plotted 0/1)."""
+    return np.asarray(values, dtype=float)
+
+
+def _digits(values: np.ndarray, digits: int) -> int:
+    """``digits``, or more where the last digit would be coarser than 1e-3 of the range
+    (a 1,000 px axis: a pixel)."""
+    v = values[np.isfinite(values)]
+    if v.size < 2:
+        return digits
+    peak, span = float(np.max(np.abs(v))), float(np.ptp(v))
+    if peak == 0 or span == 0:
+        return digits
+    # The last of d significant digits of the peak is 10**(floor(log10 peak) - d + 1).
+    need = math.floor(math.log10(peak)) + 1 - math.floor(math.log10(span * 1e-3))
+    return int(min(17, max(digits, need)))
 
 
 def _numbers(values: np.ndarray, digits: int) -> str:
-    """A JSON array of ``values`` with ``digits`` significant digits; non-finite → null."""
-    fmt = f"{{:.{digits}g}}".format
+    """A JSON array of ``values`` with ``digits`` significant digits at least (more for a
+    column whose range is small against its size, :func:`_digits`); non-finite → null."""
+    values = np.asarray(values, dtype=float)
+    digits = _digits(values, digits)
+    # digits 0: the shortest text that reads back exactly (a flat line's one value).
+    fmt = f"{{:.{digits}g}}".format if digits else repr
     return (
         "["
         + ",".join(fmt(v) if math.isfinite(v) else "null" for v in values.astype(float).tolist())
@@ -346,81 +388,115 @@ class InteractiveFigure:
             raise ValueError(f"figure {self.title!r}: no columns {', '.join(missing)}")
 
     def spec(self) -> tuple[dict[str, Any], dict[str, str]]:
-        """(figure spec, column name → JSON number array) for ``report.js``."""
+        """(figure spec, column name → JSON number array) for ``report.js``.
+
+        The panels are laid out by :func:`mecanum.report.screen.panel_boxes` (titles and
+        legends beside, never over, an axis or the data); a table of more than
+        :data:`PLOT_MAX_POINTS` rows is cut to the rows that draw the same lines at the
+        page's size (:func:`~mecanum.report.screen.screen_rows`); a line that is zero up to
+        round-off (:func:`~mecanum.report.screen.roundoff_bound`) is drawn as zero with its
+        bound in its name; each line has its colour of :func:`~mecanum.report.screen.series_colour`.
+        """
         used = list(dict.fromkeys(c for p in self.panels for c in p.columns))
-        n_rows = int(np.asarray(self.columns[used[0]]).shape[0])
-        keep = _decimation(n_rows, PLOT_MAX_POINTS)
-        data = {c: _numbers(np.asarray(self.columns[c])[keep], PLOT_DIGITS) for c in used}
+        cols = {c: np.asarray(self.columns[c]) for c in used}
+        n_rows = int(cols[used[0]].shape[0])
+        xs = {p.x for p in self.panels}
+        zero = {c: b for c in used if c not in xs and (b := self._steady(c)) is not None}
         n = len(self.panels)
+        path = n == 1 and self.panels[0].kind == "path"
         ncols = 1 if n == 1 else 2
-        nrows = math.ceil(n / ncols)
-        traces, layout = (
-            [],
-            {
-                "height": (
-                    PATH_HEIGHT
-                    if n == 1 and self.panels[0].kind == "path"
-                    else PANEL_HEIGHT * nrows
-                )
-                + 40,
-                "margin": {"l": 60, "r": 20, "t": 30, "b": 40},
-                "hovermode": "closest",
-                "annotations": [],
-                "showlegend": True,
-            },
+        names = [self._names(p, zero) for p in self.panels]
+        boxes, height = screen.panel_boxes(
+            names, ncols=ncols, row_px=PATH_HEIGHT if path else PANEL_HEIGHT, path=path
         )
-        for k, panel in enumerate(self.panels):
-            r, c = divmod(k, ncols)
+        if n_rows <= PLOT_MAX_POINTS:
+            keep = np.arange(n_rows)
+        else:
+            lines = []
+            for panel, box in zip(self.panels, boxes, strict=True):
+                ys = [_floats(cols[y]) for y in panel.ys if y not in zero]
+                lines += screen.pixel_lines(
+                    _floats(cols[panel.x]), ys, box, equal=panel.kind == "path"
+                )
+            width = max(b.width_px for b in boxes)
+            keep = np.flatnonzero(screen.screen_rows(lines, n_rows, width_px=width))
+        data = {
+            c: _numbers(np.full(keep.size, zero[c][0]), 0)
+            if c in zero
+            else _numbers(_floats(cols[c])[keep], PLOT_DIGITS)
+            for c in used
+        }
+        layout: dict[str, Any] = {
+            "height": height,
+            "margin": dict(screen.MARGIN),
+            "hovermode": "closest",
+            "annotations": [],
+            "showlegend": True,
+        }
+        traces: list[dict[str, Any]] = []
+        seen: dict[str, int] = {}
+        for k, (panel, box, labels) in enumerate(zip(self.panels, boxes, names, strict=True)):
             sfx = "" if k == 0 else str(k + 1)
-            x0, x1 = (
-                c / ncols + (0.06 if ncols == 2 and c == 1 else 0.0),
-                (c + 1) / ncols - (0.04 if ncols == 2 and c == 0 else 0.0),
-            )
-            y1 = 1 - r / nrows - 0.12 / nrows
-            y0 = 1 - (r + 1) / nrows + 0.1 / nrows
-            xunit = _unit_text(unit_of(panel.x))
-            xaxis = {"domain": [x0, x1], "anchor": f"y{sfx}", "title": {"text": f"{panel.x}"}}
-            yaxis = {"domain": [y0, y1], "anchor": f"x{sfx}"}
+            xaxis = {
+                "domain": [box.x0, box.x1],
+                "anchor": f"y{sfx}",
+                "title": {"text": screen.axis_title(panel.x), "standoff": 4},
+                "automargin": False,
+            }
+            yaxis = {"domain": [box.y0, box.y1], "anchor": f"x{sfx}", "automargin": False}
             if panel.kind == "path":
                 yaxis["scaleanchor"] = f"x{sfx}"
-                yaxis["title"] = {"text": f"{panel.ys[0]}"}
-                xaxis["title"] = {"text": f"{panel.x}" + (f" [{xunit}]" if xunit else "")}
+                yaxis["title"] = {"text": screen.axis_title(panel.ys[0])}
+            elif len(panel.ys) == 1:
+                yaxis["title"] = {"text": labels[0]}
+            else:
+                unit = unit_of(panel.ys[0])
+                same = all(unit_of(y) == unit for y in panel.ys)
+                yaxis["title"] = {"text": f"[{_unit_text(unit)}]" if same and unit else ""}
             layout[f"xaxis{sfx}"], layout[f"yaxis{sfx}"] = xaxis, yaxis
             legend = "legend" if k == 0 else f"legend{k + 1}"
-            layout[legend] = {
-                "x": x1,
-                "y": y1,
-                "xanchor": "right",
-                "yanchor": "top",
-                "bgcolor": "rgba(255,255,255,0.7)",
-                "font": {"size": 10},
-            }
+            if box.legend_x is not None:
+                layout[legend] = {
+                    "x": box.legend_x,
+                    "y": box.y1,
+                    "xanchor": "left",
+                    "yanchor": "top",
+                    "font": {"size": 10},
+                    "tracegroupgap": 0,
+                }
             layout["annotations"].append(
                 {
                     "text": panel.title,
-                    "x": (x0 + x1) / 2,
-                    "y": y1,
+                    "x": (box.x0 + box.x1) / 2,
+                    "y": box.y1,
                     "xref": "paper",
                     "yref": "paper",
                     "xanchor": "center",
                     "yanchor": "bottom",
+                    "yshift": 4,
                     "showarrow": False,
                     "font": {"size": 12},
                 }
             )
-            for y, label in zip(panel.ys, panel.labels, strict=True):
-                traces.append(
-                    {
-                        "type": "scatter",
-                        "mode": "lines",
-                        "xcol": panel.x,
-                        "ycol": y,
-                        "name": label,
-                        "xaxis": f"x{sfx}",
-                        "yaxis": f"y{sfx}",
-                        "legend": legend,
-                    }
-                )
+            for y, label, name in zip(panel.ys, panel.labels, labels, strict=True):
+                line: dict[str, Any] = {"color": screen.series_colour(y, label, seen)}
+                if "closed_form" in y:
+                    line["dash"] = "dash"
+                trace = {
+                    "type": "scatter",
+                    "mode": "lines",
+                    "xcol": panel.x,
+                    "ycol": y,
+                    "name": name,
+                    "xaxis": f"x{sfx}",
+                    "yaxis": f"y{sfx}",
+                    "legend": legend,
+                    "line": line,
+                    "showlegend": box.legend_x is not None,
+                }
+                if y in zero:
+                    trace["zero_bound"] = zero[y][1]
+                traces.append(trace)
         spec = {
             "title": self.title,
             "rows": n_rows,
@@ -429,6 +505,31 @@ class InteractiveFigure:
             "layout": layout,
         }
         return spec, data
+
+    def _steady(self, column: str) -> tuple[float, float] | None:
+        """(value, bound) of a column flat up to round-off (against the columns of its unit)."""
+        unit = unit_of(column)
+        same = [c for c in self.columns if unit_of(str(c)) == unit] if unit else [column]
+        peaks = [np.nanmax(np.abs(v)) for c in same if (v := _floats(self.columns[c])).size]
+        reference = max((float(p) for p in peaks if np.isfinite(p)), default=0.0)
+        return screen.steady(_floats(self.columns[column]), reference=reference)
+
+    @staticmethod
+    def _names(panel: PlotSpec, zero: Mapping[str, tuple[float, float]]) -> list[str]:
+        """The legend text of each line: its label, and for a flat line its value and bound."""
+        out = []
+        for y, label in zip(panel.ys, panel.labels, strict=True):
+            text = screen.column_label(label) if label == y else label
+            if y in zero:
+                value, bound = zero[y]
+                if bound == 0:
+                    text += f" ≡ {value:.{PLOT_DIGITS}g}"
+                elif value == 0:
+                    text += f" = 0 (round-off: |·| ≤ {bound:.1e})"
+                else:
+                    text += f" = {value:.{PLOT_DIGITS}g} (constant: varies by ≤ {bound:.1e})"
+            out.append(text)
+        return out
 
     def render(self, uid: str) -> str:
         """The figure's element (a ``div.plot`` for ``report.js``) and its data, ``uid`` unique."""
@@ -439,7 +540,11 @@ class InteractiveFigure:
         ident = f' id="{_esc(self.element_id)}"' if self.element_id else ""
         note = ""
         if spec["shown_rows"] < spec["rows"]:
-            note = f" Lines show {spec['shown_rows']} of the {spec['rows']} rows."
+            note = (
+                f" Lines show {spec['shown_rows']} of the {spec['rows']} rows: those that "
+                "draw the same lines at this size (within a quarter pixel); the CSV beside "
+                "holds every row."
+            )
         caption = f"{self.caption}{note}".strip()
         return (
             f'<figure class="interactive"{ident}><h3>{_esc(self.title)}</h3>'

@@ -273,6 +273,10 @@
           fill(world(poly, T[0], T[1], th), COLORS.wheel);
         });
         line(world(tr.outline.axle, T[0], T[1], th), COLORS.trailer, 3);
+        // The trailer's tongue: its drawbar from T to the joint J, trailer_hitch ahead.
+        if (tr.outline.tongue && tr.trailer_hitch !== 0) {
+          line(world(tr.outline.tongue, T[0], T[1], th), COLORS.trailer, 3);
+        }
         tr.outline.rollers.forEach(function (seg) {
           line(world(seg, T[0], T[1], th), COLORS.roller, 1.5);
         });
