@@ -18,8 +18,9 @@ against its closed form or the power balance, and writes into one directory
 * ``report.html``: one self-contained offline page under 5 MB (scripts and data inlined,
   no external resources; the PNGs linked beside it unless ``embed_png``) with, per
   figure, what the thesis printed, what the model gives and the closed-form checks
-  computed in this run, the robot's parameters and Table 2.1 beside the model; each section has the id of the thesis figure or table it
-  reproduces (``fig-2-4`` … ``fig-2-21``, ``table-2-1``, :data:`THESIS_IDS`),
+  computed in this run, the robot's parameters and Table 2.1 beside the model; each
+  section has the id of the thesis figure or table it reproduces (``fig-2-4`` …
+  ``fig-2-21``, ``table-2-1``, :data:`THESIS_IDS`),
   interactive plotly versions of its figures (the thesis figures on their own, then
   every column of its CSV, drawn lazily: those on screen first, after the page has loaded)
   with a link to the PNG beside it, and, where the run has a pose,
