@@ -147,12 +147,15 @@ def axis_title(name: str) -> str:
 def series_colour(column: str, label: str, others: dict[str, int]) -> str:
     """The colour of a line: wheel i's columns colour i − 1; any other label its own.
 
+    A line with a label of its own (``label`` is not its column: ``δ = 30°`` for
+    ``phi4_delta30_rad``) is coloured by the label, not by the wheel it belongs to.
+
     ``others`` maps the labels seen so far in the figure to their colour index (the caller
     keeps it for the whole figure, so that the same label — ``δ = 30°`` — is the same colour
     in every panel); new labels take the colours after the wheels'.
     """
     m = _WHEEL_RE.match(str(column))
-    if m and "closed_form" not in column:
+    if m and label == column and "closed_form" not in column:
         return PALETTE[(int(m[1]) - 1) % len(PALETTE)]
     if label not in others:
         others[label] = len(others)
