@@ -263,6 +263,66 @@ def test_demo_screenshot_is_not_blank(demo_page):
     assert not screenshot_is_blank(page.screenshot())
 
 
+def test_demo_titles_axis_labels_and_legends_do_not_overlap(demo_page):
+    # Issue 17: a subplot title ran into the x-axis label of the panel above, legends of
+    # 16 entries spilled over the data. Read from the drawn page: no panel title's box meets
+    # an axis title or tick label, no legend meets a plot area.
+    page, _ = demo_page
+    clashes = page.evaluate(
+        """() => {
+            const boxes = (div, sel) => Array.from(div.querySelectorAll(sel))
+                .map(e => e.getBoundingClientRect()).filter(r => r.width > 0 && r.height > 0);
+            const meet = (a, b) => a.left < b.right - 1 && b.left < a.right - 1
+                && a.top < b.bottom - 1 && b.top < a.bottom - 1;
+            const out = [];
+            document.querySelectorAll('div.plot.js-plotly-plot').forEach(div => {
+                const titles = boxes(div, '.annotation-text');
+                const labels = boxes(div, '.g-xtitle text, .g-ytitle text, .xtick text');
+                const legends = boxes(div, '.legend .bg');
+                const areas = boxes(div, '.nsewdrag');
+                titles.forEach(t => labels.forEach(l => {
+                    if (meet(t, l)) out.push(div.id + ' title');
+                }));
+                legends.forEach(g => areas.forEach(a => {
+                    if (meet(g, a)) out.push(div.id + ' legend');
+                }));
+            });
+            return out;
+        }"""
+    )
+    assert clashes == []
+
+
+def test_demo_loads_before_its_plots_and_draws_what_is_on_screen_first(demo_page):
+    # Issue 17: the load event came after 1.4 s (5.2 s under load) as the page parsed
+    # 4.8 MB of plotly.js and drew 63 figures first. Now the order is the point, not a
+    # time: the load event fires before any figure is drawn (plotly.js itself is unpacked
+    # after it); opened at a figure near the end (report.html#fig-2-21, as a link from
+    # the summary does), the figures on screen there are drawn before those above it,
+    # which are off screen. (The page's other figures are drawn later, while it is idle;
+    # the test does not wait for them.)
+    page, log = demo_page
+    seen = len(log.problems)
+    page.goto(page.url.split("#")[0] + "#fig-2-21", wait_until="load")
+    assert page.evaluate("() => document.documentElement.dataset.plotsAtLoad") == "0"
+    target = page.locator("#fig-2-21 div.plot")
+    page.wait_for_function(
+        "div => div.classList.contains('js-plotly-plot')",
+        arg=target.element_handle(),
+        timeout=RENDER_TIMEOUT_MS,
+    )
+    drawn = page.evaluate("() => window.mecanumReport.log")
+    ids = [entry["id"] for entry in drawn]
+    assert len(ids) == len(set(ids)) and target.get_attribute("id") in ids
+    # Up to the figure scrolled to, every figure drawn was near the screen: none of the
+    # figures between the top and it (fig-2-10's, halfway) came first.
+    upto = ids.index(target.get_attribute("id"))
+    assert all(entry["near"] for entry in drawn[: upto + 1])
+    assert page.locator("#fig-2-10 div.plot").first.get_attribute("id") not in ids
+    assert int(page.evaluate("() => document.documentElement.dataset.plotsTotal")) > upto + 1
+    assert log.problems[seen:] == []
+
+
 # -- mecanum report of a simulate result --------------------------------------------------------
 
 

@@ -404,8 +404,9 @@ class InteractiveFigure:
         zero = {c: b for c in used if c not in xs and (b := self._steady(c)) is not None}
         n = len(self.panels)
         path = n == 1 and self.panels[0].kind == "path"
-        ncols = 1 if n == 1 else 2
         names = [self._names(p, zero) for p in self.panels]
+        # Two panels a row, unless a legend would not fit beside its half-width axes.
+        ncols = 1 if n == 1 or not all(screen.legend_fits(lab, ncols=2) for lab in names) else 2
         boxes, height = screen.panel_boxes(
             names, ncols=ncols, row_px=PATH_HEIGHT if path else PANEL_HEIGHT, path=path
         )
@@ -525,9 +526,9 @@ class InteractiveFigure:
                 if bound == 0:
                     text += f" ≡ {value:.{PLOT_DIGITS}g}"
                 elif value == 0:
-                    text += f" = 0 (round-off: |·| ≤ {bound:.1e})"
+                    text += f" = 0 (round-off ≤ {bound:.0e})"
                 else:
-                    text += f" = {value:.{PLOT_DIGITS}g} (constant: varies by ≤ {bound:.1e})"
+                    text += f" = {value:.{PLOT_DIGITS}g} (± {bound:.0e})"
             out.append(text)
         return out
 

@@ -50,6 +50,7 @@ __all__ = [
     "PanelBox",
     "axis_title",
     "column_label",
+    "legend_fits",
     "panel_boxes",
     "pixel_lines",
     "roundoff_bound",
@@ -241,6 +242,13 @@ def _legend_px(labels: Sequence[str]) -> float:
     if len(labels) < 2:
         return 0.0
     return LEGEND_SAMPLE_PX + LEGEND_CHAR_PX * max(len(s) for s in labels)
+
+
+def legend_fits(labels: Sequence[str], *, ncols: int) -> bool:
+    """Whether a legend of these texts fits beside axes in rows of ``ncols`` panels."""
+    paper_w = PAGE_WIDTH_PX - MARGIN["l"] - MARGIN["r"]
+    col_w = (paper_w - COLUMN_GAP_PX * (ncols - 1)) / ncols
+    return _legend_px(labels) <= LEGEND_MAX_SHARE * col_w
 
 
 def panel_boxes(

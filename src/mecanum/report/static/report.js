@@ -8,8 +8,8 @@
  * plotly.js comes gzipped (window.mecanumPlotlyGzip, base64): it is unpacked with the
  * browser's DecompressionStream after the page has loaded, so that neither its 4.8 MB nor
  * any figure delays the page. Figures are drawn lazily, one at a time and never before the
- * load event: first those on or near the screen (an IntersectionObserver puts a figure
- * first when it scrolls near), then the others while the browser is idle. When all are
+ * load event: first those on or near the screen (a figure scrolled near goes first), then
+ * the others while the browser is idle. When all are
  * drawn, <html data-plots-rendered="N"> says how many; window.mecanumReport.log lists the
  * figures in the order they were drawn, each with whether it was near the screen then.
  */
@@ -18,7 +18,7 @@
 
   var CONFIG = { responsive: true, displaylogo: false, scrollZoom: false };
   var root = document.documentElement;
-  var state = { log: [], plotsAtLoad: null, loaded: false, near: new Set(), done: new Set() };
+  var state = { log: [], plotsAtLoad: null, loaded: false, done: new Set() };
   window.mecanumReport = state;
 
   function traces(spec) {
@@ -71,17 +71,11 @@
       root.setAttribute("data-plots-rendered", "0");
       return;
     }
-    if ("IntersectionObserver" in window) {
-      var watch = new IntersectionObserver(
-        function (entries) {
-          entries.forEach(function (e) {
-            if (e.isIntersecting) state.near.add(e.target);
-            else state.near.delete(e.target);
-          });
-        },
-        { rootMargin: "100% 0px 100% 0px" }
-      );
-      divs.forEach(function (d) { watch.observe(d); });
+    // Near the screen: within a screen's height above or below it (read when a figure is
+    // chosen, so a scroll puts the figures it brings near first).
+    function near(div) {
+      var r = div.getBoundingClientRect(), h = window.innerHeight || 800;
+      return r.bottom > -h && r.top < 2 * h;
     }
     var busy = false;
     function next() {
@@ -91,16 +85,16 @@
         root.setAttribute("data-plots-rendered", String(state.done.size));
         return;
       }
-      var near = pending.filter(function (d) { return state.near.has(d); });
-      var div = near.length ? near[0] : pending[0];
+      var close = pending.filter(near);
+      var div = close.length ? close[0] : pending[0];
       busy = true;
       var spec = JSON.parse(document.getElementById(div.getAttribute("data-spec")).textContent);
-      state.log.push({ id: div.id, near: near.length > 0 });
+      state.log.push({ id: div.id, near: close.length > 0 });
       window.Plotly.newPlot(div, traces(spec), spec.layout, CONFIG).then(function () {
         state.done.add(div);
         busy = false;
         // Near figures at once; the others when the browser has nothing else to do.
-        var more = divs.some(function (d) { return !state.done.has(d) && state.near.has(d); });
+        var more = divs.some(function (d) { return !state.done.has(d) && near(d); });
         if (more || !window.requestIdleCallback) window.setTimeout(next, 0);
         else window.requestIdleCallback(next, { timeout: 500 });
       });
