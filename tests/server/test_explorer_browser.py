@@ -174,3 +174,150 @@ def test_the_rollers_are_drawn_along_the_roller_axis_of_the_conventions(url):
         # A segment has no direction: compare the axes by their cross product.
         assert abs(cross(drawn, expected)) < DIRECTION, (i, drawn, expected)
         assert abs(cross(plotted, expected)) < DIRECTION, (i, plotted, expected)
+
+
+# -- the user's robot: a file, six wheels, wheels added and removed, masses, motor ----------
+
+#: A six-wheel Mecanum robot as a user writes its file: three axles 0.2 m apart, the
+#: rollers of each side alternating (an X seen from above on each pair), a chassis and a
+#: motor (the competition robot's REV NEO at 12:1).
+SIX_WHEELS = [(0.2, 0.2, 45), (0.2, -0.2, -45), (0.0, 0.2, -45), (0.0, -0.2, 45),
+              (-0.2, 0.2, 45), (-0.2, -0.2, -45)]  # fmt: skip
+
+
+def six_wheel_toml() -> str:
+    wheels = "".join(
+        f'[[wheels]]\nname = "w{i + 1}"\nx_m = {x}\ny_m = {y}\nradius_m = 0.05\n'
+        f"roller_angle_deg = {d}\nmass_kg = 0.4\n"
+        for i, (x, y, d) in enumerate(SIX_WHEELS)
+    )
+    motor = "\n".join(f"{k} = {v!r}" for k, v in preset_robot("competition")["motor"].items())
+    return (
+        'schema_version = 1\nname = "hexa"\n[body]\nmass_kg = 20.0\ninertia_kg_m2 = 0.6\n'
+        f"{wheels}[motor]\n{motor}\n"
+    )
+
+
+def _api(robot, trajectory=("0.1*t", "0.05*sin(t)", "0")) -> dict:
+    x, y, psi = trajectory
+    return explore(
+        {"robot": robot, "trajectory": {"x": x, "y": y, "psi": psi}, "t_end_s": 10, "dt_s": 0.02}
+    )
+
+
+def _plotted(page, plot_id: str) -> list[list[float]]:
+    return page.evaluate(
+        f"Array.from(document.getElementById('{plot_id}').data, tr => Array.from(tr.y))"
+    )
+
+
+def _edit(page, selector: str, value: str) -> None:
+    answers = page.evaluate("window.explorer.answers")
+    page.fill(selector, value)
+    wait_answers(page, answers + 1)
+
+
+def _click(page, selector: str) -> None:
+    answers = page.evaluate("window.explorer.answers")
+    page.click(selector)
+    wait_answers(page, answers + 1)
+
+
+def test_the_explorer_takes_a_robot_file_and_a_six_wheel_robot(url, tmp_path):
+    from mecanum.server import robot_file
+
+    path = tmp_path / "hexa.toml"
+    path.write_text(six_wheel_toml(), encoding="utf-8")
+    hexa = robot_file({"name": "hexa.toml", "text": path.read_text(encoding="utf-8")})["robot"]
+    with open_page(url, record_canvas=True) as (page, log):
+        wait_answers(page, 1)
+        # Kiwi, a robot without [body]: its note beside the plot, and the robot drawn as
+        # the triangle of its wheel centres, not a box.
+        page.select_option("#preset", "kiwi")
+        page.wait_for_function(
+            "window.explorer.answer && window.explorer.answer.robot.name === 'kiwi'",
+            timeout=REACT_MS,
+        )
+        note = page.locator("#torques-note")
+        assert note.is_visible() and note.inner_text().startswith("no torques")
+        assert page.locator("#plot-torques").is_hidden()
+        strokes = canvas_strokes(
+            page,
+            "#anim-canvas",
+            "canvas => { const s = document.getElementById('anim-scrub');"
+            " s.value = '0'; s.dispatchEvent(new Event('input')); }",
+        )
+        body = [s["subpaths"] for s in strokes if s["style"] == "#3c5aa0" and s["width"] == 2]
+        assert len(body[0][0]) == 4  # a closed triangle: three corners and the first again
+        # Back to a robot with a body: no stale message over its valid plot.
+        page.select_option("#preset", "thesis")
+        page.wait_for_function(
+            "window.explorer.answer && window.explorer.answer.torques !== null", timeout=REACT_MS
+        )
+        assert note.is_hidden() and page.locator("#plot-torques").is_visible()
+        assert "no torques" not in page.locator("#plot-torques").inner_text()
+        assert page.locator("#plot-torques .main-svg").count() > 0
+
+        # The user's six-wheel robot file: six rows, six lines, the API's rates and torques.
+        answers = page.evaluate("window.explorer.answers")
+        page.set_input_files("#robot-file", str(path))
+        wait_answers(page, answers + 1)
+        page.wait_for_function(
+            "window.explorer.answer && window.explorer.answer.robot.name === 'hexa'",
+            timeout=REACT_MS,
+        )
+        assert page.locator("#wheels tbody tr").count() == 6
+        assert "hexa.toml" in page.locator("#robot-name").inner_text()
+        expected = _api(hexa)
+        assert _plotted(page, "plot-rates") == expected["wheel_rates"]
+        assert _plotted(page, "plot-torques") == expected["torques"]
+        assert len(expected["wheel_rates"]) == 6
+        strokes = canvas_strokes(
+            page,
+            "#anim-canvas",
+            "canvas => { const s = document.getElementById('anim-scrub');"
+            " s.value = '0'; s.dispatchEvent(new Event('input')); }",
+        )
+        assert len([s for s in strokes if s["style"] == ROLLER_STYLE]) == 6
+
+        # Remove wheel 3, then add one back: five, then six wheels, each the API's answer.
+        _click(page, "#remove-wheel-3")
+        assert page.locator("#wheels tbody tr").count() == 5
+        five = dict(hexa, wheels=[w for i, w in enumerate(hexa["wheels"]) if i != 2])
+        assert _plotted(page, "plot-rates") == _api(five)["wheel_rates"]
+        _click(page, "#add-wheel")
+        assert page.locator("#wheels tbody tr").count() == 6
+        # The new wheel: a copy of the last, three radii behind the rearmost wheel.
+        added = page.evaluate("window.explorer.answer.robot.wheels[5]")
+        last = five["wheels"][-1]
+        assert added["x_m"] == -0.2 - 3 * last["radius_m"] and added["y_m"] == last["y_m"]
+        six = dict(five, wheels=[*five["wheels"], dict(last, name="wheel6", x_m=added["x_m"])])
+        assert _plotted(page, "plot-rates") == _api(six)["wheel_rates"]
+
+        # Edit a heading, a mass and the motor: each answer is the API's for the edit.
+        _edit(page, "#wheel-1-heading_deg", "10")
+        _edit(page, "#body-mass_kg", "30")
+        _edit(page, "#motor-gear_ratio", "20")
+        robot = page.evaluate("window.explorer.answer.robot")
+        assert robot["wheels"][0]["heading_deg"] == 10
+        assert robot["body"]["mass_kg"] == 30 and robot["motor"]["gear_ratio"] == 20
+        edited = _api(robot)
+        assert _plotted(page, "plot-rates") == edited["wheel_rates"]
+        assert _plotted(page, "plot-torques") == edited["torques"]
+        assert f"peak voltage {edited['summary']['peak_voltage_V']:.4g}" in page.locator(
+            "#status"
+        ).inner_text().replace("e+", "e")
+        assert page.locator("#errors").is_hidden()
+
+        # A bad file: its messages, naming the file and the key; the robot stays.
+        bad = tmp_path / "bad.toml"
+        bad.write_text(six_wheel_toml().replace("radius_m = 0.05", "radius_m = -0.05", 1))
+        answers = page.evaluate("window.explorer.answers")
+        page.set_input_files("#robot-file", str(bad))
+        wait_answers(page, answers + 1)
+        errors = page.locator("#errors").inner_text()
+        assert "bad.toml: wheels[1] (w1): radius_m must be > 0, got -0.05" in errors
+        assert page.locator("#wheels tbody tr").count() == 6
+        assert log.problems == [
+            "Failed to load resource: the server responded with a status of 400 (Bad Request)"
+        ]

@@ -36,7 +36,7 @@ import numpy as np
 
 from mecanum.errors import InputError
 
-__all__ = ["DEFAULT_LIMITS", "Limits", "RequestError", "explore", "preset_robot"]
+__all__ = ["DEFAULT_LIMITS", "Limits", "RequestError", "explore", "preset_robot", "robot_file"]
 
 #: Keys a request may have.
 _REQUEST_KEYS = ("robot", "trajectory", "t_end_s", "dt_s")
@@ -110,6 +110,66 @@ def preset_robot(name: str) -> dict[str, Any]:
         return robot_to_dict(preset(name))
     except InputError as exc:
         raise RequestError([str(exc)]) from None
+
+
+#: What a robot file's name may be in a request: a base name (it names no file on the server;
+#: it only starts the file's messages, as the command line's file name does).
+_FILE_NAME_CHARS = 120
+
+
+def robot_file(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
+    """A robot file the page read from the user's disk, as the dictionary the page edits.
+
+    ``request`` is ``{"name": "my_robot.toml", "text": "<the file's TOML>"}``: the text is
+    read by the command line's reader (:func:`~mecanum.io.robot_file.parse_robot_toml`), so
+    it gets the same messages, each starting with the file's name. The name names no file
+    on the server: only its last path part is kept, for the messages.
+
+    Returns
+    -------
+    dict
+        ``{"robot": robot-file dictionary}``.
+
+    Raises
+    ------
+    RequestError
+        A request that is not such an object, or every problem of the file.
+
+    Examples
+    --------
+    >>> text = 'schema_version = 1\nname = "tri"\n' + "".join(
+    ...     f'[[wheels]]\nx_m = {x}\ny_m = {y}\nradius_m = 0.03\nroller_angle_deg = 90\n'
+    ...     f"heading_deg = {h}\n" for x, y, h in ((0.1, 0, 90), (-0.05, 0.087, 210),
+    ...                                           (-0.05, -0.087, 330)))
+    >>> robot = robot_file({"name": "tri.toml", "text": text})["robot"]
+    >>> [w["heading_deg"] for w in robot["wheels"]]
+    [90.0, 210.0, 330.0]
+    """
+    from mecanum.io.robot_file import parse_robot_toml, robot_to_dict
+
+    if not isinstance(request, dict) or set(request) != {"name", "text"}:
+        raise RequestError(['a robot file request is {"name": "<file name>", "text": "<TOML>"}'])
+    name, text = request["name"], request["text"]
+    if not isinstance(name, str) or not isinstance(text, str):
+        raise RequestError(["the robot file's name and text must be texts"])
+    base = name.replace("\\", "/").rsplit("/", 1)[-1].strip() or "robot file"
+    base = base[:_FILE_NAME_CHARS]
+    if len(text.encode("utf-8")) > limits.max_body_bytes:
+        raise RequestError([f"{base}: the file is larger than {limits.max_body_bytes} bytes"])
+    try:
+        robot = parse_robot_toml(text, source=base)
+    except InputError as exc:
+        raise RequestError(getattr(exc, "problems", None) or str(exc).splitlines()) from None
+    return {"robot": robot_to_dict(robot)}
+
+
+def _outline(robot) -> dict[str, Any]:
+    """The robot as the page draws it, body frame [m] (:func:`mecanum.plotting.robot_outline`):
+    the polygon through the wheel centres, each wheel along its rolling direction and its
+    ground roller's axis (``docs/conventions.md``) — a kiwi is a triangle, not a box."""
+    from mecanum.plotting import robot_outline
+
+    return {k: np.asarray(v).tolist() for k, v in robot_outline(robot).items()}
 
 
 def _number(value: Any, key: str, problems: list[str]) -> float | None:
@@ -246,7 +306,9 @@ def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
     dict
         JSON-ready: ``t``, ``pose`` (x, y, psi lists), ``wheel_rates`` (one list per wheel),
         ``torques``/``voltages``/``currents`` (lists per wheel, or None), ``robot`` (the
-        robot dict as understood), ``notes``, ``summary`` (peaks), ``elapsed_s``.
+        robot dict as understood), ``outline`` (body, wheels, rollers in the body frame,
+        :func:`mecanum.plotting.robot_outline`), ``notes``, ``summary`` (peaks),
+        ``elapsed_s``.
 
     Raises
     ------
@@ -304,6 +366,7 @@ def explore(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
         "voltages": per_wheel(voltages),
         "currents": per_wheel(currents),
         "robot": robot_to_dict(robot),
+        "outline": _outline(robot),
         "notes": notes,
         "summary": summary,
         "elapsed_s": time.monotonic() - started,

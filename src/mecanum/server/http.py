@@ -8,6 +8,8 @@ Routes:
 * ``GET /api/presets`` — the preset names; ``GET /api/preset?name=N`` — a preset as the
   robot-file dictionary the page edits.
 * ``POST /api/explore`` — a request of :mod:`mecanum.server.api` → its answer.
+* ``POST /api/robot`` — ``{"name", "text"}`` of a robot file the page read from the
+  user's disk → the robot-file dictionary (:func:`~mecanum.server.api.robot_file`).
 * ``GET /api/health`` — ``{"ok": true}``.
 
 Answers are JSON; a bad request gets 400 with ``{"errors": [...]}`` in the command
@@ -42,7 +44,14 @@ from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
 from mecanum.errors import InputError
-from mecanum.server.api import DEFAULT_LIMITS, Limits, RequestError, explore, preset_robot
+from mecanum.server.api import (
+    DEFAULT_LIMITS,
+    Limits,
+    RequestError,
+    explore,
+    preset_robot,
+    robot_file,
+)
 
 __all__ = ["ExplorerServer", "make_server"]
 
@@ -145,6 +154,10 @@ def make_server(host: str = "127.0.0.1", port: int = 8765, **options: Any) -> Ex
         ) from None
 
 
+#: The POST routes and what answers them (a request dict and the limits → the answer).
+_POST_ROUTES = {"/api/explore": explore, "/api/robot": robot_file}
+
+
 class _Handler(BaseHTTPRequestHandler):
     server: ExplorerServer
     protocol_version = "HTTP/1.1"
@@ -200,8 +213,8 @@ class _Handler(BaseHTTPRequestHandler):
                 self._json(HTTPStatus.OK, preset_robot(names[0]))
             except RequestError as exc:
                 self._errors(HTTPStatus.BAD_REQUEST, exc.problems)
-        elif url.path == "/api/explore":
-            self._errors(HTTPStatus.METHOD_NOT_ALLOWED, ["POST a JSON request to /api/explore"])
+        elif url.path in _POST_ROUTES:
+            self._errors(HTTPStatus.METHOD_NOT_ALLOWED, [f"POST a JSON request to {url.path}"])
         else:
             self._errors(HTTPStatus.NOT_FOUND, [f"no such page: {url.path}"])
 
@@ -209,7 +222,7 @@ class _Handler(BaseHTTPRequestHandler):
 
     def do_POST(self) -> None:
         url = urlsplit(self.path)
-        if url.path != "/api/explore":
+        if url.path not in _POST_ROUTES:
             known = url.path in (
                 "/",
                 "/static/plotly.min.js",
@@ -219,7 +232,7 @@ class _Handler(BaseHTTPRequestHandler):
             )
             self._errors(
                 HTTPStatus.METHOD_NOT_ALLOWED if known else HTTPStatus.NOT_FOUND,
-                [f"no POST route {url.path}; POST requests go to /api/explore"],
+                [f"no POST route {url.path}; POST requests go to /api/explore or /api/robot"],
             )
             return
         body = self._read_body()
@@ -236,8 +249,9 @@ class _Handler(BaseHTTPRequestHandler):
                 [f"the server is busy; no computation slot within {self.server.queue_seconds:g} s"],
             )
             return
+        compute = _POST_ROUTES[url.path]
         try:
-            answer = explore(request, self.server.limits)
+            answer = compute(request, self.server.limits)
         except RequestError as exc:
             self._errors(HTTPStatus.BAD_REQUEST, exc.problems)
             return

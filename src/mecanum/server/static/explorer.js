@@ -1,10 +1,13 @@
-// The explorer page: edits a robot dictionary and a trajectory, asks the server, draws.
+// The explorer page: edits a robot dictionary (a preset's or the user's robot file's: wheels
+// added and removed, layout, headings, roller angles, masses, motor) and a trajectory, asks
+// the server, draws.
 // Everything is computed on the server (POST /api/explore); this script only collects the
 // inputs, shows the answer (plotly plots, a canvas animation) and the server's messages.
 "use strict";
 
 const explorer = {
   robot: null,        // the robot-file dictionary being edited
+  source: null,       // the robot file it came from (its name), or null for a preset
   answer: null,       // the last good answer
   requests: 0,        // requests sent
   answers: 0,         // answers shown (good or error)
@@ -34,6 +37,26 @@ async function getJSON(url) {
 
 // -- inputs ------------------------------------------------------------------------------
 
+// The wheel keys the table edits; the other keys of a wheel (inertias, its own motor) are
+// kept as the robot had them.
+const WHEEL_KEYS = ["x_m", "y_m", "radius_m", "roller_angle_deg", "heading_deg", "mass_kg"];
+const BODY_KEYS = ["mass_kg", "inertia_kg_m2"];
+// A motor to start from when the robot has none: the thesis' Maxon DCX 16 S (datasheet).
+const MOTOR_TEMPLATE = {
+  nominal_voltage_V: 6.0, nominal_torque_Nm: 0.00404, nominal_speed_rad_s: 506.8,
+  stall_torque_Nm: 0.0105, gear_ratio: 1.0, efficiency: 1.0,
+};
+
+function input(id, value, dataset) {
+  const el = document.createElement("input");
+  el.id = id;
+  el.value = value === undefined || value === null ? "" : String(value);
+  el.spellcheck = false;
+  Object.assign(el.dataset, dataset || {});
+  el.addEventListener("input", schedule);
+  return el;
+}
+
 function wheelTable() {
   const body = $("wheels").querySelector("tbody");
   body.textContent = "";
@@ -43,20 +66,55 @@ function wheelTable() {
     name.textContent = `${i + 1}`;
     name.title = w.name || "";
     tr.appendChild(name);
-    for (const key of ["x_m", "y_m", "radius_m", "roller_angle_deg"]) {
+    for (const key of WHEEL_KEYS) {
       const td = document.createElement("td");
-      const input = document.createElement("input");
-      input.value = String(w[key]);
-      input.dataset.wheel = String(i);
-      input.dataset.key = key;
-      input.id = `wheel-${i + 1}-${key}`;
-      input.spellcheck = false;
-      input.addEventListener("input", schedule);
-      td.appendChild(input);
+      td.appendChild(input(`wheel-${i + 1}-${key}`, w[key] === undefined ? 0 : w[key],
+                           { wheel: String(i), key }));
       tr.appendChild(td);
     }
+    const td = document.createElement("td");
+    const remove = document.createElement("button");
+    remove.type = "button";
+    remove.id = `remove-wheel-${i + 1}`;
+    remove.className = "remove-wheel";
+    remove.textContent = "remove";
+    remove.title = `remove wheel ${i + 1}`;
+    remove.addEventListener("click", () => removeWheel(i));
+    td.appendChild(remove);
+    tr.appendChild(td);
     body.appendChild(tr);
   });
+}
+
+function bodyFields() {
+  const b = explorer.robot.body || {};
+  for (const key of BODY_KEYS) $(`body-${key}`).value = b[key] === undefined ? "" : String(b[key]);
+}
+
+function motorFields() {
+  const box = $("motor-fields");
+  box.textContent = "";
+  const m = explorer.robot.motor;
+  $("motor-toggle").textContent = m ? "remove the motor" : "add a motor";
+  if (!m) {
+    box.textContent = "no motor: torques without voltages";
+    return;
+  }
+  for (const [key, value] of Object.entries(m)) {
+    const label = document.createElement("label");
+    label.textContent = key + " ";
+    label.appendChild(input(`motor-${key}`, value, { motorKey: key }));
+    box.appendChild(label);
+  }
+}
+
+function showRobot() {
+  wheelTable();
+  bodyFields();
+  motorFields();
+  $("robot-name").textContent =
+    `${explorer.robot.name || "robot"}: ${explorer.robot.wheels.length} wheels` +
+    (explorer.source ? ` (from ${explorer.source})` : "");
 }
 
 // A number typed in a field goes to the server as a number; anything else as the text
@@ -69,17 +127,85 @@ function fieldValue(text) {
   return text;
 }
 
-function request() {
+// The robot as the inputs say: the loaded robot with the table's, body's and motor's edits.
+function collect() {
   const robot = JSON.parse(JSON.stringify(explorer.robot));
-  document.querySelectorAll("#wheels input").forEach((input) => {
-    robot.wheels[Number(input.dataset.wheel)][input.dataset.key] = fieldValue(input.value);
+  document.querySelectorAll("#wheels input").forEach((el) => {
+    robot.wheels[Number(el.dataset.wheel)][el.dataset.key] = fieldValue(el.value);
   });
+  const typed = BODY_KEYS.filter((k) => $(`body-${k}`).value.trim() !== "");
+  if (typed.length === 0) {
+    delete robot.body;
+  } else {
+    robot.body = Object.assign({}, robot.body || {});
+    for (const k of BODY_KEYS) robot.body[k] = fieldValue($(`body-${k}`).value);
+  }
+  if (robot.motor) {
+    document.querySelectorAll("#motor-fields input").forEach((el) => {
+      robot.motor[el.dataset.motorKey] = fieldValue(el.value);
+    });
+  }
+  return robot;
+}
+
+function request() {
   return {
-    robot,
+    robot: collect(),
     trajectory: { x: $("traj-x").value, y: $("traj-y").value, psi: $("traj-psi").value },
     t_end_s: fieldValue($("t-end").value),
     dt_s: fieldValue($("dt").value),
   };
+}
+
+function addWheel() {
+  explorer.robot = collect();
+  const wheels = explorer.robot.wheels;
+  // A copy of the last wheel, three radii behind the rearmost wheel: move it where it belongs.
+  const last = wheels[wheels.length - 1] || { y_m: 0, radius_m: 0.03, roller_angle_deg: 45 };
+  const copy = Object.assign({}, last);
+  const xs = wheels.map((w) => w.x_m).filter((x) => typeof x === "number");
+  const r = typeof last.radius_m === "number" ? last.radius_m : 0.03;
+  copy.name = `wheel${wheels.length + 1}`;
+  copy.x_m = (xs.length ? Math.min(...xs) : 0) - 3 * r;
+  wheels.push(copy);
+  showRobot();
+  schedule();
+}
+
+function removeWheel(i) {
+  explorer.robot = collect();
+  explorer.robot.wheels.splice(i, 1);
+  showRobot();
+  schedule();
+}
+
+function toggleMotor() {
+  explorer.robot = collect();
+  if (explorer.robot.motor) delete explorer.robot.motor;
+  else explorer.robot.motor = Object.assign({}, MOTOR_TEMPLATE);
+  motorFields();
+  schedule();
+}
+
+async function loadRobotFile(file) {
+  const text = await file.text();
+  const r = await fetch("/api/robot", {
+    method: "POST",
+    headers: { "Content-Type": "application/json" },
+    body: JSON.stringify({ name: file.name, text }),
+  });
+  const data = await r.json();
+  explorer.answers += 1;
+  if (!r.ok) {
+    showErrors(data.errors || [`HTTP ${r.status}`]);
+    setStatus(`${file.name}: not loaded; the plots show the last valid input`);
+    return;
+  }
+  explorer.robot = data.robot;
+  explorer.source = file.name;
+  $("preset").value = "";
+  showRobot();
+  await update();
 }
 
 let timer = null;
@@ -147,11 +273,20 @@ function plot(id, title, unit, series, t) {
 
 function draw(data) {
   plot("plot-rates", "Wheel rates φ̇ᵢ (inverse kinematics)", "rad/s", data.wheel_rates, data.t);
+  // The note of a robot without torques lives beside the plot, never inside it: a later
+  // answer with torques hides it (it used to stay over the new plot, doubled).
+  const note = $("torques-note");
   if (data.torques) {
+    note.hidden = true;
+    note.textContent = "";
+    $("plot-torques").hidden = false;
     plot("plot-torques", "Wheel torques Mᵢ (minimum Σ M²)", "N·m", data.torques, data.t);
   } else {
     Plotly.purge($("plot-torques"));
-    $("plot-torques").textContent = "no torques: " + data.notes.join("; ");
+    $("plot-torques").hidden = true;
+    note.hidden = false;
+    note.textContent = data.notes.filter((n) => n.startsWith("no torques")).join("; ") ||
+      "no torques for this robot";
   }
   const scrub = $("anim-scrub");
   scrub.max = String(data.t.length - 1);
@@ -185,47 +320,43 @@ function render() {
 
   const psi = data.pose.psi[k], c = Math.cos(psi), s = Math.sin(psi);
   const world = (bx, by) => [xs[k] + c * bx - s * by, ys[k] + s * bx + c * by];
-  // Chassis: the box around the wheel centres.
-  const bx = wheels.map((w) => w.x_m), by = wheels.map((w) => w.y_m);
-  const corners = [[Math.max(...bx), Math.max(...by)], [Math.min(...bx), Math.max(...by)],
-                   [Math.min(...bx), Math.min(...by)], [Math.max(...bx), Math.min(...by)]];
+  const poly = (pts, close) => {
+    ctx.beginPath();
+    pts.forEach(([a, b], i) => {
+      const [wx, wy] = world(a, b);
+      i ? ctx.lineTo(px(wx), py(wy)) : ctx.moveTo(px(wx), py(wy));
+    });
+    if (close) ctx.closePath();
+  };
+  // The robot as mecanum.plotting.robot_outline draws it (the server sends it): the
+  // polygon through the wheel centres — a triangle for a kiwi —, each wheel along its
+  // rolling direction (its heading), each ground roller along s = (sin θ, −cos θ),
+  // θ = heading + δ (docs/conventions.md).
+  const outline = data.outline;
   ctx.fillStyle = "rgba(60, 90, 160, 0.12)"; ctx.strokeStyle = "#3c5aa0"; ctx.lineWidth = 2;
-  ctx.beginPath();
-  corners.forEach(([a, b], i) => {
-    const [wx, wy] = world(a, b);
-    i ? ctx.lineTo(px(wx), py(wy)) : ctx.moveTo(px(wx), py(wy));
-  });
-  ctx.closePath(); ctx.fill(); ctx.stroke();
-  // Heading mark.
-  const [hx, hy] = world(Math.max(...bx), 0);
+  poly(outline.body, true); ctx.fill(); ctx.stroke();
+  // Heading mark: G to the front of the outline.
+  const front = Math.max(...outline.body.map((p) => p[0]));
+  const [hx, hy] = world(front, 0);
   ctx.beginPath(); ctx.moveTo(px(xs[k]), py(ys[k])); ctx.lineTo(px(hx), py(hy)); ctx.stroke();
 
   const peak = Math.max(1e-12, ...data.wheel_rates.map((r) => Math.max(...r.map(Math.abs))));
   wheels.forEach((w, i) => {
     const h = ((w.heading_deg || 0) * Math.PI) / 180;
-    const ex = [Math.cos(h), Math.sin(h)], ey = [-Math.sin(h), Math.cos(h)];  // rolling, axle
     // At least a few pixels, so that the wheels of a small robot on a long path show.
-    const R = Math.max(w.radius_m, 6 / scale), half = Math.max(0.35 * w.radius_m, 3 / scale);
-    const pt = (a, b) => world(w.x_m + a * ex[0] + b * ey[0], w.y_m + a * ex[1] + b * ey[1]);
-    ctx.fillStyle = "#445"; ctx.beginPath();
-    [[R, half], [-R, half], [-R, -half], [R, -half]].forEach(([a, b], j) => {
-      const [wx, wy] = pt(a, b);
-      j ? ctx.lineTo(px(wx), py(wy)) : ctx.moveTo(px(wx), py(wy));
-    });
-    ctx.closePath(); ctx.fill();
-    // Roller direction: the axis of the roller in ground contact, at δ from the axle,
-    // s = sin δ · e1 − cos δ · e2 (docs/conventions.md; mecanum.plotting.robot_outline).
-    const d = (w.roller_angle_deg * Math.PI) / 180;
-    const ra = Math.sin(d), rb = -Math.cos(d);  // s in (rolling e1, axle e2) axes
-    const L = 0.9 * Math.min(R / Math.max(Math.abs(ra), 1e-9), half / Math.max(Math.abs(rb), 1e-9));
-    const [r0x, r0y] = pt(-L * ra, -L * rb);
-    const [r1x, r1y] = pt(L * ra, L * rb);
+    const grow = Math.max(1, 6 / (scale * w.radius_m));
+    const cx0 = w.x_m, cy0 = w.y_m;
+    const scaled = (p) => [cx0 + grow * (p[0] - cx0), cy0 + grow * (p[1] - cy0)];
+    ctx.fillStyle = "#445";
+    poly(outline.wheels[i].map(scaled), true); ctx.fill();
     ctx.strokeStyle = "#eee"; ctx.lineWidth = 1.5;
-    ctx.beginPath(); ctx.moveTo(px(r0x), py(r0y)); ctx.lineTo(px(r1x), py(r1y)); ctx.stroke();
+    poly(outline.rollers[i].map(scaled), false); ctx.stroke();
     // Wheel-rate arrow along the rolling direction, length by |rate| / peak.
+    const R = grow * w.radius_m;
     const rate = data.wheel_rates[i][k];
     const len = (2.5 * R * rate) / peak;
-    const [ax, ay] = pt(0, 0), [bx2, by2] = pt(len, 0);
+    const [ax, ay] = world(cx0, cy0);
+    const [bx2, by2] = world(cx0 + len * Math.cos(h), cy0 + len * Math.sin(h));
     ctx.strokeStyle = COLORS[i % COLORS.length]; ctx.lineWidth = 3;
     ctx.beginPath(); ctx.moveTo(px(ax), py(ay)); ctx.lineTo(px(bx2), py(by2)); ctx.stroke();
   });
@@ -259,7 +390,9 @@ function togglePlay() {
 
 async function choosePreset(name) {
   explorer.robot = await getJSON(`/api/preset?name=${encodeURIComponent(name)}`);
-  wheelTable();
+  explorer.source = null;
+  $("robot-file").value = "";
+  showRobot();
   await update();
 }
 
@@ -271,7 +404,14 @@ async function start() {
     o.value = p; o.textContent = p;
     select.appendChild(o);
   });
-  select.addEventListener("change", () => choosePreset(select.value));
+  select.addEventListener("change", () => { if (select.value) choosePreset(select.value); });
+  $("robot-file").addEventListener("change", (e) => {
+    const file = e.target.files[0];
+    if (file) loadRobotFile(file).catch((err) => showErrors([String(err)]));
+  });
+  $("add-wheel").addEventListener("click", addWheel);
+  $("motor-toggle").addEventListener("click", toggleMotor);
+  for (const key of BODY_KEYS) $(`body-${key}`).addEventListener("input", schedule);
   for (const id of ["traj-x", "traj-y", "traj-psi", "t-end", "dt"]) {
     $(id).addEventListener("input", schedule);
   }
