@@ -118,7 +118,7 @@ _FILE_NAME_CHARS = 120
 
 
 def robot_file(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
-    """A robot file the page read from the user's disk, as the dictionary the page edits.
+    r"""A robot file the page read from the user's disk, as the dictionary the page edits.
 
     ``request`` is ``{"name": "my_robot.toml", "text": "<the file's TOML>"}``: the text is
     read by the command line's reader (:func:`~mecanum.io.robot_file.parse_robot_toml`), so
@@ -138,9 +138,9 @@ def robot_file(request: Any, limits: Limits = DEFAULT_LIMITS) -> dict[str, Any]:
     Examples
     --------
     >>> text = 'schema_version = 1\nname = "tri"\n' + "".join(
-    ...     f'[[wheels]]\nx_m = {x}\ny_m = {y}\nradius_m = 0.03\nroller_angle_deg = 90\n'
-    ...     f"heading_deg = {h}\n" for x, y, h in ((0.1, 0, 90), (-0.05, 0.087, 210),
-    ...                                           (-0.05, -0.087, 330)))
+    ...     f'[[wheels]]\nname = "w{h}"\nx_m = {x}\ny_m = {y}\nradius_m = 0.03\n'
+    ...     f"roller_angle_deg = 90\nheading_deg = {h}\n"
+    ...     for x, y, h in ((0.1, 0, 90), (-0.05, 0.087, 210), (-0.05, -0.087, 330)))
     >>> robot = robot_file({"name": "tri.toml", "text": text})["robot"]
     >>> [w["heading_deg"] for w in robot["wheels"]]
     [90.0, 210.0, 330.0]
