@@ -1,12 +1,15 @@
 """A self-contained, offline HTML report assembled from sections.
 
 A :class:`Report` is a list of sections, each with a title, paragraphs, figures
-(PNG bytes, inlined as ``data:`` URIs), tables, links to local files and, optionally,
+(PNG bytes, inlined as ``data:`` URIs — or, where the section draws the same figure
+interactively and the PNG is a file beside the page, linked unless ``embed_png``),
+tables (whose cells may link to a section), links to local files and, optionally,
 interactive plotly figures and robot animations (:mod:`mecanum.report.interactive`);
 later parts of the project (dynamics, allocation, trailers, verification) append their
 own sections. :meth:`Report.render` returns one HTML page with its style sheet and
 scripts inline and no external resource at all (no CDN, no web fonts): plotly.js is
-read from the installed ``plotly`` package, our scripts from
+read from the installed ``plotly`` package and inlined gzipped (``report.js`` unpacks it
+after the page has loaded, then draws the figures lazily), our scripts from
 ``mecanum/report/static/``; so it opens anywhere, offline, and can be mailed as one
 file. A page without interactive parts has no script at all. With interactive figures
 but without ``plotly`` installed the page says it is static and shows the PNGs. All
