@@ -121,12 +121,12 @@ def test_roundoff_is_drawn_flat_with_its_bound():
     psi = traces["psi_rad"]
     assert psi["zero_bound"] == pytest.approx(np.abs(cols["psi_rad"]).max())
     assert set(json.loads(data["psi_rad"])) == {0.0}
-    assert psi["name"] == "ψ = 0 (round-off ≤ 1e-16)"
+    assert psi["name"] == "ψ = 0 ± 1e-16"
     current = traces["I1_A"]
     assert set(json.loads(data["I1_A"])) == {float(np.median(cols["I1_A"]))}
     assert current["zero_bound"] == pytest.approx(np.ptp(cols["I1_A"]))
     # The panel of one line says what it is on its axis, and the constant with its bound.
-    assert spec["layout"]["yaxis3"]["title"]["text"].startswith("I1 = 0.631539 (± ")
+    assert spec["layout"]["yaxis3"]["title"]["text"].startswith("I1 = 0.631539 ± ")
     # A real signal far above round-off is drawn as it is.
     assert "zero_bound" not in traces["phi1_rad"] and "zero_bound" not in traces["x_m"]
 
@@ -182,7 +182,7 @@ def test_the_same_label_has_the_same_colour_in_adjacent_panels(demo_build):
     by_name: dict[str, set[str]] = {}
     for tr in spec["traces"]:
         # φ4 does not turn at 45° (Table 2.1): that line is drawn as zero, named so.
-        label = tr["name"].split(" = 0 (round-off ≤")[0]
+        label = tr["name"].split(" = 0 ± ")[0]
         by_name.setdefault(label, set()).add(tr["line"]["color"])
     assert set(by_name) == {"δ = 10°", "δ = 30°", "δ = 45°", "δ = 60°"}
     assert all(len(c) == 1 for c in by_name.values())

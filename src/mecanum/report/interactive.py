@@ -517,18 +517,24 @@ class InteractiveFigure:
 
     @staticmethod
     def _names(panel: PlotSpec, zero: Mapping[str, tuple[float, float]]) -> list[str]:
-        """The legend text of each line: its label, and for a flat line its value and bound."""
+        """The legend text of each line: its label, and for a flat line its value ± bound.
+
+        A run prefix all of a panel's lines share (``si: φ̇1`` … ``si: φ̇4``) is left to the
+        panel's title, which names it.
+        """
+        texts = [
+            screen.column_label(label) if label == y else label
+            for y, label in zip(panel.ys, panel.labels, strict=True)
+        ]
+        heads = {t.split(": ", 1)[0] for t in texts if ": " in t}
+        if len(texts) > 1 and len(heads) == 1 and all(": " in t for t in texts):
+            texts = [t.split(": ", 1)[1] for t in texts]
         out = []
-        for y, label in zip(panel.ys, panel.labels, strict=True):
-            text = screen.column_label(label) if label == y else label
+        for y, text in zip(panel.ys, texts, strict=True):
             if y in zero:
                 value, bound = zero[y]
-                if bound == 0:
-                    text += f" ≡ {value:.{PLOT_DIGITS}g}"
-                elif value == 0:
-                    text += f" = 0 (round-off ≤ {bound:.0e})"
-                else:
-                    text += f" = {value:.{PLOT_DIGITS}g} (± {bound:.0e})"
+                shown = "0" if value == 0 else f"{value:.{PLOT_DIGITS}g}"
+                text += f" ≡ {shown}" if bound == 0 else f" = {shown} ± {bound:.0e}"
             out.append(text)
         return out
 
@@ -545,6 +551,11 @@ class InteractiveFigure:
                 f" Lines show {spec['shown_rows']} of the {spec['rows']} rows: those that "
                 "draw the same lines at this size (within a quarter pixel); the CSV beside "
                 "holds every row."
+            )
+        if any("zero_bound" in t and t["zero_bound"] > 0 for t in spec["traces"]):
+            note += (
+                " A line named '= v ± b' is constant up to round-off b: drawn flat at v, not "
+                "autoscaled into a fake oscillation."
             )
         caption = f"{self.caption}{note}".strip()
         return (

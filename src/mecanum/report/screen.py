@@ -86,9 +86,9 @@ MARGIN = {"l": 72, "r": 8, "t": 8, "b": 8}
 #: A legend entry's height, and its width per character and for the line sample [px]
 #: (plotly at font size 10); a legend takes at most this share of its column.
 LEGEND_ENTRY_PX = 17
-LEGEND_CHAR_PX = 6.0
+LEGEND_CHAR_PX = 5.6
 LEGEND_SAMPLE_PX = 46
-LEGEND_MAX_SHARE = 0.42
+LEGEND_MAX_SHARE = 0.45
 
 # -- labels ----------------------------------------------------------------------------------
 
