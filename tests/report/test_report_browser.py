@@ -303,7 +303,9 @@ def test_demo_loads_before_its_plots_and_draws_what_is_on_screen_first(demo_page
     # the test does not wait for them.)
     page, log = demo_page
     seen = len(log.problems)
-    page.goto(page.url.split("#")[0] + "#fig-2-21", wait_until="load")
+    url = page.url.split("#")[0]
+    page.goto("about:blank")  # a new load, not a jump within the page already open
+    page.goto(url + "#fig-2-21", wait_until="load")
     assert page.evaluate("() => document.documentElement.dataset.plotsAtLoad") == "0"
     target = page.locator("#fig-2-21 div.plot")
     page.wait_for_function(
