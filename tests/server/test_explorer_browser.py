@@ -198,10 +198,19 @@ def six_wheel_toml() -> str:
     )
 
 
+#: The time step of the six-wheel test [s]: 101 samples a request keep the test quick.
+COARSE_DT = 0.1
+
+
 def _api(robot, trajectory=("0.1*t", "0.05*sin(t)", "0")) -> dict:
     x, y, psi = trajectory
     return explore(
-        {"robot": robot, "trajectory": {"x": x, "y": y, "psi": psi}, "t_end_s": 10, "dt_s": 0.02}
+        {
+            "robot": robot,
+            "trajectory": {"x": x, "y": y, "psi": psi},
+            "t_end_s": 10,
+            "dt_s": COARSE_DT,
+        }
     )
 
 
@@ -231,6 +240,7 @@ def test_the_explorer_takes_a_robot_file_and_a_six_wheel_robot(url, tmp_path):
     hexa = robot_file({"name": "hexa.toml", "text": path.read_text(encoding="utf-8")})["robot"]
     with open_page(url, record_canvas=True) as (page, log):
         wait_answers(page, 1)
+        _edit(page, "#dt", str(COARSE_DT))
         # Kiwi, a robot without [body]: its note beside the plot, and the robot drawn as
         # the triangle of its wheel centres, not a box.
         page.select_option("#preset", "kiwi")
