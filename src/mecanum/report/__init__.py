@@ -4,7 +4,9 @@
   of the project extend section by section;
 * :mod:`mecanum.report.interactive` — interactive plotly figures of result columns and
   the canvas animation of the robot (plotly.js from the installed ``plotly`` package and
-  our scripts in ``mecanum/report/static/``, all inlined);
+  our scripts in ``mecanum/report/static/``, all inlined), laid out and cut to what the
+  screen shows by :mod:`mecanum.report.screen`; the animation's page data in
+  :mod:`mecanum.report.scene`;
 * :mod:`mecanum.report.results` — :func:`~mecanum.report.results.build_results_report`,
   the page of any result CSVs (``mecanum report``);
 * :mod:`mecanum.report.demo` — :func:`~mecanum.report.demo.build_demo`, the thesis

@@ -20,7 +20,8 @@ Data travel in ``<script type="application/json">`` elements, escaped by
 * :func:`panels_from_columns`, :func:`figures_from_columns` — the panels of whatever
   columns a result has (pose, velocities, wheel rates, torques, voltages, currents,
   traction forces, trailer angles, the rest grouped by unit);
-* :class:`AnimationBlock` — the canvas animation of a :class:`mecanum.animation.Scene`,
+* :class:`AnimationBlock` (in :mod:`mecanum.report.scene`, re-exported here) — the
+  canvas animation of a :class:`mecanum.animation.Scene`,
   whose columns are embedded exactly (Python's shortest round-trip ``repr``), so the
   page shows the CSV's own values at its frames.
 
@@ -35,18 +36,18 @@ Examples
 from __future__ import annotations
 
 import functools
-import html
-import json
 import math
 import re
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
 import numpy as np
 
 from mecanum.report import screen
+from mecanum.report._embed import _esc, script_json
+from mecanum.report.scene import AnimationBlock, scene_json
 
 __all__ = [
     "PLOT_DIGITS",
@@ -79,36 +80,6 @@ MAX_PANELS = 12
 #: Height of one row of panels [px], and of a figure of one path (equal axes need room).
 PANEL_HEIGHT = 260
 PATH_HEIGHT = 440
-
-
-def _esc(text: object) -> str:
-    return html.escape(str(text), quote=True)
-
-
-def script_json(obj: Any) -> str:
-    """``obj`` as JSON that is safe inside ``<script type="application/json">``.
-
-    Non-finite floats become ``null`` (JSON has none). ``<``, ``>``, ``&`` become
-    ``\\u003c``, ``\\u003e``, ``\\u0026``: they can occur only inside JSON strings, where
-    the escape means the same character, so the text reads back identically with
-    ``JSON.parse`` / ``json.loads``.
-    """
-    text = json.dumps(_finite(obj), ensure_ascii=False, allow_nan=False)
-    return text.replace("<", "\\u003c").replace(">", "\\u003e").replace("&", "\\u0026")
-
-
-def _finite(obj: Any) -> Any:
-    if isinstance(obj, float):
-        return obj if math.isfinite(obj) else None
-    if isinstance(obj, Mapping):
-        return {str(k): _finite(v) for k, v in obj.items()}
-    if isinstance(obj, list | tuple):
-        return [_finite(v) for v in obj]
-    if isinstance(obj, np.ndarray):
-        return _finite(obj.tolist())
-    if isinstance(obj, np.generic):
-        return _finite(obj.item())
-    return obj
 
 
 @functools.cache
@@ -593,113 +564,3 @@ def figures_from_columns(
         more = f" ({k // MAX_PANELS + 1})" if len(series) > MAX_PANELS else ""
         out.append(InteractiveFigure(f"{lead}all columns{more}", tuple(part), cols))
     return out
-
-
-# -- the animation -----------------------------------------------------------------------------
-
-
-def _exact(values: np.ndarray) -> list:
-    """A list of Python floats/ints (exact through ``repr``), non-finite → None."""
-    return _finite(np.asarray(values).tolist())
-
-
-def scene_json(scene) -> dict[str, Any]:
-    """The JSON-ready data of a :class:`mecanum.animation.Scene` for ``animation.js``.
-
-    ``columns`` holds the result's values at the frames exactly; ``rows`` says which
-    CSV rows (0-based) they are.
-    """
-    robot = scene.robot
-
-    def flags(a):
-        return None if a is None else np.asarray(a, dtype=np.int8).tolist()
-
-    data: dict[str, Any] = {
-        "name": robot.name,
-        "rows": [int(r) for r in scene.rows],
-        "columns": {k: _exact(v) for k, v in scene.columns.items()},
-        "wheels": [
-            {
-                "name": w.name,
-                "x": w.x,
-                "y": w.y,
-                "radius": w.radius,
-                "heading": w.heading,
-                "roller_angle": w.roller_angle,
-            }
-            for w in robot.wheels
-        ],
-        "outline": {k: _exact(v) for k, v in scene.outline.items()},
-        "flags": {
-            "slip": flags(scene.slipping),
-            "voltage": flags(scene.at_voltage_limit),
-            "current": flags(scene.over_current),
-        },
-        "limits": _finite(scene.limits),
-        "notes": list(scene.notes),
-        "trailer": None,
-    }
-    if scene.trailer is not None:
-        spec = scene.trailer.spec
-        data["trailer"] = {
-            "outline": {k: _exact(v) for k, v in scene.trailer.outline.items()},
-            "robot_hitch": [float(v) for v in spec.robot_hitch],
-            "trailer_hitch": float(spec.trailer_hitch),
-            "wheel_type": spec.wheel_type,
-            "joint": spec.joint,
-        }
-    return data
-
-
-@dataclass(frozen=True, slots=True)
-class AnimationBlock:
-    """The canvas animation of a scene, with play, pause, a scrub slider and speeds.
-
-    Attributes
-    ----------
-    scene : mecanum.animation.Scene
-    title : str
-    element_id : str, optional
-    """
-
-    scene: Any
-    title: str = "Animation"
-    element_id: str | None = None
-    notes: tuple[str, ...] = field(default=())
-
-    def render(self, uid: str) -> str:
-        """The animation's element: canvas, controls and its data, ``uid`` unique."""
-        data = scene_json(self.scene)
-        frames = self.scene.frames
-        ident = f' id="{_esc(self.element_id)}"' if self.element_id else ""
-        speeds = "".join(
-            f'<option value="{s}"{" selected" if s == 1 else ""}>{s}×</option>'
-            for s in (0.1, 0.25, 0.5, 1, 2, 5, 10)
-        )
-        notes = [*self.notes, *self.scene.notes]
-        return (
-            f'<figure class="anim-figure"{ident}><h3>{_esc(self.title)}</h3>'
-            f'<div class="anim" id="{_esc(uid)}" data-scene="{_esc(uid)}-data" data-frame="0" '
-            f'data-frames="{frames}">'
-            '<canvas class="anim-canvas" width="900" height="520">The animation needs '
-            "JavaScript and a canvas.</canvas>"
-            '<div class="anim-controls">'
-            '<button type="button" class="anim-play">▶ play</button>'
-            f'<input type="range" class="anim-scrub" min="0" max="{max(frames - 1, 0)}" '
-            'value="0" step="1" aria-label="frame">'
-            f'<label>speed <select class="anim-speed">{speeds}</select></label>'
-            '<label><input type="checkbox" class="anim-follow"> follow the robot</label>'
-            '<span class="anim-time">t = 0 s</span></div>'
-            '<div class="anim-status"></div></div>'
-            f'<script type="application/json" id="{_esc(uid)}-data">{script_json(data)}</script>'
-            "<figcaption>Grey: the path of G (blue: travelled so far); the robot's outline "
-            "through its wheel centres, wheels in dark grey with their ground roller's axis "
-            "(orange); green arrows: each wheel's rolling speed φ̇_i R_i along its rolling "
-            "direction (to scale between wheels and frames). A wheel turns red (and is ringed) "
-            "where it slips (|λ_i| > μ N_i) and orange where its motor is at a limit "
-            "(|U_i| ≥ U_n or |I_i| above its current limit). 'Follow the robot' zooms to a "
-            "window of eight robot sizes around G. With a trailer: the rod from the robot hitch to "
-            "the trailer joint, the trailer axle and wheels (purple), the path of T (pink)."
-            + (" " + " ".join(f"Not shown: {n}." for n in notes) if notes else "")
-            + "</figcaption></figure>"
-        )
