@@ -348,6 +348,10 @@ def test_mecanum_serve_runs_and_stops_on_ctrl_c():
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
+        # Ctrl-C as at a terminal: a shell's background job (`make test &`, a CI runner) starts
+        # with SIGINT ignored, which its children inherit, and Python then installs no
+        # KeyboardInterrupt handler (the server would rightly keep running).
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )
     try:
         line = proc.stdout.readline()
@@ -360,7 +364,12 @@ def test_mecanum_serve_runs_and_stops_on_ctrl_c():
         conn.close()
     finally:
         proc.send_signal(signal.SIGINT)
-        _, err = proc.communicate(timeout=30)
+        try:
+            _, err = proc.communicate(timeout=30)
+        finally:
+            if proc.poll() is None:  # never leave a server behind
+                proc.kill()
+                proc.communicate()
     assert proc.returncode == 0, err
     assert "Traceback" not in err
 

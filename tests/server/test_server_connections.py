@@ -171,7 +171,12 @@ def test_sigterm_stops_serve_cleanly():
         conn.close()
     finally:
         proc.send_signal(signal.SIGTERM)
-        out, err = proc.communicate(timeout=WAIT_S)
+        try:
+            out, err = proc.communicate(timeout=WAIT_S)
+        finally:
+            if proc.poll() is None:  # never leave a server behind
+                proc.kill()
+                proc.communicate()
     # Exit 0 — not killed by the signal (−15) — and nothing on stderr.
     assert proc.returncode == 0, (proc.returncode, err)
     assert (out, err) == ("", "")
