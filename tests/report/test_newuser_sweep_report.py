@@ -49,7 +49,10 @@ def test_a_sweep_table_is_a_sweep_section(capsys, sweep_dir):
     page = out.read_text(encoding="utf-8")
     assert "a parameter sweep of 3 runs over roller_angle_deg" in page
     assert "1 run(s) failed" in page and "SimulationError: the run diverges" in page
-    assert page.count("data:image/png;base64,") >= 1  # the sweep's own figure
+    # The sweep's own figure: drawn interactively, its PNG beside the page linked, not inlined
+    # (the report embeds PNGs only where asked).
+    assert "electrical_energy_J against roller_angle_deg" in page
+    assert 'href="electrical_energy_J.png"' in page
     assert "the objectives against roller_angle_deg" in page  # and the interactive one
 
 

@@ -320,7 +320,9 @@ def test_demo_loads_before_its_plots_and_draws_what_is_on_screen_first(demo_page
     # figures between the top and it (fig-2-10's, halfway) came first.
     upto = ids.index(target.get_attribute("id"))
     assert all(entry["near"] for entry in drawn[: upto + 1])
-    assert page.locator("#fig-2-10 div.plot").first.get_attribute("id") not in ids
+    # (Drawings after the target's, while the page is idle, may include fig-2-10's: only
+    # the order up to the target is the page's promise.)
+    assert page.locator("#fig-2-10 div.plot").first.get_attribute("id") not in ids[: upto + 1]
     assert int(page.evaluate("() => document.documentElement.dataset.plotsTotal")) > upto + 1
     assert log.problems[seen:] == []
 
