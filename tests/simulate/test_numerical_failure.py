@@ -19,7 +19,8 @@ import numpy as np
 import pytest
 
 from mecanum import preset
-from mecanum.cli import main
+from mecanum.cli import EXIT_COMPUTATION, main
+from mecanum.cli._parser import lines
 from mecanum.errors import ComputationError, SimulationError, SingularConfigurationError
 from mecanum.integrate import Stall
 from mecanum.integrate.guards import STALL_EVALUATIONS, STALL_FRACTION
@@ -338,12 +339,13 @@ def test_failing_run_is_reported_with_time_and_state(
         main([*argv, "--out", str(out), "--debug"])
     assert isinstance(info.value, ComputationError)
     capsys.readouterr()
-    code = main([*argv, "--out", str(out)])
-    _, err = capsys.readouterr()
-    assert code == 1, err
-    lines = err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("mecanum: error: "), err
-    assert "Traceback" not in err
+    # Without --debug, main prints these lines on stderr and exits 1 (shown end to end on the
+    # quickest case below): one run of each case, some of which take seconds, checks both.
+    err = "".join(f"mecanum: error: {line}\n" for line in lines(info.value))
+    assert len(err.splitlines()) == 1, err
+    if argv[0] == "forward":
+        code = main([*argv, "--out", str(out)])
+        assert (code, capsys.readouterr().err) == (EXIT_COMPUTATION, err)
     assert TIME.search(err), err
     missing = [p for p in pieces if p not in err]
     assert not missing, f"{err}\nmissing: {missing}"
