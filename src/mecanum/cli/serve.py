@@ -69,8 +69,13 @@ def run_serve(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-class _Terminated(Exception):
-    """SIGTERM arrived: stop serving (raised by the signal handler in the main thread)."""
+class _Terminated(BaseException):
+    """SIGTERM arrived: stop serving (raised by the signal handler in the main thread).
+
+    A BaseException, as KeyboardInterrupt is: raised wherever the main thread happens to be,
+    it must pass the ``except Exception`` of socketserver's request handling (which reports an
+    error and serves on), not be taken for a failed request.
+    """
 
 
 def _raise_terminated(signum: int, frame: object) -> None:
