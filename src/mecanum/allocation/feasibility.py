@@ -14,7 +14,7 @@ import numpy as np
 from mecanum.allocation.limits import _QUANTITY, _UNITS, FEASIBLE_RTOL, ResolvedLimits
 from mecanum.geometry import RobotSpec
 
-__all__ = ["FeasibilityReport", "LimitViolation"]
+__all__ = ["FeasibilityReport", "LimitViolation", "limit_feasibility"]
 
 
 @dataclass(frozen=True, slots=True, eq=False)
@@ -140,9 +140,14 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(np.flatnonzero(d == 1), np.flatnonzero(d == -1) - 1, strict=True))
 
 
-def _feasibility(
+def limit_feasibility(
     robot: RobotSpec, lim: ResolvedLimits, t, rates, volts, amps, traction
 ) -> FeasibilityReport:
+    """Where the rows (t, wheel rates, voltages, currents, traction forces; shape (N,) and
+    (N, n), None for what is not known) exceed the resolved limits ``lim``, by how much.
+
+    Shared by the allocation's results and :func:`mecanum.planning.check_trajectory`.
+    """
     n = robot.n_wheels
     checks: list[tuple[str, np.ndarray, np.ndarray]] = []
     if volts is not None and np.any(np.isfinite(lim.voltage)):

@@ -16,7 +16,7 @@ import numpy as np
 
 from mecanum._columns import motion_columns
 from mecanum.allocation.energy import _cumulative, _energetics
-from mecanum.allocation.feasibility import FeasibilityReport, _feasibility
+from mecanum.allocation.feasibility import FeasibilityReport, limit_feasibility
 from mecanum.dynamics.traction import TractionReport, check_traction
 from mecanum.geometry import RobotSpec
 from mecanum.trajectory import Trajectory
@@ -196,7 +196,7 @@ class AllocationResult:
             volts = self.model.voltages(tau, self.wheel_rates)
             amps = self.model.currents(volts, self.wheel_rates)
         traction = self.model.dynamics.traction_forces(self.twist_body_dot, tau)
-        return _feasibility(self.robot, lim, self.t, self.wheel_rates, volts, amps, traction)
+        return limit_feasibility(self.robot, lim, self.t, self.wheel_rates, volts, amps, traction)
 
     def check_traction(self, friction_coefficient: float | None = None) -> TractionReport:
         """The no-slip check of the allocated traction forces against μ N_i, (D11).
@@ -275,7 +275,7 @@ def _assemble(
     }
     feas = None
     if model.limits is not None:
-        feas = _feasibility(model.robot, model.limits, t, rates, volts, amps, inv.traction)
+        feas = limit_feasibility(model.robot, model.limits, t, rates, volts, amps, inv.traction)
     return AllocationResult(
         t=t,
         pose=inv.pose,

@@ -15,6 +15,7 @@ from mecanum.jobs._inputs import (
 from mecanum.jobs.base import JobResult, Naming, Problem, literal
 from mecanum.jobs.bases import Integrated, RobotJob
 from mecanum.jobs.summary import fmt
+from mecanum.kinematics import layout_relations  # the layout report shows them
 
 __all__ = ["ForwardJob", "InverseJob", "LayoutJob", "layout_data", "layout_relations"]
 
@@ -313,100 +314,6 @@ class LayoutJob(RobotJob):
             text = "\n".join(head + ["    " + t for _, t in layout_relations(model)])
         summary = (f"robot {self.robot.name!r}: {text}",)
         return JobResult(job=self, value=report, summary=summary)
-
-
-#: Circuits are searched over every subset of wheels up to this many wheels (2^n subsets);
-#: beyond, the orthonormal basis of the report is shown as it is.
-MAX_CIRCUIT_WHEELS = 12
-
-
-def _plainness(magnitudes) -> int:
-    """0 when a relation's coefficients are equal in size (φ̇1 + φ̇2 = φ̇3 + φ̇4), 1 when they
-    are small whole multiples of the smallest (φ̇1 + φ̇2 = 2·φ̇3), 2 otherwise (they depend
-    on the geometry)."""
-    ratios = magnitudes / min(magnitudes)
-    if max(ratios) - 1 < 1e-9:
-        return 0
-    if all(abs(r - round(r)) < 1e-9 and r < 10 for r in ratios):
-        return 1
-    return 2
-
-
-def layout_relations(model) -> list[tuple[list[float], str]]:
-    """The simplest compatibility relations of a layout, and their text.
-
-    Every relation w·φ̇ = 0 of a layout ((K8)) is a combination of *circuits*: relations
-    among a smallest set of wheels that has one (the rows of J_B on it are dependent, those
-    of any smaller subset not). Taking circuits while they add to the span gives a basis
-    (a matroid's greedy basis); taken in order of plainness — coefficients all equal in
-    size first, then small whole multiples, then the rest — and, within that, of size, the
-    relations read as the layout's geometry-free facts, e.g. φ̇1 + φ̇2 = φ̇3 + φ̇4 and
-    φ̇1 + φ̇2 = φ̇5 + φ̇6 for six Mecanum wheels in three axles, where the orthonormal basis
-    of :attr:`LayoutReport.compatibility` mixes all six rates.
-
-    Parameters
-    ----------
-    model : KinematicModel
-
-    Returns
-    -------
-    list of (coefficients, text)
-        One per relation: the n coefficients (largest magnitude 1, the first non-zero
-        positive) and its text, ``"φ̇1 + φ̇2 - φ̇3 - φ̇4 = 0"``.
-
-    Examples
-    --------
-    >>> from mecanum.geometry import preset
-    >>> from mecanum.kinematics import KinematicModel
-    >>> [text for _, text in layout_relations(KinematicModel.of(preset("thesis")))]
-    ['φ̇1 + φ̇2 - φ̇3 - φ̇4 = 0']
-    """
-    from fractions import Fraction
-    from itertools import combinations
-
-    import numpy as np
-
-    from mecanum.kinematics import _describe_relation
-
-    report = model.report()
-    basis = np.asarray(report.compatibility)
-    m, n = basis.shape
-    if not m:
-        return []
-    rows = list(basis)
-    if n <= MAX_CIRCUIT_WHEELS:
-        A = model.jacobian * np.array([model.length_scale, model.length_scale, 1.0])
-        tol = 1e-9 * float(np.max(np.abs(A)))
-        circuits = []
-        for size in range(2, n + 1):
-            for subset in combinations(range(n), size):
-                _, s, vt = np.linalg.svd(A[list(subset)].T)  # 3 × size
-                if size - int(np.sum(s > tol)) != 1:
-                    continue  # no relation here, or more than one: not a circuit
-                v = np.abs(vt[-1])
-                if np.min(v) <= 1e-9 * np.max(v):
-                    continue  # a smaller circuit inside, found already
-                w = np.zeros(n)
-                w[list(subset)] = vt[-1]
-                circuits.append((_plainness(v), size, w))
-        circuits.sort(key=lambda c: (c[0], c[1]))
-        chosen: list[np.ndarray] = []
-        for *_, w in circuits:
-            if np.linalg.matrix_rank(np.array([*chosen, w]), tol=1e-9) > len(chosen):
-                chosen.append(w)
-            if len(chosen) == m:
-                rows = chosen
-                break
-    out = []
-    for w in rows:
-        w = w / np.max(np.abs(w))
-        w = w * np.sign(w[np.flatnonzero(np.abs(w) > 1e-9)[0]])
-        # Coefficients that are simple fractions to round-off are shown as those fractions.
-        snapped = [Fraction(float(c)).limit_denominator(12) for c in w]
-        if all(abs(float(f) - c) < 1e-9 for f, c in zip(snapped, w, strict=True)):
-            w = np.array([float(f) for f in snapped])
-        out.append(([float(c) for c in w], _describe_relation(w)))
-    return out
 
 
 def layout_data(result: JobResult) -> dict[str, Any]:

@@ -157,7 +157,7 @@ def check_trajectory(
     ConfigError
         Bad shapes, non-increasing times, missing ``[body]`` or motors.
     """
-    from mecanum.allocation.feasibility import _feasibility
+    from mecanum.allocation.feasibility import limit_feasibility
 
     t = np.asarray(t, dtype=float)
     pose = np.asarray(pose, dtype=float)
@@ -186,7 +186,7 @@ def check_trajectory(
         friction_coefficient=res.friction_coefficient,
         normal_loads=res.normal_loads,
     )
-    report = _feasibility(
+    report = limit_feasibility(
         robot, shown, t, rows["wheel_rates"], rows["voltages"], rows["currents"], rows["traction"]
     )
     ratio = min_traction_ratio(lim, rows)
