@@ -95,6 +95,35 @@ def _to_world(points: np.ndarray, pose: Sequence[float]) -> np.ndarray:
     return out
 
 
+def _draw_wheels(ax, shape, pose, alpha, wheel_color, gid: str, roller_label: str) -> list:
+    """The wheels (filled rectangles) and roller lines of an outline at ``pose``: the artists,
+    with gids ``{gid}-wheel`` and ``{gid}-roller``."""
+    artists: list = []
+    for rect in shape["wheels"]:
+        patch = Polygon(
+            _to_world(rect, pose),
+            closed=True,
+            facecolor=wheel_color,
+            edgecolor="none",
+            alpha=alpha,
+            gid=f"{gid}-wheel",
+        )
+        ax.add_patch(patch)
+        artists.append(patch)
+    for seg in shape["rollers"]:
+        seg_w = _to_world(seg, pose)
+        artists += ax.plot(
+            seg_w[:, 0],
+            seg_w[:, 1],
+            color=_ROLLER_COLOR,
+            lw=1.2,
+            alpha=alpha,
+            label=roller_label,
+            gid=f"{gid}-roller",
+        )
+    return artists
+
+
 def draw_robot(
     ax: Axes,
     robot: RobotSpec,
@@ -128,28 +157,7 @@ def draw_robot(
         label="_robot outline",
         gid="robot-outline",
     )
-    for rect in shape["wheels"]:
-        patch = Polygon(
-            _to_world(rect, pose),
-            closed=True,
-            facecolor=_WHEEL_COLOR,
-            edgecolor="none",
-            alpha=alpha,
-            gid="robot-wheel",
-        )
-        ax.add_patch(patch)
-        artists.append(patch)
-    for seg in shape["rollers"]:
-        seg_w = _to_world(seg, pose)
-        artists += ax.plot(
-            seg_w[:, 0],
-            seg_w[:, 1],
-            color=_ROLLER_COLOR,
-            lw=1.2,
-            alpha=alpha,
-            label="_roller",
-            gid="robot-roller",
-        )
+    artists += _draw_wheels(ax, shape, pose, alpha, _WHEEL_COLOR, "robot", "_roller")
     return artists
 
 
@@ -247,26 +255,7 @@ def draw_trailer(
             label="_trailer arm",
             gid="trailer-arm",
         )
-    for rect in shape["wheels"]:
-        patch = Polygon(
-            _to_world(rect, pose),
-            closed=True,
-            facecolor=_TRAILER_WHEEL_COLOR,
-            edgecolor="none",
-            alpha=alpha,
-            gid="trailer-wheel",
-        )
-        ax.add_patch(patch)
-        artists.append(patch)
-    for seg in shape["rollers"]:
-        seg_w = _to_world(seg, pose)
-        artists += ax.plot(
-            seg_w[:, 0],
-            seg_w[:, 1],
-            color=_ROLLER_COLOR,
-            lw=1.2,
-            alpha=alpha,
-            label="_trailer roller",
-            gid="trailer-roller",
-        )
+    artists += _draw_wheels(
+        ax, shape, pose, alpha, _TRAILER_WHEEL_COLOR, "trailer", "_trailer roller"
+    )
     return artists
