@@ -12,17 +12,17 @@ The kernels are the same Python functions compiled by the same LLVM without fast
 both give the same bits (``tests/planning/test_topp_compiled.py`` compares them call by call
 on the kernels' inputs of a real plan).
 
-Run ``python -m mecanum.planning._topp_build [DIR]``; it writes into the package directory by
-default and prints what it wrote. ``make install`` runs it with ``--if-stale``: it then builds
+The build itself is :mod:`mecanum._aot`'s. Run ``python -m mecanum.planning._topp_build [DIR]``;
+it writes into the package directory by default and prints what it wrote. ``make install`` runs it with ``--if-stale``: it then builds
 only when the package's module is missing or records another source hash.
 """
 
 from __future__ import annotations
 
-import hashlib
 import sys
-import warnings
 from pathlib import Path
+
+from mecanum import _aot
 
 __all__ = ["MODULE", "build", "current_module", "source_sha256"]
 
@@ -35,10 +35,7 @@ _SOURCES = ("_topp_kernels.py", "_topp_build.py")
 
 def source_sha256(directory: Path = _HERE) -> str:
     """SHA-256 of the kernels' and the signatures' source text: what a build is current for."""
-    digest = hashlib.sha256()
-    for name in _SOURCES:
-        digest.update((directory / name).read_bytes())
-    return digest.hexdigest()
+    return _aot.source_sha256(directory, _SOURCES)
 
 
 def _signatures():
@@ -67,56 +64,20 @@ def build(directory: Path | None = None) -> Path:
     ImportError
         If this numba has no ``pycc`` (the JIT kernels then run).
     """
-    out = Path(directory) if directory is not None else _HERE
-    with warnings.catch_warnings():
-        # pycc is "pending deprecation" in numba: it works, and the JIT is the fallback.
-        warnings.simplefilter("ignore")
-        from numba.core import types
-        from numba.pycc import CC
+    from mecanum.planning import _topp_kernels as kernels
 
-        from mecanum.planning import _topp_kernels as kernels
-
-        cc = CC(MODULE)
-        cc.output_dir = str(out)
-        cc.verbose = False
-        for name, signature in _signatures().items():
-            cc.export(name, signature)(getattr(kernels, name).py_func)
-        digest = source_sha256()
-
-        def recorded_sha256():
-            return digest
-
-        cc.export("source_sha256", types.unicode_type())(recorded_sha256)
-        cc.compile()
-    return out / cc.output_file
+    functions = {name: (getattr(kernels, name), sig) for name, sig in _signatures().items()}
+    return _aot.build(MODULE, functions, _HERE, _SOURCES, directory)
 
 
 def current_module():
     """The package's compiled module if it records today's source hash, else None."""
-    try:
-        from mecanum.planning import _topp_compiled as compiled
-    except ImportError:
-        return None
-    return compiled if compiled.source_sha256() == source_sha256() else None
+    return _aot.current_module(f"mecanum.planning.{MODULE}", _HERE, _SOURCES)
 
 
 def main(argv: list[str] | None = None) -> int:
     args = sys.argv[1:] if argv is None else argv
-    if args == ["--if-stale"]:
-        if current_module() is not None:
-            print("time-law kernels: the compiled module is up to date")
-            return 0
-        args = []
-    try:
-        path = build(Path(args[0]) if args else None)
-    except Exception as exc:  # no pycc, no C compiler, ...: the JIT serves; never fail make
-        print(
-            f"time-law kernels not compiled ahead of time ({type(exc).__name__}: {exc}); "
-            "the numba JIT runs instead"
-        )
-        return 0
-    print(f"wrote {path}")
-    return 0
+    return _aot.main(args, "time-law kernels", build, current_module, "the numba JIT runs instead")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,111 @@
+"""numba kernels compiled ahead of time into extension modules (``make kernels``).
+
+Why: importing numba and loading its cached kernels costs 0.4–0.6 s in a new process (numba
+builds its CPU target context first), more than a one-shot command's whole budget. numba's
+own ahead-of-time compiler (``numba.pycc``) turns the same Python functions into an
+extension module that loads in about a millisecond and needs no numba at run time. They are
+the same functions through the same LLVM without fast-math, so both give the same bits; each
+user of this module has a test that compares them.
+
+A build records the SHA-256 of the source files that decide it (the kernels and their
+signatures); :func:`current_module` returns the module only when that hash is today's, so a
+changed kernel never runs stale (it runs through the JIT, or the plain Python copy, until
+``make kernels`` rebuilds). Each build module (``planning/_topp_build.py``,
+``simulate/_kernels_build.py``, ``io/_shortest_build.py``) names its module, sources and
+signatures and calls :func:`build`; ``python -m <build module> --if-stale`` runs :func:`main`.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib
+import warnings
+from collections.abc import Callable, Mapping, Sequence
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+__all__ = ["build", "current_module", "main", "source_sha256"]
+
+
+def source_sha256(directory: Path, sources: Sequence[str]) -> str:
+    """SHA-256 of the text of ``sources`` (file names in ``directory``), in that order."""
+    digest = hashlib.sha256()
+    for name in sources:
+        digest.update((Path(directory) / name).read_bytes())
+    return digest.hexdigest()
+
+
+def build(
+    module: str,
+    functions: Mapping[str, tuple[Callable, Any]],
+    directory: Path,
+    sources: Sequence[str],
+    out: Path | None = None,
+) -> Path:
+    """Compile ``functions`` (export name → (njit function, numba signature)) into ``module``.
+
+    The module is written into ``out`` (default ``directory``, the package's own) and also
+    exports ``source_sha256()``, the hash of ``sources`` in ``directory`` at build time.
+
+    Raises
+    ------
+    ImportError
+        If this numba has no ``pycc`` (numba has announced it will retire it).
+    """
+    target = Path(out) if out is not None else Path(directory)
+    with warnings.catch_warnings():
+        # pycc is "pending deprecation" in numba: it works, and the callers have a fallback.
+        warnings.simplefilter("ignore")
+        from numba.core import types
+        from numba.pycc import CC
+
+        cc = CC(module)
+        cc.output_dir = str(target)
+        cc.verbose = False
+        for name, (function, signature) in functions.items():
+            cc.export(name, signature)(getattr(function, "py_func", function))
+        digest = source_sha256(directory, sources)
+
+        def recorded_sha256():
+            return digest
+
+        cc.export("source_sha256", types.unicode_type())(recorded_sha256)
+        cc.compile()
+    return target / cc.output_file
+
+
+def current_module(name: str, directory: Path, sources: Sequence[str]) -> ModuleType | None:
+    """The compiled module ``name`` (dotted) if it records today's hash of ``sources``, else None."""
+    try:
+        compiled = importlib.import_module(name)
+    except ImportError:
+        return None
+    return compiled if compiled.source_sha256() == source_sha256(directory, sources) else None
+
+
+def main(
+    argv: Sequence[str],
+    what: str,
+    builder: Callable[[Path | None], Path],
+    current: Callable[[], ModuleType | None],
+    fallback: str,
+) -> int:
+    """The build modules' command line: ``[DIR]`` builds there, ``--if-stale`` only if stale.
+
+    A build that fails (no ``pycc``, no C compiler, ...) prints why and what runs instead
+    (``fallback``) and exits 0: ``make`` never fails for it.
+    """
+    args = list(argv)
+    if args == ["--if-stale"]:
+        if current() is not None:
+            print(f"{what}: the compiled module is up to date")
+            return 0
+        args = []
+    try:
+        path = builder(Path(args[0]) if args else None)
+    except Exception as exc:  # the fallback serves; never fail make
+        print(f"{what} not compiled ahead of time ({type(exc).__name__}: {exc}); {fallback}")
+        return 0
+    print(f"wrote {path}")
+    return 0
