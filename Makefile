@@ -17,10 +17,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e ".[all,test]"
 	touch $(STAMP)
 
-# The time law's kernels compiled ahead of time (numba.pycc), so that a plan loads no numba;
-# rebuilt only when the kernels changed (the module records their source hash).
+# numba kernels compiled ahead of time (numba.pycc, mecanum/_aot.py), so that a plan, a
+# one-shot run and a CSV's formatting load no numba: the time law's, the dynamic RK4's and
+# the shortest-repr formatter's. Each is rebuilt only when its source changed (the module
+# records its source hash); a build that cannot compile says so and never fails make.
 kernels: $(STAMP)
 	$(BIN)/python -m mecanum.planning._topp_build --if-stale
+	$(BIN)/python -m mecanum.io._shortest_build --if-stale
 
 # The report and explorer tests drive a real browser: Debian's Chromium, through Playwright.
 browser: $(CHROMIUM)
