@@ -76,7 +76,7 @@ def build(
 
 
 def current_module(name: str, directory: Path, sources: Sequence[str]) -> ModuleType | None:
-    """The compiled module ``name`` (dotted) if it records today's hash of ``sources``, else None."""
+    """The compiled module ``name`` (dotted) if it records the hash of ``sources``; else None."""
     try:
         compiled = importlib.import_module(name)
     except ImportError:

@@ -13,8 +13,9 @@ both give the same bits (``tests/planning/test_topp_compiled.py`` compares them 
 on the kernels' inputs of a real plan).
 
 The build itself is :mod:`mecanum._aot`'s. Run ``python -m mecanum.planning._topp_build [DIR]``;
-it writes into the package directory by default and prints what it wrote. ``make install`` runs it with ``--if-stale``: it then builds
-only when the package's module is missing or records another source hash.
+it writes into the package directory by default and prints what it wrote. ``make install``
+runs it with ``--if-stale``: it then builds only when the package's module is missing or
+records another source hash.
 """
 
 from __future__ import annotations
