@@ -257,6 +257,7 @@ def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, fl
     """Phases of the command timed in this process (minimum of ``repeat``): the run, writing
     its CSV, formatting its numbers alone, and the two plain-float RK4 engines of the same run
     (the twist-split one of a torque-driven one-shot run, and the plain copy of the kernel)."""
+    from mecanum.io import _shortest_build
     from mecanum.io.results import write_timeseries_csv
     from mecanum.simulate import _kernels, _plain, _twist_rk4
 
@@ -266,7 +267,8 @@ def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, fl
     for engine in (_plain, _twist_rk4):
         if not np.array_equal(engine.rk4_dynamics(*args)[0], compiled):
             raise AssertionError(f"{engine.__name__} disagrees with the compiled kernel")
-    table = np.column_stack(list(run.columns().values())).tolist()
+    block = np.column_stack(list(run.columns().values()))
+    table = block.tolist()
     phases = {
         "run_s": lambda: ours(robot, T_END, STEP, method="rk4", step=STEP),
         "write_s": lambda: write_timeseries_csv(out, run.columns(), {"command": "bench"}),
@@ -274,6 +276,13 @@ def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, fl
         "plain_s": lambda: _plain.rk4_dynamics(*args),
         "twist_s": lambda: _twist_rk4.rk4_dynamics(*args),
     }
+    compiled = _shortest_build.current_module()
+    if compiled is not None:  # the CSV writer's formatter, built by make kernels
+        buffer = np.empty(block.size * (_shortest_build.MAX_CHARS + 1), dtype=np.uint8)
+        text = buffer[: compiled.format_rows(block.view(np.uint64), buffer)].tobytes()
+        if text != ("\n".join([",".join(map(repr, row)) for row in table]) + "\n").encode():
+            raise AssertionError("the compiled formatter does not write repr's bytes")
+        phases["format_compiled_s"] = lambda: compiled.format_rows(block.view(np.uint64), buffer)
     best = dict.fromkeys(phases, math.inf)
     for _ in range(repeat):
         for key, phase in phases.items():
@@ -348,6 +357,10 @@ def simulate_command(quick: bool) -> Result:
     m["simulate_run_in_process_s"] = phases["run_s"]
     m["simulate_csv_write_in_process_s"] = phases["write_s"]
     m["simulate_csv_format_in_process_s"] = phases["format_s"]
+    m["simulate_csv_format_compiled_in_process_s"] = phases.get("format_compiled_s")
+    if m["simulate_csv_format_compiled_in_process_s"] is not None:
+        m["repr_over_compiled_format"] = (
+            phases["format_s"] / phases["format_compiled_s"])  # fmt: skip
     m["plain_float_rk4_in_process_s"] = phases["plain_s"]
     m["twist_split_rk4_in_process_s"] = phases["twist_s"]
     for key, (median, cpu) in spread.items():
@@ -380,14 +393,17 @@ def simulate_command(quick: bool) -> Result:
         ("in process: simulate_dynamics of the 10 s run (warm)", "simulate_run_in_process_s"),
         (f"in process: write_timeseries_csv of {rows_written:,} rows ({size_mb:.1f} MB)",
          "simulate_csv_write_in_process_s"),
-        ("  of which the shortest-repr formatting of its numbers alone",
+        ("  its numbers' shortest-repr text by float.__repr__ (the fallback)",
          "simulate_csv_format_in_process_s"),
+        ("  the same bytes by the compiled formatter (io/_shortest, what the CSV writer runs)",
+         "simulate_csv_format_compiled_in_process_s"),
         ("in process: the twist-split RK4 on Python floats (this run's one-shot engine)",
          "twist_split_rk4_in_process_s"),
         ("in process: the kernel's loop on plain Python floats (voltage runs' one-shot engine)",
          "plain_float_rk4_in_process_s"),
     ]  # fmt: skip
-    rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command") for label, key in table]
+    rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command")
+            for label, key in table if m[key] is not None]  # fmt: skip
     rows += [
         Row("mecanum simulate … --t-end 10 (the whole command)", total, "s",
             f"target ≤ {TARGET_COMMAND_S:g} s; "
@@ -423,4 +439,10 @@ def simulate_command(quick: bool) -> Result:
         f"measured beside it, {m['import_numpy_s']:.3f} s). Its "
         f"CSV agrees with simulate_dynamics in process to {worst:.1e} relative (x, y, ψ).",
     ]
+    if m.get("repr_over_compiled_format") is not None:
+        notes.append(
+            "The CSV's numbers: the compiled formatter (io/_shortest.py, Ryū, built by make "
+            "kernels) wrote float.__repr__'s bytes for this run's table (checked here) "
+            f"{m['repr_over_compiled_format']:.1f}× quicker than float.__repr__."
+        )
     return Result("dynamics.simulate_command", title, rows, m, notes)
