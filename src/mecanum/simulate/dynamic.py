@@ -25,7 +25,7 @@ from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, world_to_body
 from mecanum.geometry import RobotSpec
 from mecanum.motor import DriveFriction, DriveGains
-from mecanum.simulate import _plain, _twist_rk4
+from mecanum.simulate import _kernels_engine, _plain, _twist_rk4
 from mecanum.simulate._equations import drive_rhs
 from mecanum.simulate._integrate import (
     ATOL_FRACTION,
@@ -169,14 +169,17 @@ def simulate_dynamics(
         Adaptive DOP853 (``rtol``), or fixed-step RK4 with ``step`` [s].
     compiled : bool, default True
         With ``method="rk4"``, run the compiled kernel (numba); False runs the same
-        RK4 in Python (the reference the kernel is tested against). The first short run of
+        RK4 in Python (the reference the kernel is tested against). Where ``make install``
+        has compiled the kernel ahead of time for today's source
+        (:mod:`mecanum.simulate._kernels_build`), every run takes that module, which loads
+        without numba. Otherwise the first short run of
         a process that has not loaded numba runs the kernel's arithmetic on plain Python
         floats instead, with the same results bit for bit, because that ends before numba
         would have loaded: under torques the twist-split RK4 of
         :mod:`mecanum.simulate._twist_rk4` (up to ``TWIST_MAX_STEPS`` substeps), under
         voltages the kernel's loop (up to ``_plain.PLAIN_MAX_WORK`` substeps × wheels: 10 s
-        at 1 kHz of four wheels); ``solver["engine"]`` says which ran ("compiled" or
-        "python").
+        at 1 kHz of four wheels); ``solver["engine"]`` says which ran ("ahead-of-time",
+        "compiled" or "python").
         A run with ``friction`` takes the Python RK4.
     friction : DriveFriction, optional
         Wheel friction τ_f(φ̇) = τ_c tanh(φ̇/ω_s) + b φ̇, subtracted from the drive's
@@ -394,7 +397,12 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
         short, plain = steps * J.shape[0] <= _plain.PLAIN_MAX_WORK, _plain
     else:  # torques: the twist-split RK4, several times quicker than the plain copy
         short, plain = steps <= _twist_rk4.TWIST_MAX_STEPS, _twist_rk4
-    if short and _PLAIN_RUNS == 0 and "mecanum.simulate._kernels" not in sys.modules:
+    aot = _kernels_engine.compiled()
+    if aot is not None:
+        # The kernel compiled ahead of time (make install): numba's bits, loaded in about a
+        # millisecond without numba, so every run takes it, the first one too.
+        kernel, engine = aot, "ahead-of-time"
+    elif short and _PLAIN_RUNS == 0 and "mecanum.simulate._kernels" not in sys.modules:
         # A one-shot short run (the command line's): the same arithmetic on Python floats
         # ends before numba would have loaded. A second run in the same process loads the
         # compiled kernel, so that a loop of runs pays numba's load once.
@@ -426,14 +434,16 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
         kteff = np.array([mo.torque_constant * mo.gear_ratio * mo.efficiency for mo in motors])
     else:
         ra = ken = kteff = np.ones(n)
+    # Every array C-contiguous float64 (bool): the ahead-of-time kernel has that one signature
+    # (_kernels_build) and its module does not check the layout. No copies: they already are.
     rows, status, reached = kernel.rk4_dynamics(
         np.ascontiguousarray(y0, dtype=float),
-        times,
-        u_start,
-        u_mid,
-        rec,
-        np.ascontiguousarray(J),
-        np.ascontiguousarray(Minv),
+        np.ascontiguousarray(times, dtype=float),
+        np.ascontiguousarray(u_start, dtype=float),
+        np.ascontiguousarray(u_mid, dtype=float),
+        np.ascontiguousarray(rec, dtype=bool),
+        np.ascontiguousarray(J, dtype=float),
+        np.ascontiguousarray(Minv, dtype=float),
         float(m_tot),
         float(bx),
         float(by),
@@ -441,18 +451,18 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
         np.ascontiguousarray(cu, dtype=float),
         np.ascontiguousarray(cv, dtype=float),
         has_motor,
-        ra,
-        ken,
-        kteff,
-        DIVERGENCE_RATE,
+        np.ascontiguousarray(ra, dtype=float),
+        np.ascontiguousarray(ken, dtype=float),
+        np.ascontiguousarray(kteff, dtype=float),
+        float(DIVERGENCE_RATE),
     )
-    if status != kernel.OK:
+    if status != _kernels_engine.OK:
         at = times[min(reached, times.size - 1)]
         state = rows[-1, :3] if rows.shape[0] else y0[:3]
         when = times[np.flatnonzero(rec)[rows.shape[0] - 1]] if rows.shape[0] else times[0]
         what = (
             f"the run diverges: a wheel rate exceeds {DIVERGENCE_RATE:g} rad/s"
-            if status == kernel.DIVERGED
+            if status == _kernels_engine.DIVERGED
             else "the state became non-finite"
         )
         raise SimulationError(
