@@ -490,7 +490,12 @@ def test_layout_bad_robot(tmp_path, capsys):
 )
 def test_simulate_imports_no_sympy_or_matplotlib(tmp_path, solver, allowed):
     # sympy is for `equations` only; numba only for the compiled RK4 of a long run (a short
-    # one-shot run takes the plain-float loop: 1e5 substeps of 4 wheels is above its bound).
+    # one-shot run takes the plain-float loop: 1e5 substeps of 4 wheels is above its bound),
+    # and not even there where make install compiled the kernel ahead of time.
+    from mecanum.simulate import _kernels_engine
+
+    if _kernels_engine.compiled() is not None:
+        allowed = set()
     out = tmp_path / "o.csv"
     proc = subprocess.run(
         [sys.executable, "-X", "importtime", "-m", "mecanum", *simulate_args(out, *solver)],

@@ -96,22 +96,24 @@ def test_rotating_initial_heading_rotates_trajectory():
 
 def _kernel_arguments(robot, **kw):
     """The arguments simulate_dynamics passes to the RK4 kernel for a run."""
-    from mecanum.simulate import _kernels
+    from mecanum.simulate import _kernels, _kernels_engine
 
     seen = {}
-    original = _kernels.rk4_dynamics
+    original, aot = _kernels.rk4_dynamics, _kernels_engine._module
 
     def spy(*args):
         seen["args"] = args
         return original(*args)
 
     _kernels.rk4_dynamics = spy
+    _kernels_engine._module = None  # the JIT's route, with or without an ahead-of-time build
     try:
         simulate_dynamics(robot, method="rk4", **kw)
     except SimulationError:  # a diverging run: the kernel ran and said so
         pass
     finally:
         _kernels.rk4_dynamics = original
+        _kernels_engine._module = aot
     return seen["args"]
 
 
@@ -151,7 +153,10 @@ def test_compiled_rk4_equals_python_rk4():
     slow = simulate_dynamics(
         robot, torques=TORQUES, t_end=3.0, dt=0.1, method="rk4", step=1e-3, compiled=False
     )
-    assert fast.solver["engine"] == "compiled"
+    from mecanum.simulate import _kernels_engine
+
+    aot = _kernels_engine.compiled() is not None  # a current build of make install
+    assert fast.solver["engine"] == ("ahead-of-time" if aot else "compiled")
     for a, b in (
         (fast.pose, slow.pose),
         (fast.twist_body, slow.twist_body),

@@ -11,7 +11,7 @@ import pytest
 
 from mecanum.expressions import parse_expression
 from mecanum.geometry import BodySpec, preset
-from mecanum.simulate import _kernels, _plain, _twist_rk4, simulate_dynamics
+from mecanum.simulate import _kernels, _kernels_engine, _plain, _twist_rk4, simulate_dynamics
 from robots import off_centre_robot
 
 TORQUES = (
@@ -25,19 +25,21 @@ TORQUES = (
 def _arguments(robot, **kw):
     """The arguments simulate_dynamics passes to the compiled kernel for a run."""
     seen = {}
-    original = _kernels.rk4_dynamics
+    original, aot = _kernels.rk4_dynamics, _kernels_engine._module
 
     def spy(*args):
         seen["args"] = args
         return original(*args)
 
     _kernels.rk4_dynamics = spy
+    _kernels_engine._module = None  # the JIT's route, with or without an ahead-of-time build
     try:
         simulate_dynamics(robot, method="rk4", **kw)
     except Exception:  # a diverging or failing run: the kernel ran and said so
         pass
     finally:
         _kernels.rk4_dynamics = original
+        _kernels_engine._module = aot
     return seen["args"]
 
 
@@ -117,8 +119,10 @@ def test_plain_copy_still_serves_voltage_runs():
 
 
 def test_a_fresh_process_takes_the_split_engine_and_writes_the_kernel_numbers(tmp_path):
-    # The one-shot path in a process that has not loaded numba: engine "python", numba
-    # never imported, the rows those of the compiled kernel in this process.
+    # The one-shot path in a process that has not loaded numba: engine "python" (or
+    # "ahead-of-time" where make install built the kernel for today's source), numba never
+    # imported, the rows those of the compiled kernel in this process.
+    aot = _kernels_engine.compiled() is not None
     code = (
         "import sys, numpy as np\n"
         "from mecanum.geometry import preset\n"
@@ -126,12 +130,12 @@ def test_a_fresh_process_takes_the_split_engine_and_writes_the_kernel_numbers(tm
         "tq = [lambda t, i=i: 1e-4 * (1 + 0.5 * np.sin(t + i)) for i in range(1, 5)]\n"
         "run = simulate_dynamics(preset('thesis'), torques=tq, t_end=0.5, dt=1e-3,"
         " method='rk4', step=1e-3)\n"
-        "assert run.solver['engine'] == 'python', run.solver\n"
+        f"assert run.solver['engine'] == {'ahead-of-time' if aot else 'python'!r}, run.solver\n"
         "assert 'numba' not in sys.modules\n"
         f"np.save({str(tmp_path / 'pose.npy')!r}, run.pose)\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, timeout=120)
     robot, kw = CASES["motors_every_row"]
     here = simulate_dynamics(robot, method="rk4", **kw)
-    assert here.solver["engine"] == "compiled"
+    assert here.solver["engine"] == ("ahead-of-time" if aot else "compiled")
     assert np.array_equal(np.load(tmp_path / "pose.npy"), here.pose)

@@ -23,7 +23,7 @@ __all__ = ["DIVERGED", "NONFINITE", "OK", "compiled"]
 
 _UNSET = object()
 #: The module found by the first call (None: no current build); a test may set it to None.
-_module: ModuleType | None | object = _UNSET
+_module: ModuleType | object | None = _UNSET
 
 
 def compiled() -> ModuleType | None:
