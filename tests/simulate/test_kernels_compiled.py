@@ -288,3 +288,11 @@ def test_a_one_shot_run_in_a_new_process_loads_no_numba(tmp_path):
         )
     assert here.solver["engine"] == "compiled"
     assert np.load(tmp_path / "pose.npy").tobytes() == here.pose.tobytes()
+
+
+def test_if_stale_builds_nothing_when_current(compiled, monkeypatch, capsys):
+    # make install runs `python -m mecanum.simulate._kernels_build --if-stale` every time.
+    monkeypatch.setattr(_kernels_build, "current_module", lambda: compiled)
+    monkeypatch.setattr(_kernels_build, "build", lambda directory=None: pytest.fail("built"))
+    assert _kernels_build.main(["--if-stale"]) == 0
+    assert capsys.readouterr().out == "dynamic RK4 kernel: the compiled module is up to date\n"
