@@ -23,6 +23,7 @@ $(STAMP): pyproject.toml
 # records its source hash); a build that cannot compile says so and never fails make.
 kernels: $(STAMP)
 	$(BIN)/python -m mecanum.planning._topp_build --if-stale
+	$(BIN)/python -m mecanum.simulate._kernels_build --if-stale
 	$(BIN)/python -m mecanum.io._shortest_build --if-stale
 
 # The report and explorer tests drive a real browser: Debian's Chromium, through Playwright.

@@ -7,11 +7,9 @@ back as the same radians bit for bit; values are written as TOML text without a 
 
 from __future__ import annotations
 
-import difflib
 import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -78,6 +76,8 @@ def show(value: Any) -> str:
 def unknown_keys(table: Mapping[str, Any], known, what: str, report) -> None:
     for key in table:
         if key not in known:
+            import difflib  # for the message only
+
             close = difflib.get_close_matches(key, known, n=1)
             hint = f"did you mean {close[0]!r}? " if close else ""
             report(f"{what} {key!r} ({hint}known: {', '.join(known)})")
@@ -138,6 +138,8 @@ def _toml_string(text: str) -> str:
 
 def read_toml(text: str, *, source: str) -> dict[str, Any]:
     """The tables of a TOML text; a syntax error becomes one ConfigError line with its place."""
+    import tomllib  # only where a file is read (a preset needs no parser)
+
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:

@@ -23,7 +23,6 @@ the preset's, ``gear_ratio`` being the whole ratio from motor to wheel.
 
 from __future__ import annotations
 
-import difflib
 import math
 from dataclasses import dataclass
 
@@ -311,6 +310,8 @@ def motor_preset(name: str) -> MotorSpec:
 
 def unknown_preset_message(name: object) -> str:
     """``unknown motor preset 'X' (did you mean ...?)``, with the close names or all."""
+    import difflib  # for the message only
+
     close = difflib.get_close_matches(str(name), MOTOR_PRESETS, n=3, cutoff=0.6)
     if close:
         hint = "did you mean " + " or ".join(repr(c) for c in close) + "?"
