@@ -58,19 +58,20 @@ class Boom(Exception):
 def test_a_write_that_fails_half_way_leaves_the_old_files_intact(tmp_path, old_files, monkeypatch):
     out, before = old_files
     calls = [0]
+    real_format = results.format_float_rows
 
-    def failing_repr(value):  # formats the first chunk, then fails inside the second
+    def failing_format(block):  # formats the first chunks, then fails inside the sixth
         calls[0] += 1
-        if calls[0] > 50:
+        if calls[0] > 5:
             raise Boom("disk on fire")
-        return float.__repr__(value)
+        return real_format(block)
 
     monkeypatch.setattr(results, "_CHUNK_ROWS", 10)
-    monkeypatch.setattr(results, "repr", failing_repr, raising=False)
+    monkeypatch.setattr(results, "format_float_rows", failing_format)
     t = np.linspace(0.0, 1.0, 100)
     with pytest.raises(Boom):
         write_timeseries_csv(out, {"t_s": t, "x_m": 2 * t})
-    assert calls[0] > 50  # the failure happened after bytes had been written
+    assert calls[0] > 5  # the failure happened after bytes had been written
     assert snapshot(tmp_path) == before  # no new file, no temporary file, the old ones intact
 
 

@@ -217,12 +217,39 @@ def _shortest(mantissa, exponent):
     return digits, e10 + removed
 
 
+#: "00" "01" … "99": two digits a division.
+_PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), dtype=np.uint8).copy()
+_U100 = np.uint64(100)
+
+
+#: 10^0 … 10^16.
+_POW10 = np.array([10**k for k in range(17)], dtype=np.uint64)
+_E8 = np.uint64(10**8)
+
+
+@njit(cache=True)
+def _put_short(out, at, digits, count):
+    """Write the ``count`` (≤ 9) decimal digits of ``digits`` at out[at : at + count]."""
+    p = at + count
+    while p - at >= 2:
+        pair = 2 * np.int64(digits % _U100)
+        digits //= _U100
+        out[p - 2] = _PAIRS[pair]
+        out[p - 1] = _PAIRS[pair + 1]
+        p -= 2
+    if p > at:
+        out[at] = 48 + np.uint8(digits)
+
+
 @njit(cache=True)
 def _put_digits(out, at, digits, count):
     """Write the ``count`` decimal digits of ``digits`` at out[at : at + count]."""
-    for p in range(at + count - 1, at - 1, -1):
-        out[p] = 48 + np.uint8(digits % _U10)
-        digits //= _U10
+    if count <= 8:
+        _put_short(out, at, digits, count)
+    else:  # two independent halves: the divisions of each run side by side
+        high = digits // _E8
+        _put_short(out, at + count - 8, digits - high * _E8, 8)
+        _put_short(out, at, high, count - 8)
 
 
 @njit(cache=True)
@@ -253,11 +280,9 @@ def _put(out, at, bits):
         out[at + 2] = 48
         return at + 3
     digits, power = _shortest(mantissa, exponent)
-    count = 1
-    bound = _U10
-    while count < 17 and digits >= bound:
-        count += 1
-        bound *= _U10
+    count = 17  # most values need 16 or 17 digits: count down
+    while count > 1 and digits < _POW10[count - 1]:
+        count -= 1
     point = count + power  # the value is 0.d1d2… × 10^point
     if point <= -4 or point > 16:
         _put_digits(out, at + 1, digits, count)
@@ -294,18 +319,11 @@ def _put(out, at, bits):
         out[at] = 46
         out[at + 1] = 48
         return at + 2
-    _put_digits(out, at, digits // _pow10(count - point), point)
+    _put_digits(out, at + 1, digits, count)
+    for p in range(point):  # the integer part one place left, then the point
+        out[at + p] = out[at + 1 + p]
     out[at + point] = 46
-    _put_digits(out, at + point + 1, digits % _pow10(count - point), count - point)
     return at + count + 1
-
-
-@njit(cache=True)
-def _pow10(n):
-    value = _U1
-    for _ in range(n):
-        value *= _U10
-    return value
 
 
 @njit(cache=True)

@@ -34,6 +34,7 @@ from mecanum.io.robot_file import robot_to_dict  # re-exported: the sidecar's "r
 
 __all__ = [
     "SIDECAR_SCHEMA_VERSION",
+    "format_float_rows",
     "read_sidecar",
     "read_timeseries_csv",
     "robot_to_dict",
@@ -190,34 +191,19 @@ def write_timeseries_csv(
     all_float = all(a.dtype == np.float64 for a in arrays)
     digest = hashlib.sha256()
 
-    compiled = _compiled_formatter() if all_float else None
-    if compiled is not None:
-        from mecanum.io._shortest_build import MAX_CHARS as compiled_chars
-
     def write_csv(fh: BinaryIO) -> None:
         def put(data) -> None:
             digest.update(data)
             fh.write(data)
 
         put((",".join(names) + "\n").encode("ascii", "backslashreplace"))
-        buffer = None
         for start in range(0, rows, _CHUNK_ROWS):
             parts = [a[start : start + _CHUNK_ROWS] for a in arrays]
-            if compiled is not None:
-                # repr's bytes, formatted by the compiled kernel (io/_shortest.py)
-                block = np.column_stack(parts)
-                if buffer is None:
-                    buffer = np.empty(block.size * (compiled_chars + 1), dtype=np.uint8)
-                put(memoryview(buffer[: compiled.format_rows(block.view(np.uint64), buffer)]))
-                continue
-            # float.__repr__ (the shortest round-trip text) is ~0.5 µs a value and dominates;
-            # numpy's own formatting (astype(str), Dragon4) is slower, %.17g is not shortest.
             if all_float:
-                block = np.column_stack(parts).tolist()
+                put(format_float_rows(np.column_stack(parts)))
             else:  # Python ints and floats side by side
                 block = zip(*[a.tolist() for a in parts], strict=True)
-            text = "\n".join([",".join(map(repr, row)) for row in block])
-            put((text + "\n").encode("ascii"))
+                put(("\n".join([",".join(map(repr, row)) for row in block]) + "\n").encode())
 
     def write_sidecar(fh: BinaryIO) -> None:
         # write_together writes the files in the order given: the CSV is complete here.
@@ -227,6 +213,39 @@ def write_timeseries_csv(
     side = sidecar_path(p)
     write_together({p: write_csv, side: write_sidecar})
     return side
+
+
+def format_float_rows(block: np.ndarray) -> bytes | memoryview:
+    """The CSV rows of a float table, as :func:`write_timeseries_csv` writes them.
+
+    Parameters
+    ----------
+    block : ndarray of float64, shape (rows, columns)
+        The values, row by row.
+
+    Returns
+    -------
+    bytes-like
+        ``repr`` of each value, ``,`` between the values of a row, ``\n`` after each row
+        (ASCII). Formatted by the compiled formatter (:mod:`mecanum.io._shortest`) where
+        ``make kernels`` has built it, else by ``float.__repr__``: the same bytes.
+
+    Examples
+    --------
+    >>> bytes(format_float_rows(np.array([[0.1, 1e-05], [-0.0, float("nan")]])))
+    b'0.1,1e-05\\n-0.0,nan\\n'
+    """
+    block = np.ascontiguousarray(block, dtype=np.float64)
+    compiled = _compiled_formatter()
+    if compiled is not None and block.ndim == 2:
+        from mecanum.io._shortest_build import MAX_CHARS
+
+        buffer = np.empty(block.size * (MAX_CHARS + 1), dtype=np.uint8)
+        return memoryview(buffer)[: compiled.format_rows(block.view(np.uint64), buffer)]
+    # float.__repr__ (the shortest round-trip text) is ~0.5 µs a value; numpy's own
+    # formatting (astype(str), Dragon4) is slower, and %.17g is not the shortest text.
+    text = "\n".join([",".join(map(repr, row)) for row in block.tolist()])
+    return (text + "\n").encode("ascii") if block.size else b""
 
 
 def _compiled_formatter():

@@ -1,7 +1,8 @@
 """The fields several jobs share: the robot, the output time grid, the integrator.
 
 Each is a frozen keyword-only dataclass a job inherits from, with the checks of its own
-fields (:meth:`Timed.grid_problems`, :meth:`Integrated.integration_problems`).
+fields (:meth:`Timed.grid_problems`, :meth:`Integrated.integration_problems`); and the
+result every simulated run's job returns (:func:`run_result`, :func:`final_pose`).
 """
 
 from __future__ import annotations
@@ -11,12 +12,13 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
 from mecanum.jobs._inputs import MIN_RTOL, finite, too_many_rows
-from mecanum.jobs.base import Job, Problem
+from mecanum.jobs.base import Job, JobResult, Problem
+from mecanum.jobs.summary import fmt
 
 if TYPE_CHECKING:
     from mecanum.geometry import RobotSpec
 
-__all__ = ["SECONDS", "Integrated", "RobotJob", "Timed"]
+__all__ = ["SECONDS", "Integrated", "RobotJob", "Timed", "final_pose", "run_result"]
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -195,3 +197,46 @@ class Integrated(Timed):
         grid = self.grid_problems()
         ok = not grid and finite(self.t_start, self.t_end, self.dt)
         return grid + self.solver_problems(ok)
+
+
+def final_pose(run) -> str:
+    """``final pose x=... m, y=... m, psi=... rad`` of a run's last row."""
+    x, y, psi = run.pose[-1]
+    return f"final pose x={fmt(x)} m, y={fmt(y)} m, psi={fmt(psi)} rad"
+
+
+def run_result(
+    job,
+    run,
+    inputs: dict[str, Any],
+    *,
+    summary: tuple[str, ...],
+    columns: dict | None = None,
+    extra: dict[str, Any] | None = None,
+    warnings: tuple[str, ...] = (),
+) -> JobResult:
+    """The result of a simulated run: its columns and its sidecar, in the contract's order.
+
+    The sidecar is the robot entries, ``inputs``, the grid, the solver, then ``extra``.
+    The solver record leaves out ``engine`` (plain floats or the compiled kernel, which give
+    the same numbers bit for bit): which one ran depends on what the process loaded before,
+    and the sidecar records what was computed, so that the same command writes the same
+    bytes in any process (``DynamicRun.solver["engine"]`` still says it).
+    """
+    sidecar = {
+        **job.start_sidecar(run.robot),
+        **inputs,
+        "t_start_s": job.t_start,
+        "t_end_s": job.t_end,
+        "dt_s": job.dt,
+        "solver": {k: v for k, v in run.solver.items() if k != "engine"},
+        **(extra or {}),
+    }
+    return JobResult(
+        job=job,
+        value=run,
+        columns=run.columns() if columns is None else columns,
+        sidecar=sidecar,
+        summary=summary,
+        warnings=warnings,
+    )

@@ -15,8 +15,7 @@ from mecanum.jobs._inputs import (
     wheel_count_problem,
 )
 from mecanum.jobs.base import JobResult, Naming, Problem
-from mecanum.jobs.bases import Integrated, RobotJob
-from mecanum.jobs.kinematic import final_pose, run_result
+from mecanum.jobs.bases import Integrated, RobotJob, final_pose, run_result
 from mecanum.jobs.summary import fmt
 
 __all__ = ["EquationsJob", "SimulateJob", "drive_problems"]

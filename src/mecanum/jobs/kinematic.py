@@ -13,7 +13,7 @@ from mecanum.jobs._inputs import (
     parse,
 )
 from mecanum.jobs.base import JobResult, Naming, Problem, literal
-from mecanum.jobs.bases import Integrated, RobotJob
+from mecanum.jobs.bases import Integrated, RobotJob, final_pose, run_result
 from mecanum.jobs.summary import fmt
 from mecanum.kinematics import layout_relations  # the layout report shows them
 
@@ -234,49 +234,6 @@ def trajectory(job, naming: Naming, names: tuple[str, str, str] = ("x", "y", "ps
     texts = [getattr(job, n) for n in names]
     return ExpressionTrajectory.from_strings(
         *texts, names=tuple(naming(f"{{{n}}}") for n in ("x", "y", "psi"))
-    )
-
-
-def final_pose(run) -> str:
-    """``final pose x=... m, y=... m, psi=... rad`` of a run's last row."""
-    x, y, psi = run.pose[-1]
-    return f"final pose x={fmt(x)} m, y={fmt(y)} m, psi={fmt(psi)} rad"
-
-
-def run_result(
-    job,
-    run,
-    inputs: dict[str, Any],
-    *,
-    summary: tuple[str, ...],
-    columns: dict | None = None,
-    extra: dict[str, Any] | None = None,
-    warnings: tuple[str, ...] = (),
-) -> JobResult:
-    """The result of a simulated run: its columns and its sidecar, in the contract's order.
-
-    The sidecar is the robot entries, ``inputs``, the grid, the solver, then ``extra``.
-    The solver record leaves out ``engine`` (plain floats or the compiled kernel, which give
-    the same numbers bit for bit): which one ran depends on what the process loaded before,
-    and the sidecar records what was computed, so that the same command writes the same
-    bytes in any process (``DynamicRun.solver["engine"]`` still says it).
-    """
-    sidecar = {
-        **job.start_sidecar(run.robot),
-        **inputs,
-        "t_start_s": job.t_start,
-        "t_end_s": job.t_end,
-        "dt_s": job.dt,
-        "solver": {k: v for k, v in run.solver.items() if k != "engine"},
-        **(extra or {}),
-    }
-    return JobResult(
-        job=job,
-        value=run,
-        columns=run.columns() if columns is None else columns,
-        sidecar=sidecar,
-        summary=summary,
-        warnings=warnings,
     )
 
 

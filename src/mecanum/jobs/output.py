@@ -47,9 +47,11 @@ def csv_size_warning(result: JobResult, dt_name: str = "--dt") -> str | None:
         return None
     import numpy as np
 
+    from mecanum.io.results import format_float_rows
+
     sample = min(rows, _SAMPLE_ROWS)
-    block = np.column_stack([np.asarray(c)[:sample] for c in result.columns.values()]).tolist()
-    per_row = sum(len(",".join(map(repr, r))) + 1 for r in block) / sample
+    block = np.column_stack([np.asarray(c, dtype=float)[:sample] for c in result.columns.values()])
+    per_row = len(format_float_rows(block)) / sample
     size = per_row * rows
     if size <= WARN_CSV_BYTES:
         return None

@@ -21,9 +21,9 @@ from mecanum.jobs._inputs import (
     repeat_problems,
 )
 from mecanum.jobs.base import JobResult, Naming, Problem, literal
-from mecanum.jobs.bases import Integrated, RobotJob
+from mecanum.jobs.bases import Integrated, RobotJob, final_pose, run_result
 from mecanum.jobs.dynamic import drive_problems
-from mecanum.jobs.kinematic import final_pose, run_result, trajectory
+from mecanum.jobs.kinematic import trajectory
 from mecanum.jobs.summary import fmt
 
 if TYPE_CHECKING:

@@ -15,16 +15,16 @@ from typing import TYPE_CHECKING, Any
 
 from mecanum.simulate._integrate import DEFAULT_RTOL, MAX_OUTPUT_ROWS, output_times
 from mecanum.simulate.dynamic import DynamicRun, simulate_dynamics
-from mecanum.simulate.kinematic import (
-    KinematicRun,
-    OdometryResult,
-    inverse_trajectory,
-    odometry,
-    simulate_forward,
-)
 
 if TYPE_CHECKING:
     from mecanum.simulate.batch import BatchRun, odometry_batch, simulate_batch
+    from mecanum.simulate.kinematic import (
+        KinematicRun,
+        OdometryResult,
+        inverse_trajectory,
+        odometry,
+        simulate_forward,
+    )
 
 __all__ = [
     "DEFAULT_RTOL",
@@ -42,13 +42,22 @@ __all__ = [
     "simulate_forward",
 ]
 
-#: Names imported from their module on first use: the batch runs' module is not needed by
-#: a single run (the one-shot ``mecanum simulate``).
-_LAZY = {"BatchRun": "batch", "odometry_batch": "batch", "simulate_batch": "batch"}
+#: Names imported from their module on first use: the batch runs' module and the kinematic
+#: runs' are not needed by a dynamic run (the one-shot ``mecanum simulate``).
+_LAZY = {
+    "BatchRun": "batch",
+    "odometry_batch": "batch",
+    "simulate_batch": "batch",
+    "KinematicRun": "kinematic",
+    "OdometryResult": "kinematic",
+    "inverse_trajectory": "kinematic",
+    "odometry": "kinematic",
+    "simulate_forward": "kinematic",
+}
 
 
 def __getattr__(name: str) -> Any:
-    """:func:`simulate_batch`, :func:`odometry_batch`, :class:`BatchRun` on first use (PEP 562)."""
+    """The names of :data:`_LAZY`, imported from their module on first use (PEP 562)."""
     if name not in _LAZY:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
     from importlib import import_module
