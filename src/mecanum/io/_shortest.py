@@ -63,6 +63,7 @@ _U2 = np.uint64(2)
 _U4 = np.uint64(4)
 _U5 = np.uint64(5)
 _U10 = np.uint64(10)
+_U100 = np.uint64(100)
 _U32 = np.uint64(32)
 _U52 = np.uint64(52)
 _U64 = np.uint64(64)
@@ -185,7 +186,16 @@ def _shortest(mantissa, exponent):
     removed = 0
     last = _U0
     if vm_zeros or vr_zeros:
-        # The general case (rare): track whether the removed digits were all zeros.
+        # The general case (rare): track whether the removed digits were all zeros; two at
+        # a time while two can go (the same digits and flags as one at a time).
+        while vp // _U100 > vm // _U100:
+            vm_zeros = vm_zeros and vm % _U100 == _U0
+            vr_zeros = vr_zeros and last == _U0 and vr % _U10 == _U0
+            last = (vr % _U100) // _U10
+            vr //= _U100
+            vp //= _U100
+            vm //= _U100
+            removed += 2
         while vp // _U10 > vm // _U10:
             vm_zeros = vm_zeros and vm % _U10 == _U0
             vr_zeros = vr_zeros and last == _U0
@@ -195,6 +205,13 @@ def _shortest(mantissa, exponent):
             vm //= _U10
             removed += 1
         if vm_zeros:
+            while vm % _U100 == _U0:
+                vr_zeros = vr_zeros and last == _U0 and vr % _U10 == _U0
+                last = (vr % _U100) // _U10
+                vr //= _U100
+                vp //= _U100
+                vm //= _U100
+                removed += 2
             while vm % _U10 == _U0:
                 vr_zeros = vr_zeros and last == _U0
                 last = vr % _U10
@@ -207,6 +224,14 @@ def _shortest(mantissa, exponent):
         up = (vr == vm and (not accept or not vm_zeros)) or last >= _U5
         digits = vr + (_U1 if up else _U0)
     else:
+        # Only the last removed digit decides the rounding here; while two digits can go,
+        # they go together (the same digits as one at a time, half the divisions).
+        while vp // _U100 > vm // _U100:
+            last = (vr % _U100) // _U10
+            vr //= _U100
+            vp //= _U100
+            vm //= _U100
+            removed += 2
         while vp // _U10 > vm // _U10:
             last = vr % _U10
             vr //= _U10
@@ -219,7 +244,6 @@ def _shortest(mantissa, exponent):
 
 #: "00" "01" … "99": two digits a division.
 _PAIRS = np.frombuffer("".join(f"{i:02d}" for i in range(100)).encode(), dtype=np.uint8).copy()
-_U100 = np.uint64(100)
 
 
 #: 10^0 … 10^16.
