@@ -27,6 +27,7 @@ import time
 import numpy as np
 
 from mecanum.benchmarks import Result, Row, benchmark
+from mecanum.benchmarks.dynamics_setup import capture_kernel_arguments
 from mecanum.geometry import BodySpec, RobotSpec, mecanum_robot
 from mecanum.motor import MAXON_DCX16S
 
@@ -113,24 +114,15 @@ def _straightforward_arguments(kernel_args, n_steps):
 
 def _general_kernel_arguments(robot: RobotSpec, volts: np.ndarray, n_steps: int) -> tuple:
     """The arguments simulate_dynamics(method="rk4") passes to the general model's kernel."""
-    from mecanum.simulate import _kernels
     from mecanum.simulate.dynamic import simulate_dynamics
 
-    original = _kernels.rk4_dynamics
-    captured: list[tuple] = []
-
-    def capture(*args):
-        captured.append(args)
-        return original(*args)
-
-    _kernels.rk4_dynamics = capture
-    try:
-        t_end = n_steps * STEP
-        funcs = [lambda t, v=v: v + 0.0 * t for v in volts]
-        simulate_dynamics(robot, voltages=funcs, t_end=t_end, dt=t_end, method="rk4", step=STEP)
-    finally:
-        _kernels.rk4_dynamics = original
-    return captured[0]
+    t_end = n_steps * STEP
+    funcs = [lambda t, v=v: v + 0.0 * t for v in volts]
+    return capture_kernel_arguments(
+        lambda: simulate_dynamics(
+            robot, voltages=funcs, t_end=t_end, dt=t_end, method="rk4", step=STEP
+        )
+    )
 
 
 def _agreement(run, y: np.ndarray) -> float:

@@ -255,17 +255,19 @@ def _bytecode_envs(pycache: Path) -> tuple[dict[str, str], dict[str, str]]:
 
 def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, float]:
     """Phases of the command timed in this process (minimum of ``repeat``): the run, writing
-    its CSV, formatting its numbers alone, and the two plain-float RK4 engines of the same run
-    (the twist-split one of a torque-driven one-shot run, and the plain copy of the kernel)."""
+    its CSV, formatting its numbers (by ``repr`` and by the compiled formatter), the kernel
+    compiled ahead of time alone, and the two plain-float RK4 engines of the same run that
+    serve where the kernels are not built (the twist-split one of a torque-driven one-shot
+    run, and the plain copy of the kernel)."""
     from mecanum.io import _shortest_build
     from mecanum.io.results import write_timeseries_csv
-    from mecanum.simulate import _kernels, _plain, _twist_rk4
+    from mecanum.simulate import _kernels, _kernels_engine, _plain, _twist_rk4
 
     run = ours(robot, T_END, STEP, method="rk4", step=STEP)  # kernels loaded
     args = _kernel_arguments(robot, T_END, STEP)
-    compiled = _kernels.rk4_dynamics(*args)[0]
+    jit_rows = _kernels.rk4_dynamics(*args)[0]
     for engine in (_plain, _twist_rk4):
-        if not np.array_equal(engine.rk4_dynamics(*args)[0], compiled):
+        if not np.array_equal(engine.rk4_dynamics(*args)[0], jit_rows):
             raise AssertionError(f"{engine.__name__} disagrees with the compiled kernel")
     block = np.column_stack(list(run.columns().values()))
     table = block.tolist()
@@ -276,6 +278,11 @@ def _in_process_phases(robot: RobotSpec, out: Path, repeat: int) -> dict[str, fl
         "plain_s": lambda: _plain.rk4_dynamics(*args),
         "twist_s": lambda: _twist_rk4.rk4_dynamics(*args),
     }
+    aot = _kernels_engine.compiled()
+    if aot is not None:  # the RK4 kernel built by make kernels, what the run takes
+        if not np.array_equal(aot.rk4_dynamics(*args)[0], jit_rows):
+            raise AssertionError("the ahead-of-time kernel disagrees with the JIT kernel")
+        phases["aot_s"] = lambda: aot.rk4_dynamics(*args)
     compiled = _shortest_build.current_module()
     if compiled is not None:  # the CSV writer's formatter, built by make kernels
         buffer = np.empty(block.size * (_shortest_build.MAX_CHARS + 1), dtype=np.uint8)
@@ -318,7 +325,8 @@ def simulate_command(quick: bool) -> Result:
             "simulate_command_s": simulate_argv(out),
         }
         cached, uncached = _bytecode_envs(Path(tmp) / "pycache")
-        # the first run fills the bytecode cache and loads (or fills) the numba cache
+        # the first run fills the bytecode cache (and the numba cache where the kernels are not
+        # compiled ahead of time)
         first = _wall(variants["simulate_command_s"], cached)
         load_before = _load_average()
         walls: dict[str, list[float]] = {key: [] for key in variants}
@@ -362,6 +370,7 @@ def simulate_command(quick: bool) -> Result:
         m["repr_over_compiled_format"] = (
             phases["format_s"] / phases["format_compiled_s"])  # fmt: skip
     m["plain_float_rk4_in_process_s"] = phases["plain_s"]
+    m["aot_rk4_kernel_in_process_s"] = phases.get("aot_s")
     m["twist_split_rk4_in_process_s"] = phases["twist_s"]
     for key, (median, cpu) in spread.items():
         stem = key.removesuffix("_s")
@@ -391,15 +400,17 @@ def simulate_command(quick: bool) -> Result:
         ("mecanum simulate … --t-end 0.01 (fixed cost: start-up, imports, sidecar)",
          "simulate_command_short_s"),
         ("in process: simulate_dynamics of the 10 s run (warm)", "simulate_run_in_process_s"),
+        ("  of which the RK4 kernel compiled ahead of time (the engine the command runs)",
+         "aot_rk4_kernel_in_process_s"),
         (f"in process: write_timeseries_csv of {rows_written:,} rows ({size_mb:.1f} MB)",
          "simulate_csv_write_in_process_s"),
         ("  its numbers' shortest-repr text by float.__repr__ (the fallback)",
          "simulate_csv_format_in_process_s"),
         ("  the same bytes by the compiled formatter (io/_shortest, what the CSV writer runs)",
          "simulate_csv_format_compiled_in_process_s"),
-        ("in process: the twist-split RK4 on Python floats (this run's one-shot engine)",
+        ("in process: the twist-split RK4 on Python floats (the one-shot engine without it)",
          "twist_split_rk4_in_process_s"),
-        ("in process: the kernel's loop on plain Python floats (voltage runs' one-shot engine)",
+        ("in process: the kernel's loop on plain Python floats (voltage runs', without it)",
          "plain_float_rk4_in_process_s"),
     ]  # fmt: skip
     rows = [Row(label, m[key], "s", f"{m[key] / total:.0%} of the command")
@@ -423,7 +434,7 @@ def simulate_command(quick: bool) -> Result:
     shown = " ".join([Path(argv[0]).name, *argv[1:]])
     notes = [
         f"`{shown}`; wall time from spawn to exit, minimum of {repeat} interleaved repeats "
-        "after a first run that loads the numba cache. Subprocesses keep their bytecode "
+        "after a first run that fills the bytecode cache. Subprocesses keep their bytecode "
         "under a temporary PYTHONPYCACHEPREFIX (an installed package's steady state). "
         f"In-process rows: minimum of {repeat}; the numba row comes from the cold runs of "
         "the RK4 table. CPU time: user + system of the child (RUSAGE_CHILDREN), which a "

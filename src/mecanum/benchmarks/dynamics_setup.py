@@ -16,7 +16,14 @@ import numpy as np
 
 from mecanum.geometry import RobotSpec
 
-__all__ = ["final_state", "ours", "state_difference", "torque_expressions", "torque_functions"]
+__all__ = [
+    "capture_kernel_arguments",
+    "final_state",
+    "ours",
+    "state_difference",
+    "torque_expressions",
+    "torque_functions",
+]
 
 ROBOT = "thesis"
 #: Simulated time [s] and fixed RK4 step [s] of the comparison: 10 s at 1 kHz.
@@ -64,9 +71,19 @@ def final_state(run) -> np.ndarray:
 
 def _kernel_arguments(robot: RobotSpec, t_end: float, dt: float) -> tuple:
     """The arguments ``simulate_dynamics`` passes to the compiled kernel, captured once."""
-    from mecanum.simulate import _kernels
+    return capture_kernel_arguments(lambda: ours(robot, t_end, dt, method="rk4", step=STEP))
+
+
+def capture_kernel_arguments(run: Callable[[], object]) -> tuple:
+    """The arguments of the first ``rk4_dynamics`` call that ``run()`` makes.
+
+    The run is sent through the numba JIT kernel (the module compiled ahead of time, where
+    built, is set aside meanwhile): both take the same arguments.
+    """
+    from mecanum.simulate import _kernels, _kernels_engine
 
     original = _kernels.rk4_dynamics
+    aot = _kernels_engine.compiled()
     captured: list[tuple] = []
 
     def capture(*args):
@@ -74,10 +91,12 @@ def _kernel_arguments(robot: RobotSpec, t_end: float, dt: float) -> tuple:
         return original(*args)
 
     _kernels.rk4_dynamics = capture
+    _kernels_engine._module = None
     try:
-        ours(robot, t_end, dt, method="rk4", step=STEP)
+        run()
     finally:
         _kernels.rk4_dynamics = original
+        _kernels_engine._module = aot
     return captured[0]
 
 
