@@ -17,6 +17,7 @@ signatures and calls :func:`build`; ``python -m <build module> --if-stale`` runs
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import importlib
 import warnings
@@ -42,11 +43,15 @@ def build(
     directory: Path,
     sources: Sequence[str],
     out: Path | None = None,
+    *,
+    release_gil: bool = False,
 ) -> Path:
     """Compile ``functions`` (export name → (njit function, numba signature)) into ``module``.
 
     The module is written into ``out`` (default ``directory``, the package's own) and also
     exports ``source_sha256()``, the hash of ``sources`` in ``directory`` at build time.
+    With ``release_gil`` the exported functions run without the GIL (numba's ``nogil``; they
+    must touch no Python object), so that two threads can run them at once.
 
     Raises
     ------
@@ -54,7 +59,7 @@ def build(
         If this numba has no ``pycc`` (numba has announced it will retire it).
     """
     target = Path(out) if out is not None else Path(directory)
-    with warnings.catch_warnings():
+    with warnings.catch_warnings(), _gil_released(release_gil):
         # pycc is "pending deprecation" in numba: it works, and the callers have a fallback.
         warnings.simplefilter("ignore")
         from numba.core import types
@@ -73,6 +78,32 @@ def build(
         cc.export("source_sha256", types.unicode_type())(recorded_sha256)
         cc.compile()
     return target / cc.output_file
+
+
+@contextlib.contextmanager
+def _gil_released(release: bool):
+    """pycc compiles its exports with default flags; where asked, with ``release_gil`` set.
+
+    pycc has no option for it, but its wrapper honours the flag as numba's JIT does
+    (``nogil=True``): the flags class pycc instantiates is swapped for the build's duration.
+    """
+    if not release:
+        yield
+        return
+    from numba.pycc import compiler
+
+    flags = compiler.Flags
+
+    class NoGilFlags(flags):
+        def __init__(self, *args, **kwargs):
+            super().__init__(*args, **kwargs)
+            self.release_gil = True
+
+    compiler.Flags = NoGilFlags
+    try:
+        yield
+    finally:
+        compiler.Flags = flags
 
 
 def current_module(name: str, directory: Path, sources: Sequence[str]) -> ModuleType | None:

@@ -58,7 +58,7 @@ class Boom(Exception):
 def test_a_write_that_fails_half_way_leaves_the_old_files_intact(tmp_path, old_files, monkeypatch):
     out, before = old_files
     calls = [0]
-    real_format = results.format_float_rows
+    real_format = results._float_row_pieces
 
     def failing_format(block):  # formats the first chunks, then fails inside the sixth
         calls[0] += 1
@@ -67,7 +67,7 @@ def test_a_write_that_fails_half_way_leaves_the_old_files_intact(tmp_path, old_f
         return real_format(block)
 
     monkeypatch.setattr(results, "_CHUNK_ROWS", 10)
-    monkeypatch.setattr(results, "format_float_rows", failing_format)
+    monkeypatch.setattr(results, "_float_row_pieces", failing_format)
     t = np.linspace(0.0, 1.0, 100)
     with pytest.raises(Boom):
         write_timeseries_csv(out, {"t_s": t, "x_m": 2 * t})

@@ -157,3 +157,28 @@ def test_writing_a_csv_in_a_new_process_loads_no_numba(tmp_path):
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
     )
     assert out.stdout.split() == ["True", "False"]
+
+
+def test_a_large_table_is_formatted_in_two_halves_with_the_same_bytes(monkeypatch):
+    if _shortest_build.current_module() is None:
+        pytest.skip("the compiled formatter is not built (make kernels)")
+    block = np.random.default_rng(5).standard_normal((2001, 30))  # above results._SPLIT_VALUES
+    monkeypatch.setattr(results, "_cpus", lambda: 2)
+    pieces = results._float_row_pieces(block)
+    assert len(pieces) == 2
+    want = "".join(",".join(map(repr, row)) + "\n" for row in block.tolist())
+    assert b"".join(pieces) == want.encode()
+
+
+def test_a_failure_formatting_the_second_half_reaches_the_caller(monkeypatch):
+    class Failing:
+        @staticmethod
+        def format_rows(bits, out):
+            if bits.shape[0] == 1001:  # the second half, in the other thread
+                raise MemoryError("no room for the second half")
+            return 0
+
+    monkeypatch.setattr(results, "_FORMATTER", Failing)
+    monkeypatch.setattr(results, "_cpus", lambda: 2)
+    with pytest.raises(MemoryError, match="second half"):
+        results._float_row_pieces(np.zeros((2001, 30)))

@@ -43,7 +43,8 @@ def build(directory: Path | None = None) -> Path:
     bits = types.Array(types.uint64, 2, "C", readonly=True)
     out = types.Array(types.uint8, 1, "C")
     functions = {"format_rows": (_shortest.format_rows, types.int64(bits, out))}
-    return _aot.build(MODULE, functions, _HERE, _SOURCES, directory)
+    # without the GIL: io.results formats the two halves of a large table side by side
+    return _aot.build(MODULE, functions, _HERE, _SOURCES, directory, release_gil=True)
 
 
 def current_module():

@@ -200,7 +200,8 @@ def write_timeseries_csv(
         for start in range(0, rows, _CHUNK_ROWS):
             parts = [a[start : start + _CHUNK_ROWS] for a in arrays]
             if all_float:
-                put(format_float_rows(np.column_stack(parts)))
+                for piece in _float_row_pieces(np.column_stack(parts)):
+                    put(piece)
             else:  # Python ints and floats side by side
                 block = zip(*[a.tolist() for a in parts], strict=True)
                 put(("\n".join([",".join(map(repr, row)) for row in block]) + "\n").encode())
@@ -226,7 +227,7 @@ def format_float_rows(block: np.ndarray) -> bytes | memoryview:
     Returns
     -------
     bytes-like
-        ``repr`` of each value, ``,`` between the values of a row, ``\n`` after each row
+        ``repr`` of each value, ``,`` between the values of a row, ``\\n`` after each row
         (ASCII). Formatted by the compiled formatter (:mod:`mecanum.io._shortest`) where
         ``make kernels`` has built it, else by ``float.__repr__``: the same bytes.
 
@@ -235,17 +236,61 @@ def format_float_rows(block: np.ndarray) -> bytes | memoryview:
     >>> bytes(format_float_rows(np.array([[0.1, 1e-05], [-0.0, float("nan")]])))
     b'0.1,1e-05\\n-0.0,nan\\n'
     """
+    pieces = _float_row_pieces(block)
+    return pieces[0] if len(pieces) == 1 else b"".join(pieces)
+
+
+#: Tables of at least this many values are formatted in two halves side by side, where the
+#: process may use two CPUs (the compiled formatter runs without the GIL): 50,000 values
+#: take ≈ 3 ms, against ≈ 0.1 ms to start a thread.
+_SPLIT_VALUES = 50_000
+
+
+def _float_row_pieces(block: np.ndarray) -> list:
+    """:func:`format_float_rows` as consecutive pieces of bytes (one, or two halves)."""
     block = np.ascontiguousarray(block, dtype=np.float64)
     compiled = _compiled_formatter()
-    if compiled is not None and block.ndim == 2:
-        from mecanum.io._shortest_build import MAX_CHARS
+    if compiled is None or block.ndim != 2:
+        # float.__repr__ (the shortest round-trip text) is ~0.5 µs a value; numpy's own
+        # formatting (astype(str), Dragon4) is slower, and %.17g is not the shortest text.
+        text = "\n".join([",".join(map(repr, row)) for row in np.atleast_2d(block).tolist()])
+        return [(text + "\n").encode("ascii") if block.size else b""]
+    from mecanum.io._shortest_build import MAX_CHARS
 
-        buffer = np.empty(block.size * (MAX_CHARS + 1), dtype=np.uint8)
-        return memoryview(buffer)[: compiled.format_rows(block.view(np.uint64), buffer)]
-    # float.__repr__ (the shortest round-trip text) is ~0.5 µs a value; numpy's own
-    # formatting (astype(str), Dragon4) is slower, and %.17g is not the shortest text.
-    text = "\n".join([",".join(map(repr, row)) for row in block.tolist()])
-    return (text + "\n").encode("ascii") if block.size else b""
+    def text(part: np.ndarray) -> memoryview:
+        buffer = np.empty(part.size * (MAX_CHARS + 1), dtype=np.uint8)
+        return memoryview(buffer)[: compiled.format_rows(part.view(np.uint64), buffer)]
+
+    if block.size < _SPLIT_VALUES or _cpus() < 2:
+        return [text(block)]
+    import threading
+
+    half = block.shape[0] // 2
+    second: list = []
+
+    def work() -> None:
+        try:
+            second.append(text(block[half:]))
+        except BaseException as exc:  # raised again below, in the caller
+            second.append(exc)
+
+    thread = threading.Thread(target=work, name="mecanum-csv-format")
+    thread.start()
+    try:
+        first = text(block[:half])
+    finally:
+        thread.join()
+    if isinstance(second[0], BaseException):
+        raise second[0]
+    return [first, second[0]]
+
+
+def _cpus() -> int:
+    """The CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
 
 
 def _compiled_formatter():
