@@ -4,8 +4,11 @@
   (``mecanum.simulate._kernels.rk4_dynamics``: the wheel loop and libm cos/sin of ψ at every
   stage) run for B robots with ``prange`` — the kernel one writes first, which the
   heading-free batch kernel is measured against.
-- :func:`fma_peak`: the machine's floating-point roof as the compiler reaches it: every
-  thread runs :data:`LANES` independent chains of fused multiply-adds held in registers.
+- :func:`fma_peak`: a floating-point rate as the compiler reaches it: every thread runs
+  :data:`LANES` independent chains of fused multiply-adds. The chains live in an array, which
+  the compiler holds in registers or not depending on their count; on the AMD guests it
+  reaches about half of OpenBLAS's matrix product, which the batch benchmark measures beside
+  it and takes as the roof where it is higher.
 """
 
 from __future__ import annotations

@@ -34,6 +34,8 @@ from mecanum.motor import MAXON_DCX16S
 __all__ = ["N_ROBOTS", "N_STEPS", "design_study", "design_voltages"]
 
 N_ROBOTS = 2_000
+#: Order of the matrices whose product (OpenBLAS dgemm) measures the peak flop rate.
+GEMM_SIZE = 1000
 #: RK4 steps of the run (10 s at 1 kHz), and of a --quick run.
 N_STEPS = {False: 10_000, True: 2_000}
 STEP = 1e-3
@@ -169,12 +171,16 @@ def batch_dynamics(quick: bool) -> Result:
     from mecanum.simulate import _kernels
 
     general = _general_kernel_arguments(robots[0], volts[0], n_steps)
+    rng = np.random.default_rng(0)
+    ma, mb = rng.random((2, GEMM_SIZE, GEMM_SIZE))
+    product = np.empty_like(ma)
     timed = {
         "general": lambda: _kernels.rk4_dynamics(*general),
         "ours": ours,
         "call": lambda: simulate_batch(robots, voltages=volts, t_end=n_steps * STEP, step=STEP),
         "straightforward": lambda: Y.straightforward_batch(*plain),
         "roof": lambda: Y.fma_peak(threads, 0.999999, 1e-7, roof_repeats),
+        "gemm": lambda: np.matmul(ma, mb, out=product),
     }
     best = dict.fromkeys(timed, math.inf)
     for _ in range(REPEATS[quick]):  # interleaved: a burst of load hits every variant alike
@@ -185,7 +191,12 @@ def batch_dynamics(quick: bool) -> Result:
     work = N_ROBOTS * n_steps
     rate = {k: work / best[k] for k in ("ours", "call", "straightforward")}
     rate["general"] = threads * n_steps / best["general"]  # one robot per thread, ideally
-    peak = 2.0 * threads * Y.LANES * roof_repeats / best["roof"]
+    peak_fma = 2.0 * threads * Y.LANES * roof_repeats / best["roof"]
+    peak_gemm = 2.0 * GEMM_SIZE**3 / best["gemm"]
+    # A roof is the highest rate this machine reached: the FMA loop keeps its chains in an
+    # array the compiler may or may not hold in registers (on the AMD guests it reaches about
+    # half of what the matrix product does), OpenBLAS's dgemm kernels are written for the peak.
+    peak = max(peak_fma, peak_gemm)
     roof = peak / K.FLOPS_PER_ROBOT_STEP
     metrics = {
         "batch_robots": float(N_ROBOTS),
@@ -198,6 +209,8 @@ def batch_dynamics(quick: bool) -> Result:
         "batch_over_straightforward": rate["ours"] / rate["straightforward"],
         "batch_flops_per_robot_step": float(K.FLOPS_PER_ROBOT_STEP),
         "batch_peak_flop_per_s": peak,
+        "batch_peak_fma_loop_flop_per_s": peak_fma,
+        "batch_peak_dgemm_flop_per_s": peak_gemm,
         "batch_flop_roof_robot_steps_per_s": roof,
         "batch_fraction_of_roof": rate["ours"] / roof,
         "batch_vs_straightforward_state_rel": agreement,
@@ -215,8 +228,11 @@ def batch_dynamics(quick: bool) -> Result:
             rate["call"], unit, f"{rate['call'] / rate['straightforward']:.1f}× straightforward"),
         Row(f"roof: peak flop rate / {K.FLOPS_PER_ROBOT_STEP} flops per robot-step", roof, unit,
             f"ours at {rate['ours'] / roof:.0%} of it"),
-        Row(f"peak flop rate: numba FMA loop, {threads} threads × {Y.LANES} chains", peak / 1e9,
-            "GFLOP/s", ""),
+        Row(f"flop rate: numba FMA loop, {threads} threads × {Y.LANES} chains", peak_fma / 1e9,
+            "GFLOP/s", "the roof" if peak == peak_fma else f"{peak_fma / peak:.0%} of the roof"),
+        Row(f"flop rate: OpenBLAS dgemm (numpy matmul, {GEMM_SIZE} × {GEMM_SIZE}, its threads)",
+            peak_gemm / 1e9, "GFLOP/s",
+            "the roof" if peak == peak_gemm else f"{peak_gemm / peak:.0%} of the roof"),
         Row("ours at its flop count", rate["ours"] * K.FLOPS_PER_ROBOT_STEP / 1e9, "GFLOP/s", ""),
         Row("final states, ours vs straightforward", agreement, "relative", ""),
         Row("memory per robot (final states only)", float(bytes_per_robot(4)), "bytes", ""),
@@ -233,8 +249,13 @@ def batch_dynamics(quick: bool) -> Result:
         f"{rate['ours'] / roof:.0%} of the floating-point roof.",
         "The roof counts additions, subtractions and multiplications (an FMA is two) of one "
         f"robot-step of the kernel ({K.FLOPS_PER_ROBOT_STEP}, counted by executing its Python "
-        "source in the tests), against the peak of "
-        f"{threads} threads each running {Y.LANES} independent FMA chains in registers.",
+        "source in the tests), against the higher of two flop rates measured beside it: "
+        f"{threads} threads each running {Y.LANES} independent FMA chains (numba), and "
+        f"OpenBLAS's matrix product of two {GEMM_SIZE} × {GEMM_SIZE} matrices (2n³ flops), "
+        "whose kernels are hand-written for the peak. Up to the run of 2026-12-25 04:34 the "
+        "roof was the FMA loop alone, which on the AMD guests reaches about half of the matrix "
+        "product's rate (its chains live in memory, not in registers): the fractions of the "
+        "roof recorded before were about twice too high.",
         f"Ours {'meets' if rate['ours'] / roof >= TARGET_FRACTION_OF_ROOF else 'misses'} the "
         f"target of ≥ {TARGET_FRACTION_OF_ROOF:.0%} of the roof measured in this run "
         f"({rate['ours'] / roof:.0%}).",
