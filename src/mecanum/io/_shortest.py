@@ -28,7 +28,7 @@ from numba import njit
 
 from mecanum.io._shortest_build import MAX_CHARS
 
-__all__ = ["MAX_CHARS", "format_rows", "format_values"]
+__all__ = ["MAX_CHARS", "format_rows"]
 
 _INV_BITS = 125
 _POW5_BITS = 125
@@ -366,11 +366,3 @@ def format_rows(bits, out):
             out[at] = 44 if c < columns - 1 else 10
             at += 1
     return at
-
-
-def format_values(values: np.ndarray) -> list[str]:
-    """``[repr(float(v)) for v in values]`` through the compiled path (a test and doc helper)."""
-    data = np.ascontiguousarray(values, dtype=np.float64).reshape(-1, 1)
-    out = np.empty(data.size * (MAX_CHARS + 1), dtype=np.uint8)
-    n = format_rows(data.view(np.uint64), out)
-    return out[:n].tobytes().decode("ascii").split("\n")[:-1]

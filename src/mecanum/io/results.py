@@ -258,6 +258,8 @@ def _float_row_pieces(block: np.ndarray) -> list:
     from mecanum.io._shortest_build import MAX_CHARS
 
     def text(part: np.ndarray) -> memoryview:
+        # part is C-contiguous (a row slice of block): the compiled module's one signature,
+        # whose layout it does not check
         buffer = np.empty(part.size * (MAX_CHARS + 1), dtype=np.uint8)
         return memoryview(buffer)[: compiled.format_rows(part.view(np.uint64), buffer)]
 
