@@ -204,7 +204,7 @@ def write_timeseries_csv(
                     put(piece)
             else:  # Python ints and floats side by side
                 block = zip(*[a.tolist() for a in parts], strict=True)
-                put(("\n".join([",".join(map(repr, row)) for row in block]) + "\n").encode())
+                put(("\n".join([",".join(map(repr, row)) for row in block]) + "\n").encode("ascii"))
 
     def write_sidecar(fh: BinaryIO) -> None:
         # write_together writes the files in the order given: the CSV is complete here.
