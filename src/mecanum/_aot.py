@@ -11,8 +11,10 @@ A build records the SHA-256 of the source files that decide it (the kernels and 
 signatures); :func:`current_module` returns the module only when that hash is today's, so a
 changed kernel never runs stale (it runs through the JIT, or the plain Python copy, until
 ``make kernels`` rebuilds). Each build module (``planning/_topp_build.py``,
-``simulate/_kernels_build.py``, ``io/_shortest_build.py``) names its module, sources and
-signatures and calls :func:`build`; ``python -m <build module> --if-stale`` runs :func:`main`.
+``simulate/_kernels_build.py``, ``io/_shortest_build.py``) describes its module as a
+:class:`Build` (name, sources, functions and signatures) and exposes that build's
+``source_sha256``, ``build``, ``current_module`` and ``main``; ``python -m <build module>
+--if-stale`` runs :func:`main`.
 """
 
 from __future__ import annotations
@@ -20,13 +22,14 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import importlib
+import sys
 import warnings
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-__all__ = ["build", "current_module", "main", "source_sha256"]
+__all__ = ["Build", "build", "current_module", "main", "source_sha256"]
 
 
 def source_sha256(directory: Path, sources: Sequence[str]) -> str:
@@ -140,3 +143,61 @@ def main(
         return 0
     print(f"wrote {path}")
     return 0
+
+
+class Build:
+    """One extension module compiled ahead of time, as a build module describes it.
+
+    Parameters
+    ----------
+    name : str
+        The compiled module's dotted name (``mecanum.io._shortest_compiled``).
+    directory : Path
+        The package directory: the sources are read there and the module written there.
+    sources : sequence of str
+        The files whose text decides the build (the kernels, then the build module).
+    functions : callable
+        Returns export name → (njit function, numba signature); called only to build, so
+        that looking the module up imports no numba.
+    what, fallback : str
+        What the module is and what runs without it, for :func:`main`'s lines.
+    release_gil : bool, default False
+        Build the exports without the GIL (:func:`build`).
+    """
+
+    def __init__(self, name: str, directory: Path, sources: Sequence[str],
+                 functions: Callable[[], Mapping[str, tuple[Callable, Any]]], *, what: str,
+                 fallback: str, release_gil: bool = False) -> None:  # fmt: skip
+        self.name = name
+        self.directory = Path(directory)
+        self.sources = tuple(sources)
+        self.functions = functions
+        self.what = what
+        self.fallback = fallback
+        self.release_gil = release_gil
+
+    def source_sha256(self, directory: Path | None = None) -> str:
+        """SHA-256 of the sources (in ``directory``, default the package's): what a build is
+        current for."""
+        return source_sha256(self.directory if directory is None else directory, self.sources)
+
+    def build(self, directory: Path | None = None) -> Path:
+        """Compile into ``directory`` (default: the package's); the module's path.
+
+        Raises
+        ------
+        ImportError
+            If this numba has no ``pycc`` (the fallback then runs).
+        """
+        module = self.name.rsplit(".", 1)[1]
+        return build(module, self.functions(), self.directory, self.sources, directory,
+                     release_gil=self.release_gil)  # fmt: skip
+
+    def current_module(self) -> ModuleType | None:
+        """The package's compiled module if it records today's source hash, else None."""
+        return current_module(self.name, self.directory, self.sources)
+
+    def main(self, argv: Sequence[str] | None = None) -> int:
+        """The command line ``python -m <build module> [DIR | --if-stale]`` (:func:`main`)."""
+        args = sys.argv[1:] if argv is None else argv
+        return main(args, self.what, self.build, self.current_module, self.fallback)

@@ -66,7 +66,16 @@ def test_if_stale_builds_only_what_is_stale(capsys):
 
 
 @pytest.mark.parametrize("build", BUILDS, ids=lambda b: b.MODULE)
-def test_each_build_records_its_own_sources(build):
-    """A build is current for its kernels and its signatures: editing either rebuilds it."""
-    assert build.source_sha256() == _aot.source_sha256(build._HERE, build._SOURCES)
-    assert build._SOURCES[-1] == build.__name__.rsplit(".", 1)[1] + ".py"
+def test_editing_the_kernels_or_the_signatures_makes_a_build_stale(build, tmp_path):
+    """A build is current for its kernels and its build module: editing either changes the
+    hash it must record."""
+    sources = build._SOURCES
+    assert sources[-1] == build.__name__.rsplit(".", 1)[1] + ".py"
+    for name in sources:
+        (tmp_path / name).write_bytes((build._HERE / name).read_bytes())
+    assert build.source_sha256(tmp_path) == build.source_sha256()
+    for name in sources:
+        original = (tmp_path / name).read_bytes()
+        (tmp_path / name).write_bytes(original + b"\n")
+        assert build.source_sha256(tmp_path) != build.source_sha256(), name
+        (tmp_path / name).write_bytes(original)

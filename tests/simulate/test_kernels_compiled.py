@@ -248,7 +248,7 @@ def test_a_stale_build_is_not_taken(tmp_path, monkeypatch):
         (tmp_path / name).write_bytes((_kernels_build._HERE / name).read_bytes())
     with (tmp_path / "_kernels.py").open("a") as f:
         f.write("\n# an edit\n")
-    monkeypatch.setattr(_kernels_build, "_HERE", tmp_path)
+    monkeypatch.setattr(_kernels_build._BUILD, "directory", tmp_path)
     assert _kernels_build.current_module() is None
     monkeypatch.setattr(_kernels_engine, "_module", _kernels_engine._UNSET)  # look it up again
     robot, kw, _ = CASES["kiwi-torques"]

@@ -14,7 +14,6 @@ Run ``python -m mecanum.io._shortest_build [DIR | --if-stale]``.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from mecanum import _aot
@@ -29,32 +28,24 @@ _HERE = Path(__file__).resolve().parent
 _SOURCES = ("_shortest.py", "_shortest_build.py")
 
 
-def source_sha256(directory: Path = _HERE) -> str:
-    """SHA-256 of the formatter's and the signatures' source text."""
-    return _aot.source_sha256(directory, _SOURCES)
-
-
-def build(directory: Path | None = None) -> Path:
-    """Compile the formatter into ``directory`` (default: the package's); the module's path."""
+def _functions():
     from numba.core import types
 
     from mecanum.io import _shortest
 
     bits = types.Array(types.uint64, 2, "C", readonly=True)
     out = types.Array(types.uint8, 1, "C")
-    functions = {"format_rows": (_shortest.format_rows, types.int64(bits, out))}
-    # without the GIL: io.results formats the two halves of a large table side by side
-    return _aot.build(MODULE, functions, _HERE, _SOURCES, directory, release_gil=True)
+    return {"format_rows": (_shortest.format_rows, types.int64(bits, out))}
 
 
-def current_module():
-    """The package's compiled formatter if it records today's source hash, else None."""
-    return _aot.current_module(f"mecanum.io.{MODULE}", _HERE, _SOURCES)
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    return _aot.main(args, "CSV number formatting", build, current_module, "repr formats instead")
+# without the GIL: io.results formats the two halves of a large table side by side
+_BUILD = _aot.Build(f"mecanum.io.{MODULE}", _HERE, _SOURCES, _functions,
+                    what="CSV number formatting", fallback="repr formats instead",
+                    release_gil=True)  # fmt: skip
+source_sha256 = _BUILD.source_sha256
+build = _BUILD.build
+current_module = _BUILD.current_module
+main = _BUILD.main
 
 
 if __name__ == "__main__":

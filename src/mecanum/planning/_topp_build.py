@@ -20,7 +20,6 @@ records another source hash.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from mecanum import _aot
@@ -32,11 +31,6 @@ MODULE = "_topp_compiled"
 _HERE = Path(__file__).resolve().parent
 #: The files whose text decides the compiled module: the kernels and these signatures.
 _SOURCES = ("_topp_kernels.py", "_topp_build.py")
-
-
-def source_sha256(directory: Path = _HERE) -> str:
-    """SHA-256 of the kernels' and the signatures' source text: what a build is current for."""
-    return _aot.source_sha256(directory, _SOURCES)
 
 
 def _signatures():
@@ -57,28 +51,18 @@ def _signatures():
     }
 
 
-def build(directory: Path | None = None) -> Path:
-    """Compile the kernels into ``directory`` (default: the package's); the module's path.
-
-    Raises
-    ------
-    ImportError
-        If this numba has no ``pycc`` (the JIT kernels then run).
-    """
+def _functions():
     from mecanum.planning import _topp_kernels as kernels
 
-    functions = {name: (getattr(kernels, name), sig) for name, sig in _signatures().items()}
-    return _aot.build(MODULE, functions, _HERE, _SOURCES, directory)
+    return {name: (getattr(kernels, name), sig) for name, sig in _signatures().items()}
 
 
-def current_module():
-    """The package's compiled module if it records today's source hash, else None."""
-    return _aot.current_module(f"mecanum.planning.{MODULE}", _HERE, _SOURCES)
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    return _aot.main(args, "time-law kernels", build, current_module, "the numba JIT runs instead")
+_BUILD = _aot.Build(f"mecanum.planning.{MODULE}", _HERE, _SOURCES, _functions,
+                    what="time-law kernels", fallback="the numba JIT runs instead")  # fmt: skip
+source_sha256 = _BUILD.source_sha256
+build = _BUILD.build
+current_module = _BUILD.current_module
+main = _BUILD.main
 
 
 if __name__ == "__main__":

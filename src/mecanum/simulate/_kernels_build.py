@@ -24,7 +24,6 @@ The build itself is :mod:`mecanum._aot`'s. Run ``python -m mecanum.simulate._ker
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 from mecanum import _aot
@@ -36,11 +35,6 @@ MODULE = "_kernels_compiled"
 _HERE = Path(__file__).resolve().parent
 #: The files whose text decides the compiled module: the kernel and this signature.
 _SOURCES = ("_kernels.py", "_kernels_build.py")
-
-
-def source_sha256(directory: Path = _HERE) -> str:
-    """SHA-256 of the kernel's and the signature's source text: what a build is current for."""
-    return _aot.source_sha256(directory, _SOURCES)
 
 
 def _signatures():
@@ -61,29 +55,19 @@ def _signatures():
     return {"rk4_dynamics": types.Tuple((rows, i8, i8))(*args)}
 
 
-def build(directory: Path | None = None) -> Path:
-    """Compile the kernel into ``directory`` (default: the package's); the module's path.
-
-    Raises
-    ------
-    ImportError
-        If this numba has no ``pycc`` (the JIT kernel then runs).
-    """
+def _functions():
     from mecanum.simulate import _kernels as kernels
 
-    functions = {name: (getattr(kernels, name), sig) for name, sig in _signatures().items()}
-    return _aot.build(MODULE, functions, _HERE, _SOURCES, directory)
+    return {name: (getattr(kernels, name), sig) for name, sig in _signatures().items()}
 
 
-def current_module():
-    """The package's compiled module if it records today's source hash, else None."""
-    return _aot.current_module(f"mecanum.simulate.{MODULE}", _HERE, _SOURCES)
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = sys.argv[1:] if argv is None else argv
-    fallback = "the numba JIT and the Python-float RK4 run instead"
-    return _aot.main(args, "dynamic RK4 kernel", build, current_module, fallback)
+_BUILD = _aot.Build(f"mecanum.simulate.{MODULE}", _HERE, _SOURCES, _functions,
+                    what="dynamic RK4 kernel",
+                    fallback="the numba JIT and the Python-float RK4 run instead")  # fmt: skip
+source_sha256 = _BUILD.source_sha256
+build = _BUILD.build
+current_module = _BUILD.current_module
+main = _BUILD.main
 
 
 if __name__ == "__main__":
