@@ -283,17 +283,83 @@ class CountingFloat:
         return self._op(o, lambda a, b: a / b)
 
 
+_HELPERS = ("_accel", "_rates", "_turn", "_combine", "_params", "_three", "_update")
+
+
+def python_kernel(monkeypatch):
+    """Run the kernel's helpers as the plain Python they are written in (numbers of any type)."""
+    for helper in _HELPERS:
+        monkeypatch.setattr(K, helper, getattr(K, helper).py_func)
+
+
+def block(number, seed=0):
+    """A block of CHUNK robots as _advance takes it (flat rows), of ``number`` values, and
+    each robot's (state, parameters) as rk4_step takes them."""
+    rng = np.random.default_rng(seed)
+    c = K.CHUNK
+    state = rng.uniform(-1.0, 1.0, (K.N_STATE, c))
+    state[K.PSI] = rng.uniform(-math.pi, math.pi, c)
+    state[K.C], state[K.S] = np.cos(state[K.PSI]), np.sin(state[K.PSI])
+    params = rng.uniform(-1.0, 1.0, (K.N_PARAM, c))
+    params[K.MASS] = rng.uniform(0.5, 2.0, c)
+    inputs = rng.uniform(-1.0, 1.0, (K.N_SEGMENT, c))
+    flat = [[number(float(v)) for v in rows.ravel()] for rows in (state, params, inputs)]
+    robots = [
+        (tuple(flat[0][q * c + j] for q in range(K.N_STATE)),
+         tuple(flat[1][q * c + j] for q in range(K.N_PARAM))
+         + tuple(flat[2][q * c + j] for q in range(K.N_SEGMENT)))
+        for j in range(c)
+    ]  # fmt: skip
+    return flat, robots
+
+
+def test_the_stage_loops_are_the_step_bit_for_bit(monkeypatch):
+    # _advance runs rk4_step's operations stage by stage over a block; in plain Python (no
+    # fused multiply-adds) they must give the same bits, robot by robot.
+    python_kernel(monkeypatch)
+    (st, pa, sg), robots = block(float)
+    h = 1e-3
+    K._advance.py_func(st, pa, sg, [0.0] * (K.N_WORK * K.CHUNK), h)
+    for j, (state, p) in enumerate(robots):
+        expected = K.rk4_step.py_func(state, h, p)
+        got = tuple(st[q * K.CHUNK + j] for q in range(K.N_STATE))
+        assert got == expected, j
+
+
+def test_the_symmetric_rows_are_the_matrices():
+    # M_r⁻¹ and D enter the kernel as upper triangles: the batch's rows rebuild the matrices
+    from mecanum.simulate.batch import _models
+
+    robot = lopsided_robot()
+    models = _models((robot,), 1, voltage_drive=True)
+    minv = models.params[K.MINV + np.array(K.SYMMETRIC), 0].reshape(3, 3)
+    full = DynamicModel(robot).reduced_mass_inv
+    np.testing.assert_array_equal(np.triu(minv), np.triu(full))
+    # the lower triangle it replaces differs by the inversion's round-off, ≤ cond(M_r) ulp
+    size = np.linalg.cond(DynamicModel(robot).reduced_mass) * np.finfo(float).eps
+    assert np.max(np.abs(minv - full)) <= size * np.max(np.abs(full))
+    jac, cv = models.jac[0], models.motor[1, 0]
+    drag = models.params[K.DRAG + np.array(K.SYMMETRIC), 0].reshape(3, 3)
+    # D = J_Bᵀ diag(C_v) J_B summed in another order: a sum of n products differs by at most
+    # n ulp of the sum of the products' magnitudes (the classical summation bound)
+    bound = len(cv) * np.finfo(float).eps * (np.abs(jac).T @ np.diag(np.abs(cv)) @ np.abs(jac))
+    assert np.all(np.abs(drag - jac.T @ np.diag(cv) @ jac) <= bound)
+
+
 def test_flop_count_of_the_step_is_the_documented_one(monkeypatch):
     # The roof of `mecanum bench` divides the peak flop rate by FLOPS_PER_ROBOT_STEP: count
-    # the operations by running the step's Python source on counting numbers.
-    monkeypatch.setattr(K, "_accel", K._accel.py_func)
-    monkeypatch.setattr(K, "_turn", K._turn.py_func)
-    state = tuple(CountingFloat(0.1 * (q + 1)) for q in range(K.N_STATE))
-    params = tuple(CountingFloat(0.01 * (q + 1)) for q in range(K.N_PARAM + K.N_SEGMENT))
+    # the operations of the kernel's block step by running its Python source on counting
+    # numbers. h/2 and h/6 are taken once a block; rk4_step, one robot's step, takes them too.
+    python_kernel(monkeypatch)
+    (st, pa, sg), robots = block(CountingFloat)
+    wk = [CountingFloat(0.0)] * (K.N_WORK * K.CHUNK)
     CountingFloat.count = 0
-    out = K.rk4_step.py_func(state, CountingFloat(1e-3), params)
+    K._advance.py_func(st, pa, sg, wk, CountingFloat(1e-3))
+    assert CountingFloat.count == K.CHUNK * K.FLOPS_PER_ROBOT_STEP + 2
+    CountingFloat.count = 0
+    out = K.rk4_step.py_func(*robots[0][:1], CountingFloat(1e-3), robots[0][1])
     assert len(out) == K.N_STATE
-    assert CountingFloat.count == K.FLOPS_PER_ROBOT_STEP
+    assert CountingFloat.count == K.FLOPS_PER_ROBOT_STEP + 2
 
 
 def test_memory_per_robot_is_bounded_by_the_documented_figure():

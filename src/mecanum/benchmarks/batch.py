@@ -10,12 +10,15 @@ RK4 at 1 kHz for :data:`N_STEPS` steps. Three measurements, interleaved repeat b
 - the yardstick: the general model's compiled derivative (libm cos/sin of ψ and the wheel
   loop at every stage) run for every robot with ``prange``
   (:func:`mecanum.benchmarks._yardsticks.straightforward_batch`);
-- the roof: peak flop rate of a tight numba FMA loop on every thread
-  (:func:`mecanum.benchmarks._yardsticks.fma_peak`), divided by the kernel's
-  floating-point operations per robot-step (``FLOPS_PER_ROBOT_STEP``, counted in the tests)
-  — the rate ours would reach if it did nothing but its arithmetic at the machine's peak.
+- the roof: the higher of two peak flop rates, a tight numba FMA loop on every thread
+  (:func:`mecanum.benchmarks._yardsticks.fma_peak`) and OpenBLAS's matrix product
+  (:data:`GEMM_SIZE`), divided by the kernel's floating-point operations per robot-step
+  (``FLOPS_PER_ROBOT_STEP``, counted in the tests) — the rate ours would reach if it did
+  nothing but its arithmetic at the machine's peak.
 
 Before anything is timed, ours and the yardstick are checked to reach the same final states.
+Every timed call starts after :data:`PAUSE_S` of idle time, so that no library's worker
+threads are still spinning on the cores from the call before.
 Target (``docs/performance.md``): ours ≥ 5e7 robot-steps per second on this machine.
 """
 
@@ -42,6 +45,12 @@ STEP = 1e-3
 #: FMAs per chain of the roof loop, full and --quick (about 0.1–0.3 s on 2 cores).
 ROOF_REPEATS = {False: 40_000_000, True: 10_000_000}
 REPEATS = {False: 5, True: 2}
+#: Idle time before every timed call [s]. OpenBLAS's threads keep spinning for a while after a
+#: matrix product, and numba's OpenMP threads after a parallel loop; a call started in that
+#: window shares the cores with them. Measured on the 2-core machine without the pause:
+#: dgemm at 60–73 GFLOP/s right after the batch kernel (79–86 with it), and the batch kernel
+#: 10–25 % slower right after dgemm.
+PAUSE_S = 0.2
 TARGET_ROBOT_STEPS_PER_S = 5e7
 #: Target share of the floating-point roof measured in the same run (issue 18).
 TARGET_FRACTION_OF_ROOF = 0.8
@@ -106,7 +115,7 @@ def _straightforward_arguments(kernel_args, n_steps):
     y0 = np.zeros((count, 8 + n))
     y0[:, :3] = state[[K.X, K.Y, K.PSI]].T
     y0[:, 3 + n : 6 + n] = state[[K.VX, K.VY, K.W]].T
-    minv = np.ascontiguousarray(params[K.MINV : K.MINV + 9].T.reshape(count, 3, 3))
+    minv = np.ascontiguousarray(params[K.MINV + np.array(K.SYMMETRIC)].T.reshape(count, 3, 3))
     rows = [np.ascontiguousarray(motor[i]) for i in range(5)]
     return (y0, np.ascontiguousarray(u[u_index, 0]), jac, minv,
             np.ascontiguousarray(params[K.MASS]), np.ascontiguousarray(params[K.BX]),
@@ -185,6 +194,7 @@ def batch_dynamics(quick: bool) -> Result:
     best = dict.fromkeys(timed, math.inf)
     for _ in range(REPEATS[quick]):  # interleaved: a burst of load hits every variant alike
         for key, func in timed.items():
+            time.sleep(PAUSE_S)
             start = time.perf_counter()
             func()
             best[key] = min(best[key], time.perf_counter() - start)

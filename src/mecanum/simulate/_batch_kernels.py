@@ -47,8 +47,9 @@ __all__ = [
     "rk4_step",
 ]
 
-#: Robots integrated together in one block: 64 × (12 + 21 + 7) doubles = 20 KB stay in L1.
-CHUNK = 64
+#: Robots integrated together in one block: their 48 × (12 + 15 + 7 + 21) doubles (state,
+#: parameters, inputs, stage rates) = 21 KB stay in L1 (32 KB); 64 fills it.
+CHUNK = 48
 #: Steps between the checks of divergence and turn rate (and the reset of (c, s) from ψ).
 CHECK_EVERY = 128
 #: Largest |a| [rad] for which :func:`_turn` is accurate to round-off (module docstring).
@@ -62,13 +63,22 @@ X, Y, PSI, VX, VY, W, TX, TY, WORK, ELEC, C, S = range(12)
 N_STATE = 12
 #: The rows recorded in trajectories: X..ELEC (not c, s).
 N_RECORD = 10
-# rows of the parameter block: m, βx, βy, M_r⁻¹ (row-major), D (row-major)
+# rows of the parameter block: m, βx, βy, then the upper triangles (00, 01, 02, 11, 12, 22) of
+# M_r⁻¹ and of D. Both are symmetric (M_r is, and D = J_Bᵀ diag(C_v) J_B), and six loads a
+# stage instead of nine matter: the block loop is bound by its loads (see _advance).
 MASS, BX, BY = 0, 1, 2
 MINV = 3
-DRAG = 12
-N_PARAM = 21
+DRAG = 9
+N_PARAM = 15
+#: The entries (row-major 3 × 3) of a symmetric matrix in its upper-triangle rows above.
+SYMMETRIC = (0, 1, 2, 1, 3, 4, 2, 4, 5)
 # rows of the input block, per segment: g (3), e₀, e (3)
 N_SEGMENT = 7
+# rows of the work block of _advance: the first stage's rates (x, y, ν̇, τ·φ̇, P_el), the sums
+# of the second and third stages' rates (x, y, ν̇, Θ, τ·φ̇, P_el, ψ), the velocity of the
+# next stage, and ω of the third stage
+K1, K23, VNEXT, W3 = 0, 7, 17, 20
+N_WORK = 21
 
 #: Let the compiler fuse a·b + c into one FMA instruction (one rounding instead of two);
 #: no other fast-math licence: no reassociation, and NaN/inf keep their meaning.
@@ -80,13 +90,14 @@ _S3, _S5, _S7, _S9, _S11, _S13 = (-1 / 6, 1 / 120, -1 / 5040, 1 / 362880, -1 / 3
 _C2, _C4, _C6, _C8, _C10, _C12, _C14 = (-1 / 2, 1 / 24, -1 / 720, 1 / 40320, -1 / 3628800,
                                         1 / 479001600, -1 / 87178291200)  # fmt: skip
 
-#: Floating-point operations of one :func:`rk4_step` (additions, subtractions, multiplications
-#: and the one division; a fused multiply-add counts two): 4 accelerations :func:`_accel` of 59
+#: Floating-point operations of one robot's step in :func:`_advance` (additions, subtractions,
+#: multiplications; a fused multiply-add counts two): 4 accelerations :func:`_accel` of 59
 #: (g − Dν 18, τ·φ̇ 5, c(ν) 15, M_r⁻¹ r 15, P_el 6), 4 turns :func:`_turn` of 34 (a² 1,
-#: sin a 13, cos a 14, the rotation 6), 46 for the stage states and headings and 61 for the
-#: update. ``tests/simulate/test_simulate_batch.py`` counts them by running the Python source of
-#: :func:`rk4_step` on numbers that count their operations.
-FLOPS_PER_ROBOT_STEP = 479
+#: sin a 13, cos a 14, the rotation 6), 45 for the stage states and headings and 60 for the
+#: update; h/2 and h/6 are taken once a block (:func:`rk4_step`, one robot, takes them too).
+#: ``tests/simulate/test_simulate_batch.py`` counts them by running the Python source of
+#: :func:`_advance` on numbers that count their operations.
+FLOPS_PER_ROBOT_STEP = 477
 
 
 @njit(cache=True, inline="always")
@@ -102,18 +113,32 @@ def _turn(c, s, a):
 @njit(cache=True, inline="always")
 def _accel(vx, vy, w, p):
     """(ν̇, τ·φ̇, P_el) of (D7) at the twist ν = (vx, vy, ω); ``p`` as :func:`rk4_step`."""
-    f0 = p[21] - (p[12] * vx + p[13] * vy + p[14] * w)  # g − D ν
-    f1 = p[22] - (p[15] * vx + p[16] * vy + p[17] * w)
-    f2 = p[23] - (p[18] * vx + p[19] * vy + p[20] * w)
+    f0 = p[15] - p[9] * vx - p[10] * vy - p[11] * w  # g − D ν, D symmetric
+    f1 = p[16] - p[10] * vx - p[12] * vy - p[13] * w
+    f2 = p[17] - p[11] * vx - p[13] * vy - p[14] * w
     power = f0 * vx + f1 * vy + f2 * w
     mw = p[0] * w
     ww = w * w
     r0 = f0 + mw * vy + ww * p[2]  # g − D ν − c(ν)
     r1 = f1 - mw * vx - ww * p[1]
     r2 = f2 - w * (p[2] * vx - p[1] * vy)
-    elec = p[24] + p[25] * vx + p[26] * vy + p[27] * w
-    return (p[3] * r0 + p[4] * r1 + p[5] * r2, p[6] * r0 + p[7] * r1 + p[8] * r2,
-            p[9] * r0 + p[10] * r1 + p[11] * r2, power, elec)  # fmt: skip
+    elec = p[18] + p[19] * vx + p[20] * vy + p[21] * w
+    return (p[3] * r0 + p[4] * r1 + p[5] * r2, p[4] * r0 + p[6] * r1 + p[7] * r2,
+            p[5] * r0 + p[7] * r1 + p[8] * r2, power, elec)  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _rates(vx, vy, w, c, s, p):
+    """The rates of one RK4 stage at the twist ν and heading (c, s) = (cos, sin):
+    (ν̇, τ·φ̇, P_el) of :func:`_accel`, then (ẋ, ẏ) = R(ψ) (vx, vy)."""
+    ax, ay, aw, power, elec = _accel(vx, vy, w, p)
+    return ax, ay, aw, power, elec, c * vx - s * vy, s * vx + c * vy
+
+
+@njit(cache=True, inline="always")
+def _combine(x, h6, k1, k23, k4):
+    """The RK4 update x + h/6 (k₁ + 2 (k₂ + k₃) + k₄), with k23 = k₂ + k₃ formed already."""
+    return x + h6 * (k1 + 2.0 * k23 + k4)
 
 
 @njit(cache=True, inline="always")
@@ -122,6 +147,8 @@ def rk4_step(state, h, p):
 
     The stages of the general model's RK4 of the state (x, y, ψ, φ, ν, W, E_el), with the
     stage headings ψ + h/2 ω₁, ψ + h/2 ω₂, ψ + h ω₃ reached by :func:`_turn` from (c, s).
+    :func:`_advance` computes the same operations, stage by stage over a block of robots;
+    this is the step of one robot (and the source whose operations the tests count).
 
     Parameters
     ----------
@@ -129,8 +156,9 @@ def rk4_step(state, h, p):
         (x, y, ψ, vx, vy, ω, Θx, Θy, W, E_el, c, s), the rows X..S.
     h : float
         Step [s].
-    p : 28-tuple of float
-        m, βx, βy, M_r⁻¹ (9, row-major), D (9, row-major), g (3), e₀, e (3).
+    p : 22-tuple of float
+        m, βx, βy, the upper triangles of M_r⁻¹ and D (6 each, rows 00, 01, 02, 11, 12,
+        22), g (3), e₀, e (3).
 
     Returns
     -------
@@ -139,97 +167,171 @@ def rk4_step(state, h, p):
     """
     x, y, psi, vx, vy, w, tx, ty, work, elec, c, s = state
     hh = 0.5 * h
-    a1x, a1y, a1w, p1, q1 = _accel(vx, vy, w, p)
-    x1 = c * vx - s * vy
-    y1 = s * vx + c * vy
+    a1x, a1y, a1w, p1, q1, x1, y1 = _rates(vx, vy, w, c, s, p)
     vx2 = vx + hh * a1x
     vy2 = vy + hh * a1y
     w2 = w + hh * a1w
     c2, s2 = _turn(c, s, hh * w)
-    a2x, a2y, a2w, p2, q2 = _accel(vx2, vy2, w2, p)
-    x2 = c2 * vx2 - s2 * vy2
-    y2 = s2 * vx2 + c2 * vy2
+    a2x, a2y, a2w, p2, q2, x2, y2 = _rates(vx2, vy2, w2, c2, s2, p)
     vx3 = vx + hh * a2x
     vy3 = vy + hh * a2y
     w3 = w + hh * a2w
     c3, s3 = _turn(c, s, hh * w2)
-    a3x, a3y, a3w, p3, q3 = _accel(vx3, vy3, w3, p)
-    x3 = c3 * vx3 - s3 * vy3
-    y3 = s3 * vx3 + c3 * vy3
+    a3x, a3y, a3w, p3, q3, x3, y3 = _rates(vx3, vy3, w3, c3, s3, p)
     vx4 = vx + h * a3x
     vy4 = vy + h * a3y
     w4 = w + h * a3w
     c4, s4 = _turn(c, s, h * w3)
-    a4x, a4y, a4w, p4, q4 = _accel(vx4, vy4, w4, p)
-    x4 = c4 * vx4 - s4 * vy4
-    y4 = s4 * vx4 + c4 * vy4
+    a4x, a4y, a4w, p4, q4, x4, y4 = _rates(vx4, vy4, w4, c4, s4, p)
     h6 = h / 6.0
     dpsi = h6 * (w + 2.0 * (w2 + w3) + w4)
     cn, sn = _turn(c, s, dpsi)
-    return (x + h6 * (x1 + 2.0 * (x2 + x3) + x4),
-            y + h6 * (y1 + 2.0 * (y2 + y3) + y4),
+    return (_combine(x, h6, x1, x2 + x3, x4),
+            _combine(y, h6, y1, y2 + y3, y4),
             psi + dpsi,
-            vx + h6 * (a1x + 2.0 * (a2x + a3x) + a4x),
-            vy + h6 * (a1y + 2.0 * (a2y + a3y) + a4y),
-            w + h6 * (a1w + 2.0 * (a2w + a3w) + a4w),
-            tx + h6 * (vx + 2.0 * (vx2 + vx3) + vx4),
-            ty + h6 * (vy + 2.0 * (vy2 + vy3) + vy4),
-            work + h6 * (p1 + 2.0 * (p2 + p3) + p4),
-            elec + h6 * (q1 + 2.0 * (q2 + q3) + q4),
+            _combine(vx, h6, a1x, a2x + a3x, a4x),
+            _combine(vy, h6, a1y, a2y + a3y, a4y),
+            _combine(w, h6, a1w, a2w + a3w, a4w),
+            _combine(tx, h6, vx, vx2 + vx3, vx4),
+            _combine(ty, h6, vy, vy2 + vy3, vy4),
+            _combine(work, h6, p1, p2 + p3, p4),
+            _combine(elec, h6, q1, q2 + q3, q4),
             cn, sn)  # fmt: skip
 
 
+@njit(cache=True, inline="always")
+def _params(pa, sg, j):
+    """The 22 parameters of robot ``j`` of a block, as :func:`rk4_step` takes them."""
+    return (
+        pa[0 * CHUNK + j],
+        pa[1 * CHUNK + j],
+        pa[2 * CHUNK + j],
+        pa[3 * CHUNK + j],
+        pa[4 * CHUNK + j],
+        pa[5 * CHUNK + j],
+        pa[6 * CHUNK + j],
+        pa[7 * CHUNK + j],
+        pa[8 * CHUNK + j],
+        pa[9 * CHUNK + j],
+        pa[10 * CHUNK + j],
+        pa[11 * CHUNK + j],
+        pa[12 * CHUNK + j],
+        pa[13 * CHUNK + j],
+        pa[14 * CHUNK + j],
+        sg[0 * CHUNK + j],
+        sg[1 * CHUNK + j],
+        sg[2 * CHUNK + j],
+        sg[3 * CHUNK + j],
+        sg[4 * CHUNK + j],
+        sg[5 * CHUNK + j],
+        sg[6 * CHUNK + j],
+    )
+
+
+@njit(cache=True, inline="always")
+def _three(a, row, j):
+    """Rows ``row``, ``row + 1``, ``row + 2`` of robot ``j`` of a block array."""
+    return a[row * CHUNK + j], a[(row + 1) * CHUNK + j], a[(row + 2) * CHUNK + j]
+
+
+@njit(cache=True, inline="always")
+def _update(st, row, j, h6, k1, k23, k4):
+    """Row ``row`` of robot ``j``'s state ← its RK4 update (:func:`_combine`)."""
+    st[row * CHUNK + j] = _combine(st[row * CHUNK + j], h6, k1, k23, k4)
+
+
 @njit(cache=True, error_model="numpy", fastmath=_CONTRACT)
-def _advance(st, pa, sg, h):
-    """One step of every robot of a block: the loop the compiler vectorises."""
-    for j in range(CHUNK):
-        state = (
-            st[0 * CHUNK + j],
-            st[1 * CHUNK + j],
-            st[2 * CHUNK + j],
-            st[3 * CHUNK + j],
-            st[4 * CHUNK + j],
-            st[5 * CHUNK + j],
-            st[6 * CHUNK + j],
-            st[7 * CHUNK + j],
-            st[8 * CHUNK + j],
-            st[9 * CHUNK + j],
-            st[10 * CHUNK + j],
-            st[11 * CHUNK + j],
-        )
-        p = (
-            pa[0 * CHUNK + j],
-            pa[1 * CHUNK + j],
-            pa[2 * CHUNK + j],
-            pa[3 * CHUNK + j],
-            pa[4 * CHUNK + j],
-            pa[5 * CHUNK + j],
-            pa[6 * CHUNK + j],
-            pa[7 * CHUNK + j],
-            pa[8 * CHUNK + j],
-            pa[9 * CHUNK + j],
-            pa[10 * CHUNK + j],
-            pa[11 * CHUNK + j],
-            pa[12 * CHUNK + j],
-            pa[13 * CHUNK + j],
-            pa[14 * CHUNK + j],
-            pa[15 * CHUNK + j],
-            pa[16 * CHUNK + j],
-            pa[17 * CHUNK + j],
-            pa[18 * CHUNK + j],
-            pa[19 * CHUNK + j],
-            pa[20 * CHUNK + j],
-            sg[0 * CHUNK + j],
-            sg[1 * CHUNK + j],
-            sg[2 * CHUNK + j],
-            sg[3 * CHUNK + j],
-            sg[4 * CHUNK + j],
-            sg[5 * CHUNK + j],
-            sg[6 * CHUNK + j],
-        )
-        new = rk4_step(state, h, p)
-        for q in range(N_STATE):
-            st[q * CHUNK + j] = new[q]
+def _advance(st, pa, sg, wk, h):
+    """One RK4 step of every robot of a block: :func:`rk4_step`'s operations, stage by stage.
+
+    Each stage is a loop over the block's robots that the compiler vectorises across them
+    (SIMD lanes); between the stages the rates wait in ``wk`` (rows K1, K23, VNEXT, W3, in
+    L1). Written as one loop, as :func:`rk4_step` reads, a lane holds about 40 values across a
+    chain of four accelerations: its registers spill and the core cannot overlap consecutive
+    iterations, and the step ran about 1.4× slower. The stage loops are bound by their loads
+    and stores (two 256-bit a cycle on these cores) about as much as by their multiplications,
+    which is why M_r⁻¹ and D are stored as upper triangles.
+    """
+    hh = 0.5 * h
+    h6 = h / 6.0
+    for j in range(CHUNK):  # stage 1, at the state
+        p = _params(pa, sg, j)
+        vx, vy, w = _three(st, VX, j)
+        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
+        ax, ay, aw, pw, el, xd, yd = _rates(vx, vy, w, c, s, p)
+        wk[(K1 + 0) * CHUNK + j] = ax
+        wk[(K1 + 1) * CHUNK + j] = ay
+        wk[(K1 + 2) * CHUNK + j] = aw
+        wk[(K1 + 3) * CHUNK + j] = pw
+        wk[(K1 + 4) * CHUNK + j] = el
+        wk[(K1 + 5) * CHUNK + j] = xd
+        wk[(K1 + 6) * CHUNK + j] = yd
+        wk[(VNEXT + 0) * CHUNK + j] = vx + hh * ax
+        wk[(VNEXT + 1) * CHUNK + j] = vy + hh * ay
+        wk[(VNEXT + 2) * CHUNK + j] = w + hh * aw
+    for j in range(CHUNK):  # stage 2, half a step on with the first stage's rates
+        p = _params(pa, sg, j)
+        vx, vy, w = _three(st, VX, j)
+        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
+        vx2, vy2, w2 = _three(wk, VNEXT, j)
+        c2, s2 = _turn(c, s, hh * w)
+        ax, ay, aw, pw, el, xd, yd = _rates(vx2, vy2, w2, c2, s2, p)
+        wk[(K23 + 0) * CHUNK + j] = ax
+        wk[(K23 + 1) * CHUNK + j] = ay
+        wk[(K23 + 2) * CHUNK + j] = aw
+        wk[(K23 + 3) * CHUNK + j] = pw
+        wk[(K23 + 4) * CHUNK + j] = el
+        wk[(K23 + 5) * CHUNK + j] = xd
+        wk[(K23 + 6) * CHUNK + j] = yd
+        wk[(K23 + 7) * CHUNK + j] = vx2
+        wk[(K23 + 8) * CHUNK + j] = vy2
+        wk[(K23 + 9) * CHUNK + j] = w2
+        wk[(VNEXT + 0) * CHUNK + j] = vx + hh * ax
+        wk[(VNEXT + 1) * CHUNK + j] = vy + hh * ay
+        wk[(VNEXT + 2) * CHUNK + j] = w + hh * aw
+    for j in range(CHUNK):  # stage 3, half a step on with the second stage's rates
+        p = _params(pa, sg, j)
+        vx, vy, w = _three(st, VX, j)
+        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
+        vx3, vy3, w3 = _three(wk, VNEXT, j)
+        c3, s3 = _turn(c, s, hh * wk[(K23 + 9) * CHUNK + j])
+        ax, ay, aw, pw, el, xd, yd = _rates(vx3, vy3, w3, c3, s3, p)
+        wk[(K23 + 0) * CHUNK + j] += ax
+        wk[(K23 + 1) * CHUNK + j] += ay
+        wk[(K23 + 2) * CHUNK + j] += aw
+        wk[(K23 + 3) * CHUNK + j] += pw
+        wk[(K23 + 4) * CHUNK + j] += el
+        wk[(K23 + 5) * CHUNK + j] += xd
+        wk[(K23 + 6) * CHUNK + j] += yd
+        wk[(K23 + 7) * CHUNK + j] += vx3
+        wk[(K23 + 8) * CHUNK + j] += vy3
+        wk[(K23 + 9) * CHUNK + j] += w3
+        wk[W3 * CHUNK + j] = w3
+        wk[(VNEXT + 0) * CHUNK + j] = vx + h * ax
+        wk[(VNEXT + 1) * CHUNK + j] = vy + h * ay
+        wk[(VNEXT + 2) * CHUNK + j] = w + h * aw
+    for j in range(CHUNK):  # stage 4, a step on with the third stage's rates, and the update
+        p = _params(pa, sg, j)
+        vx, vy, w = _three(st, VX, j)
+        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
+        vx4, vy4, w4 = _three(wk, VNEXT, j)
+        c4, s4 = _turn(c, s, h * wk[W3 * CHUNK + j])
+        ax, ay, aw, pw, el, xd, yd = _rates(vx4, vy4, w4, c4, s4, p)
+        dpsi = h6 * (w + 2.0 * wk[(K23 + 9) * CHUNK + j] + w4)
+        cn, sn = _turn(c, s, dpsi)
+        k1, k23 = K1 * CHUNK + j, K23 * CHUNK + j
+        _update(st, X, j, h6, wk[k1 + 5 * CHUNK], wk[k23 + 5 * CHUNK], xd)
+        _update(st, Y, j, h6, wk[k1 + 6 * CHUNK], wk[k23 + 6 * CHUNK], yd)
+        st[PSI * CHUNK + j] += dpsi
+        _update(st, VX, j, h6, wk[k1], wk[k23], ax)
+        _update(st, VY, j, h6, wk[k1 + CHUNK], wk[k23 + CHUNK], ay)
+        _update(st, W, j, h6, wk[k1 + 2 * CHUNK], wk[k23 + 2 * CHUNK], aw)
+        _update(st, TX, j, h6, vx, wk[k23 + 7 * CHUNK], vx4)
+        _update(st, TY, j, h6, vy, wk[k23 + 8 * CHUNK], vy4)
+        _update(st, WORK, j, h6, wk[k1 + 3 * CHUNK], wk[k23 + 3 * CHUNK], pw)
+        _update(st, ELEC, j, h6, wk[k1 + 4 * CHUNK], wk[k23 + 4 * CHUNK], el)
+        st[C * CHUNK + j] = cn
+        st[S * CHUNK + j] = sn
 
 
 @njit(cache=True)
@@ -276,7 +378,7 @@ def _check(st, jac, lo, count, h, rate_limit, status, fail_step, step):
         for q in range(N_STATE):
             if not np.isfinite(st[q * CHUNK + j]):
                 finite = False
-        vx, vy, w = st[VX * CHUNK + j], st[VY * CHUNK + j], st[W * CHUNK + j]
+        vx, vy, w = _three(st, VX, j)
         fastest = 0.0
         for i in range(n):
             fastest = max(fastest, abs(jac[r, i, 0] * vx + jac[r, i, 1] * vy + jac[r, i, 2] * w))
@@ -312,7 +414,8 @@ def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segme
     state : (N_STATE, B) float64
         Rows X..S of this module (c, s are set from ψ here); overwritten by the final state.
     params : (N_PARAM, B) float64
-        m, βx, βy, M_r⁻¹ (row-major), D (row-major), per robot.
+        m, βx, βy, and the upper triangles of M_r⁻¹ and D (rows 00, 01, 02, 11, 12, 22), per
+        robot.
     u : (B_u, K, n) float64
         Torques [N·m] or voltages [V], held over segment k = step // steps_per_segment.
     u_index : (B,) int64
@@ -337,6 +440,7 @@ def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segme
         st = np.empty(N_STATE * CHUNK)
         pa = np.empty(N_PARAM * CHUNK)
         sg = np.empty(N_SEGMENT * CHUNK)
+        wk = np.empty(N_WORK * CHUNK)
         for j in range(CHUNK):
             r = lo + min(j, count - 1)  # the padding columns repeat the block's last robot
             for q in range(N_STATE):
@@ -344,7 +448,8 @@ def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segme
             for q in range(N_PARAM):
                 pa[q * CHUNK + j] = params[q, r]
         row = 0
-        for step in range(n_steps):
+        step = 0
+        while step < n_steps:
             if step % CHECK_EVERY == 0:
                 _check(st, jac, lo, count, h, rate_limit, status, fail_step, step)
             if step % steps_per_segment == 0:
@@ -363,7 +468,14 @@ def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segme
             if record_every > 0 and step % record_every == 0:
                 _record(st, records, row, lo, count)
                 row += 1
-            _advance(st, pa, sg, h)
+            # the steps up to the next check, segment or record need none of them
+            stop = min(n_steps, (step // CHECK_EVERY + 1) * CHECK_EVERY,
+                       (step // steps_per_segment + 1) * steps_per_segment)  # fmt: skip
+            if record_every > 0:
+                stop = min(stop, (step // record_every + 1) * record_every)
+            for _ in range(step, stop):
+                _advance(st, pa, sg, wk, h)
+            step = stop
         _check(st, jac, lo, count, h, rate_limit, status, fail_step, n_steps)
         if record_every > 0:
             _record(st, records, row, lo, count)

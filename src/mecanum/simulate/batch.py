@@ -113,7 +113,7 @@ class BatchRun:
 def bytes_per_robot(n_wheels: int, *, n_segments: int = 1, n_records: int = 0) -> int:
     """Memory one robot of a batch takes [bytes], at most; independent of the number of steps.
 
-    In float64 (8 bytes) per robot: the kernel's arrays — state 12, parameters 21, J_B 3n,
+    In float64 (8 bytes) per robot: the kernel's arrays — state 12, parameters 15, J_B 3n,
     motor constants 5n, status and failure step 2 (int64); the setup's — M_r 9, φ₀ n, the
     input-row index 1; the results — pose, world velocity, twist 9, wheel angles and rates
     2n, energies 3, failure flag and time 2, the failure text 1 (a pointer); 12 for the
@@ -128,14 +128,14 @@ def bytes_per_robot(n_wheels: int, *, n_segments: int = 1, n_records: int = 0) -
     Examples
     --------
     >>> bytes_per_robot(4)                      # constant inputs, final states only
-    960
+    912
     >>> bytes_per_robot(4, n_segments=100)      # a 100-segment input table per robot
-    4128
+    4080
     >>> bytes_per_robot(4, n_records=1001)      # and a trajectory of 1,001 rows
-    169128
+    169080
     """
     n = int(n_wheels)
-    kernel = 12 + 21 + 3 * n + 5 * n + 2
+    kernel = 12 + 15 + 3 * n + 5 * n + 2
     setup = 9 + n + 1
     results = 9 + 2 * n + 3 + 2 + 1
     working = 12
@@ -282,14 +282,15 @@ def _models(robots: tuple[RobotSpec, ...], count: int, voltage_drive: bool) -> _
     params = np.zeros((N_PARAM, k))
     params[MASS] = [m.mass.mass for m, _ in distinct]
     params[MASS + 1 : MASS + 3] = np.array([m.beta for m, _ in distinct]).T
-    params[MINV : MINV + 9] = np.array([m.reduced_mass_inv.ravel() for m, _ in distinct]).T
+    upper = np.triu_indices(3)  # rows 00, 01, 02, 11, 12, 22 of the symmetric matrices
+    params[MINV : MINV + 6] = np.array([m.reduced_mass_inv[upper] for m, _ in distinct]).T
     motor = np.ones((5, k, n))
     for r, (_, mot) in enumerate(distinct):
         if mot is not None:
             motor[:, r] = mot
     if voltage_drive:  # D = J_Bᵀ diag(C_v) J_B: the motors' back-EMF as a drag
         drag = np.einsum("kia,ki,kib->kab", jac, motor[1], jac)
-        params[DRAG : DRAG + 9] = drag.reshape(k, 9).T
+        params[DRAG : DRAG + 6] = drag[:, upper[0], upper[1]].T
     which = np.array([slot[id(r)] for r in robots])
     which = np.resize(which, count)  # one robot repeated for every input
     mass = np.array([m.reduced_mass for m, _ in distinct])
@@ -377,7 +378,7 @@ def simulate_batch(
 
     Notes
     -----
-    Memory: at most :func:`bytes_per_robot` per robot (960 bytes for four wheels under
+    Memory: at most :func:`bytes_per_robot` per robot (912 bytes for four wheels under
     constant inputs), nothing per step unless ``dt`` asks for trajectories. The first call
     in a fresh environment compiles the kernel (a few seconds, then cached on disk).
 
