@@ -245,12 +245,15 @@ def _advance(st, pa, sg, wk, h):
     """One RK4 step of every robot of a block: :func:`rk4_step`'s operations, stage by stage.
 
     Each stage is a loop over the block's robots that the compiler vectorises across them
-    (SIMD lanes); between the stages the rates wait in ``wk`` (rows K1, K23, VNEXT, W3, in
-    L1). Written as one loop, as :func:`rk4_step` reads, a lane holds about 40 values across a
-    chain of four accelerations: its registers spill and the core cannot overlap consecutive
-    iterations, and the step ran about 1.4× slower. The stage loops are bound by their loads
-    and stores (two 256-bit a cycle on these cores) about as much as by their multiplications,
-    which is why M_r⁻¹ and D are stored as upper triangles.
+    (SIMD lanes), and a fifth loop turns the heading; between the loops the rates wait in
+    ``wk`` (rows K1, K23, VNEXT, W3, in L1). Written as one loop, as :func:`rk4_step` reads, a
+    lane holds about 40 values across a chain of four accelerations: its registers spill and
+    the core cannot overlap consecutive iterations, and the step ran about 1.4× slower. The
+    stage loops are bound by their loads and stores (two 256-bit a cycle on these cores) about
+    as much as by their multiplications, which is why M_r⁻¹ and D are stored as upper
+    triangles, and why the last turn has a loop of its own: there the compiler keeps the
+    polynomials' coefficients in registers for two vectors at a time (about 4 % faster than
+    the turn inside the fourth loop).
     """
     hh = 0.5 * h
     h6 = h / 6.0
@@ -318,7 +321,7 @@ def _advance(st, pa, sg, wk, h):
         c4, s4 = _turn(c, s, h * wk[W3 * CHUNK + j])
         ax, ay, aw, pw, el, xd, yd = _rates(vx4, vy4, w4, c4, s4, p)
         dpsi = h6 * (w + 2.0 * wk[(K23 + 9) * CHUNK + j] + w4)
-        cn, sn = _turn(c, s, dpsi)
+        wk[W3 * CHUNK + j] = dpsi  # the row of ω₃, read above, now holds Δψ
         k1, k23 = K1 * CHUNK + j, K23 * CHUNK + j
         _update(st, X, j, h6, wk[k1 + 5 * CHUNK], wk[k23 + 5 * CHUNK], xd)
         _update(st, Y, j, h6, wk[k1 + 6 * CHUNK], wk[k23 + 6 * CHUNK], yd)
@@ -330,6 +333,8 @@ def _advance(st, pa, sg, wk, h):
         _update(st, TY, j, h6, vy, wk[k23 + 8 * CHUNK], vy4)
         _update(st, WORK, j, h6, wk[k1 + 3 * CHUNK], wk[k23 + 3 * CHUNK], pw)
         _update(st, ELEC, j, h6, wk[k1 + 4 * CHUNK], wk[k23 + 4 * CHUNK], el)
+    for j in range(CHUNK):  # the heading's (cos, sin) after the step, in a loop of its own
+        cn, sn = _turn(st[C * CHUNK + j], st[S * CHUNK + j], wk[W3 * CHUNK + j])
         st[C * CHUNK + j] = cn
         st[S * CHUNK + j] = sn
 
