@@ -252,7 +252,8 @@ def batch_dynamics(quick: bool) -> Result:
         f"{N_ROBOTS:,} robots (thesis-like, each its own l1, l2, d1, d2, δ_i, masses; "
         f"G off-centre), constant voltages in ±6 V, {n_steps:,} RK4 steps of {STEP * 1e3:g} ms; "
         f"{N_ROBOTS * n_steps:.2g} robot-steps per run. Minimum of {REPEATS[quick]} "
-        "interleaved repeats.",
+        f"interleaved repeats, each call after {PAUSE_S:g} s idle (no other library's "
+        "threads still spinning on the cores).",
         f"Ours {verdict} the target of ≥ {TARGET_ROBOT_STEPS_PER_S:.0e} robot-steps/s "
         f"({rate['ours']:.3g}); it is {rate['ours'] / rate['straightforward']:.1f}× the "
         "straightforward kernel and at "

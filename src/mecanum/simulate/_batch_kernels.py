@@ -252,8 +252,8 @@ def _advance(st, pa, sg, wk, h):
     stage loops are bound by their loads and stores (two 256-bit a cycle on these cores) about
     as much as by their multiplications, which is why M_r⁻¹ and D are stored as upper
     triangles, and why the last turn has a loop of its own: there the compiler keeps the
-    polynomials' coefficients in registers for two vectors at a time (about 4 % faster than
-    the turn inside the fourth loop).
+    polynomials' coefficients in registers for two vectors at a time (0–4 % faster than the
+    turn inside the fourth loop, side by side).
     """
     hh = 0.5 * h
     h6 = h / 6.0
