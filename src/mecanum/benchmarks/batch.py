@@ -44,7 +44,9 @@ N_STEPS = {False: 10_000, True: 2_000}
 STEP = 1e-3
 #: FMAs per chain of the roof loop, full and --quick (about 0.1–0.3 s on 2 cores).
 ROOF_REPEATS = {False: 40_000_000, True: 10_000_000}
-REPEATS = {False: 5, True: 2}
+#: Interleaved repeats, full and --quick: the fraction of the roof is a ratio of two minima, and
+#: with 5 it read 79–86 % over four runs of the same code on an idle machine.
+REPEATS = {False: 7, True: 2}
 #: Idle time before every timed call [s]. OpenBLAS's threads keep spinning for a while after a
 #: matrix product, and numba's OpenMP threads after a parallel loop; a call started in that
 #: window shares the cores with them. Measured on the 2-core machine without the pause:
