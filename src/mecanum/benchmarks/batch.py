@@ -37,8 +37,10 @@ from mecanum.motor import MAXON_DCX16S
 __all__ = ["N_ROBOTS", "N_STEPS", "design_study", "design_voltages"]
 
 N_ROBOTS = 2_000
-#: Order of the matrices whose product (OpenBLAS dgemm) measures the peak flop rate.
-GEMM_SIZE = 1000
+#: Order of the matrices whose product (OpenBLAS dgemm) measures the peak flop rate. A product
+#: of n = 1000 (25 ms) reached 80 GFLOP/s on the 2-core machine, n = 2000 (0.18 s, about as
+#: long as ours) 89–91: the larger product spends less of its time outside its FMA kernel.
+GEMM_SIZE = 2000
 #: RK4 steps of the run (10 s at 1 kHz), and of a --quick run.
 N_STEPS = {False: 10_000, True: 2_000}
 STEP = 1e-3
