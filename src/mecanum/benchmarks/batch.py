@@ -270,7 +270,9 @@ def batch_dynamics(quick: bool) -> Result:
         "whose kernels are hand-written for the peak. Up to the run of 2026-12-25 04:34 the "
         "roof was the FMA loop alone, which on the AMD guests reaches about half of the matrix "
         "product's rate (its chains live in memory, not in registers): the fractions of the "
-        "roof recorded before were about twice too high.",
+        "roof recorded before were about twice too high. Up to 07:47 the product was of order "
+        "1000 (25 ms), which reached 80 GFLOP/s where order 2000 reaches 87–91: fractions "
+        "against it read about 10 points high.",
         f"Ours {'meets' if rate['ours'] / roof >= TARGET_FRACTION_OF_ROOF else 'misses'} the "
         f"target of ≥ {TARGET_FRACTION_OF_ROOF:.0%} of the roof measured in this run "
         f"({rate['ours'] / roof:.0%}).",
