@@ -27,8 +27,9 @@ step in the eight calls; the polynomials are ~30 vectorisable flops.)
 
 Robots are integrated in blocks of :data:`CHUNK`: their states and parameters are copied
 into block-local arrays (one row per quantity, one column per robot) whose row stride is a
-compile-time constant, so the compiler proves the rows apart and vectorises the step across
-the robots of a block (SIMD lanes); ``prange`` spreads the blocks over the cores.
+compile-time constant, so the compiler proves the rows apart and vectorises each RK4 stage
+across the robots of a block (SIMD lanes, one loop a stage: :func:`_advance`); ``prange``
+spreads the blocks over the cores.
 
 Imported only when a batch run is asked for, so that importing mecanum does not load numba.
 """
