@@ -39,15 +39,15 @@ __all__ = ["N_ROBOTS", "N_STEPS", "design_study", "design_voltages"]
 N_ROBOTS = 2_000
 #: Order of the matrices whose product (OpenBLAS dgemm) measures the peak flop rate. A product
 #: of n = 1000 (25 ms) reached 80 GFLOP/s on the 2-core machine, n = 2000 (0.18 s, about as
-#: long as ours) 89–91: the larger product spends less of its time outside its FMA kernel.
+#: long as ours) 87–91: the larger product spends less of its time outside its FMA kernel.
 GEMM_SIZE = 2000
 #: RK4 steps of the run (10 s at 1 kHz), and of a --quick run.
 N_STEPS = {False: 10_000, True: 2_000}
 STEP = 1e-3
 #: FMAs per chain of the roof loop, full and --quick (about 0.1–0.3 s on 2 cores).
 ROOF_REPEATS = {False: 40_000_000, True: 10_000_000}
-#: Interleaved repeats, full and --quick: the fraction of the roof is a ratio of two minima, and
-#: with 5 it read 79–86 % over four runs of the same code on an idle machine.
+#: Interleaved repeats, full and --quick. The fraction of the roof is a ratio of two minima, so
+#: both sides get the same chance of a quiet moment; 7 take about 40 s on the 2-core machine.
 REPEATS = {False: 7, True: 2}
 #: Idle time before every timed call [s]. OpenBLAS's threads keep spinning for a while after a
 #: matrix product, and numba's OpenMP threads after a parallel loop; a call started in that
