@@ -356,8 +356,9 @@ def test_flop_count_of_the_step_is_the_documented_one(monkeypatch):
     CountingFloat.count = 0
     K._advance.py_func(st, pa, sg, wk, CountingFloat(1e-3))
     assert CountingFloat.count == K.CHUNK * K.FLOPS_PER_ROBOT_STEP + 2
+    state, params = robots[0]
     CountingFloat.count = 0
-    out = K.rk4_step.py_func(*robots[0][:1], CountingFloat(1e-3), robots[0][1])
+    out = K.rk4_step.py_func(state, CountingFloat(1e-3), params)
     assert len(out) == K.N_STATE
     assert CountingFloat.count == K.FLOPS_PER_ROBOT_STEP + 2
 
