@@ -283,7 +283,7 @@ class CountingFloat:
         return self._op(o, lambda a, b: a / b)
 
 
-_HELPERS = ("_accel", "_rates", "_turn", "_combine", "_params", "_three", "_update")
+_HELPERS = ("_accel", "_rates", "_turn", "_combine", "_params", "_three", "_update", "_put_rates")
 
 
 def python_kernel(monkeypatch):

@@ -236,6 +236,18 @@ def _three(a, row, j):
 
 
 @njit(cache=True, inline="always")
+def _put_rates(wk, row, j, ax, ay, aw, pw, el, xd, yd):
+    """Rows ``row`` … ``row + 6`` of robot ``j``'s work block ← a stage's rates (:func:`_rates`)."""
+    wk[row * CHUNK + j] = ax
+    wk[(row + 1) * CHUNK + j] = ay
+    wk[(row + 2) * CHUNK + j] = aw
+    wk[(row + 3) * CHUNK + j] = pw
+    wk[(row + 4) * CHUNK + j] = el
+    wk[(row + 5) * CHUNK + j] = xd
+    wk[(row + 6) * CHUNK + j] = yd
+
+
+@njit(cache=True, inline="always")
 def _update(st, row, j, h6, k1, k23, k4):
     """Row ``row`` of robot ``j``'s state ← its RK4 update (:func:`_combine`)."""
     st[row * CHUNK + j] = _combine(st[row * CHUNK + j], h6, k1, k23, k4)
@@ -263,13 +275,7 @@ def _advance(st, pa, sg, wk, h):
         vx, vy, w = _three(st, VX, j)
         c, s = st[C * CHUNK + j], st[S * CHUNK + j]
         ax, ay, aw, pw, el, xd, yd = _rates(vx, vy, w, c, s, p)
-        wk[(K1 + 0) * CHUNK + j] = ax
-        wk[(K1 + 1) * CHUNK + j] = ay
-        wk[(K1 + 2) * CHUNK + j] = aw
-        wk[(K1 + 3) * CHUNK + j] = pw
-        wk[(K1 + 4) * CHUNK + j] = el
-        wk[(K1 + 5) * CHUNK + j] = xd
-        wk[(K1 + 6) * CHUNK + j] = yd
+        _put_rates(wk, K1, j, ax, ay, aw, pw, el, xd, yd)
         wk[(VNEXT + 0) * CHUNK + j] = vx + hh * ax
         wk[(VNEXT + 1) * CHUNK + j] = vy + hh * ay
         wk[(VNEXT + 2) * CHUNK + j] = w + hh * aw
@@ -280,13 +286,7 @@ def _advance(st, pa, sg, wk, h):
         vx2, vy2, w2 = _three(wk, VNEXT, j)
         c2, s2 = _turn(c, s, hh * w)
         ax, ay, aw, pw, el, xd, yd = _rates(vx2, vy2, w2, c2, s2, p)
-        wk[(K23 + 0) * CHUNK + j] = ax
-        wk[(K23 + 1) * CHUNK + j] = ay
-        wk[(K23 + 2) * CHUNK + j] = aw
-        wk[(K23 + 3) * CHUNK + j] = pw
-        wk[(K23 + 4) * CHUNK + j] = el
-        wk[(K23 + 5) * CHUNK + j] = xd
-        wk[(K23 + 6) * CHUNK + j] = yd
+        _put_rates(wk, K23, j, ax, ay, aw, pw, el, xd, yd)
         wk[(K23 + 7) * CHUNK + j] = vx2
         wk[(K23 + 8) * CHUNK + j] = vy2
         wk[(K23 + 9) * CHUNK + j] = w2
