@@ -9,7 +9,6 @@ waypoints on the competition robot, which goes through all five kernels).
 
 from __future__ import annotations
 
-import importlib.util
 import math
 import subprocess
 import sys
@@ -17,6 +16,7 @@ import sys
 import numpy as np
 import pytest
 
+from aot_support import current_or_built
 from mecanum.geometry import preset
 from mecanum.planning import _topp_build, _topp_engine, _topp_kernels, plan
 
@@ -29,13 +29,7 @@ CALLS = 40
 @pytest.fixture(scope="module")
 def compiled(tmp_path_factory):
     """The installed build if it is current, else one built here (as ``make install`` does)."""
-    if _topp_engine.ENGINE == "ahead-of-time":
-        return _topp_engine._module
-    path = _topp_build.build(tmp_path_factory.mktemp("aot"))
-    spec = importlib.util.spec_from_file_location(_topp_build.MODULE, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return current_or_built(_topp_build, tmp_path_factory.mktemp("aot"))
 
 
 @pytest.fixture(scope="module")

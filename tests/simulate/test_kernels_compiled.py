@@ -10,13 +10,13 @@ on the ahead-of-time route) — four robots, both drives, and the runs the kerne
 
 from __future__ import annotations
 
-import importlib.util
 import subprocess
 import sys
 
 import numpy as np
 import pytest
 
+from aot_support import current_or_built
 from mecanum.errors import SimulationError
 from mecanum.expressions import parse_expression
 from mecanum.geometry import BodySpec, RobotSpec, WheelSpec, preset
@@ -149,14 +149,7 @@ class _Recorder:
 @pytest.fixture(scope="module")
 def compiled(tmp_path_factory):
     """The installed build if it is current, else one built here (as ``make install`` does)."""
-    installed = _kernels_build.current_module()
-    if installed is not None:
-        return installed
-    path = _kernels_build.build(tmp_path_factory.mktemp("aot"))
-    spec = importlib.util.spec_from_file_location(_kernels_build.MODULE, path)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+    return current_or_built(_kernels_build, tmp_path_factory.mktemp("aot"))
 
 
 @pytest.fixture(scope="module")
