@@ -27,7 +27,7 @@ ROUND_OFF = 1e-12
 #: RK4's global error on the closed forms below, h = 1 ms on motions whose time scale is
 #: ≥ 0.1 s: ~(h/T)⁴ ≈ 1e-8 at worst, measured ≤ 1e-11; the bound is the truncation error.
 RK4_TRUNCATION = 1e-9
-#: _turn's polynomials are below half an ulp of 1 for |a| ≤ 0.5 (module docstring); Horner
+#: _turn's polynomials are below half an ulp of 1 for |a| ≤ 0.5 (module docstring); Estrin's
 #: evaluation and the final rotation add a few roundings: 4 ulp of 1.
 TURN_ULPS = 4 * np.finfo(float).eps
 STEP = 1e-3
@@ -283,7 +283,18 @@ class CountingFloat:
         return self._op(o, lambda a, b: a / b)
 
 
-_HELPERS = ("_accel", "_rates", "_turn", "_combine", "_params", "_three", "_update", "_put_rates")
+_HELPERS = (
+    "_accel",
+    "_rates",
+    "_turn",
+    "_combine",
+    "_params",
+    "_three",
+    "_update",
+    "_put_rates",
+    "_put_next",
+    "_put_head",
+)
 
 
 def python_kernel(monkeypatch):

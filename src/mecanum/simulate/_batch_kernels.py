@@ -23,7 +23,7 @@ keeps the round-off of the products from accumulating. RK4 at |ω| h = 0.5 rad w
 be wrong by ~1e-4 per step; a robot whose |ω| h exceeds :data:`TURN_LIMIT` / 2 at a check is
 stopped (:data:`TOO_COARSE`), so the polynomials are never used outside their range. (Why not
 libm: a cos/sin pair costs about 22 ns here, and the straightforward kernel spends most of its
-step in the eight calls; the polynomials are ~30 vectorisable flops.)
+step in the eight calls; the polynomials are 33 vectorisable flops.)
 
 Robots are integrated in blocks of :data:`CHUNK`: their states and parameters are copied
 into block-local arrays (one row per quantity, one column per robot) whose row stride is a
@@ -48,8 +48,8 @@ __all__ = [
     "rk4_step",
 ]
 
-#: Robots integrated together in one block: their 48 × (12 + 15 + 7 + 21) doubles (state,
-#: parameters, inputs, stage rates) = 21 KB stay in L1 (32 KB); 64 fills it.
+#: Robots integrated together in one block: their 48 × (12 + 15 + 7 + 25) doubles (state,
+#: parameters, inputs, stage rates) = 23 KB stay in L1 (32 KB); 64 fills it.
 CHUNK = 48
 #: Steps between the checks of divergence and turn rate (and the reset of (c, s) from ψ).
 CHECK_EVERY = 128
@@ -77,9 +77,10 @@ SYMMETRIC = (0, 1, 2, 1, 3, 4, 2, 4, 5)
 N_SEGMENT = 7
 # rows of the work block of _advance: the first stage's rates (x, y, ν̇, τ·φ̇, P_el), the sums
 # of the second and third stages' rates (x, y, ν̇, Θ, τ·φ̇, P_el, ψ), the velocity of the
-# next stage, and ω of the third stage
-K1, K23, VNEXT, W3 = 0, 7, 17, 20
-N_WORK = 21
+# next stage, the step's Δψ, and the turned (cos, sin) of the next stage: of stages 2 and 4 in
+# rows HEAD24, of stage 3 in rows HEAD3 (a stage loop reads one pair and writes the other)
+K1, K23, VNEXT, DPSI, HEAD24, HEAD3 = 0, 7, 17, 20, 21, 23
+N_WORK = 25
 
 #: Let the compiler fuse a·b + c into one FMA instruction (one rounding instead of two);
 #: no other fast-math licence: no reassociation, and NaN/inf keep their meaning.
@@ -93,21 +94,28 @@ _C2, _C4, _C6, _C8, _C10, _C12, _C14 = (-1 / 2, 1 / 24, -1 / 720, 1 / 40320, -1 
 
 #: Floating-point operations of one robot's step in :func:`_advance` (additions, subtractions,
 #: multiplications; a fused multiply-add counts two): 4 accelerations :func:`_accel` of 59
-#: (g − Dν 18, τ·φ̇ 5, c(ν) 15, M_r⁻¹ r 15, P_el 6), 4 turns :func:`_turn` of 34 (a² 1,
-#: sin a 13, cos a 14, the rotation 6), 45 for the stage states and headings and 60 for the
+#: (g − Dν 18, τ·φ̇ 5, c(ν) 15, M_r⁻¹ r 15, P_el 6), 4 turns :func:`_turn` of 36 (a², a⁴,
+#: a⁸ 3, sin a 13, cos a 14, the rotation 6), 45 for the stage states and headings and 60 for the
 #: update; h/2 and h/6 are taken once a block (:func:`rk4_step`, one robot, takes them too).
 #: ``tests/simulate/test_simulate_batch.py`` counts them by running the Python source of
 #: :func:`_advance` on numbers that count their operations.
-FLOPS_PER_ROBOT_STEP = 477
+FLOPS_PER_ROBOT_STEP = 485
 
 
 @njit(cache=True, inline="always")
 def _turn(c, s, a):
-    """(c, s) turned by the small angle a: (c cos a − s sin a, s cos a + c sin a), |a| ≤ 0.5."""
-    a2 = a * a
-    sa = a * (1.0 + a2 * (_S3 + a2 * (_S5 + a2 * (_S7 + a2 * (_S9 + a2 * (_S11 + a2 * _S13))))))
-    ca = 1.0 + a2 * (_C2 + a2 * (_C4 + a2 * (_C6 + a2 * (_C8 + a2 * (_C10 + a2 * (
-        _C12 + a2 * _C14))))))  # fmt: skip
+    """(c, s) turned by the small angle a: (c cos a − s sin a, s cos a + c sin a), |a| ≤ 0.5.
+
+    The polynomials in z = a² are evaluated by Estrin's scheme, in pairs (x + y z) combined
+    with z² and z⁴: four dependent operations from z instead of Horner's seven, for two more
+    multiplications (z², z⁴). A turn's chain is the longest of a stage loop, and the shorter
+    one lets the core overlap the turns with the accelerations (:func:`_advance`).
+    """
+    z = a * a
+    z2 = z * z
+    z4 = z2 * z2
+    sa = a * ((1.0 + _S3 * z) + z2 * (_S5 + _S7 * z) + z4 * ((_S9 + _S11 * z) + z2 * _S13))
+    ca = (1.0 + _C2 * z) + z2 * (_C4 + _C6 * z) + z4 * ((_C8 + _C10 * z) + z2 * (_C12 + _C14 * z))
     return c * ca - s * sa, s * ca + c * sa
 
 
@@ -248,6 +256,21 @@ def _put_rates(wk, row, j, ax, ay, aw, pw, el, xd, yd):
 
 
 @njit(cache=True, inline="always")
+def _put_next(wk, j, vx, vy, w):
+    """Rows VNEXT … VNEXT + 2 of robot ``j``'s work block ← the next stage's velocity."""
+    wk[VNEXT * CHUNK + j] = vx
+    wk[(VNEXT + 1) * CHUNK + j] = vy
+    wk[(VNEXT + 2) * CHUNK + j] = w
+
+
+@njit(cache=True, inline="always")
+def _put_head(wk, row, j, cs):
+    """Rows ``row``, ``row + 1`` of robot ``j``'s work block ← a turned heading (cos, sin)."""
+    wk[row * CHUNK + j] = cs[0]
+    wk[(row + 1) * CHUNK + j] = cs[1]
+
+
+@njit(cache=True, inline="always")
 def _update(st, row, j, h6, k1, k23, k4):
     """Row ``row`` of robot ``j``'s state ← its RK4 update (:func:`_combine`)."""
     st[row * CHUNK + j] = _combine(st[row * CHUNK + j], h6, k1, k23, k4)
@@ -259,46 +282,45 @@ def _advance(st, pa, sg, wk, h):
 
     Each stage is a loop over the block's robots that the compiler vectorises across them
     (SIMD lanes), and a fifth loop turns the heading; between the loops the rates wait in
-    ``wk`` (rows K1, K23, VNEXT, W3, in L1). Written as one loop, as :func:`rk4_step` reads, a
-    lane holds about 40 values across a chain of four accelerations: its registers spill and
-    the core cannot overlap consecutive iterations, and the step ran about 1.4× slower. The
-    stage loops are bound by their loads and stores (two 256-bit a cycle on these cores) about
-    as much as by their multiplications, which is why M_r⁻¹ and D are stored as upper
-    triangles, and why the last turn has a loop of its own: there the compiler keeps the
-    polynomials' coefficients in registers for two vectors at a time (0–4 % faster than the
-    turn inside the fourth loop, side by side).
+    ``wk`` (rows K1, K23, VNEXT, DPSI, HEAD24, HEAD3, in L1). Written as one loop, as
+    :func:`rk4_step` reads, a lane holds about 40 values across a chain of four accelerations:
+    its registers spill and the core cannot overlap consecutive iterations, and the step ran
+    about 1.4× slower. Each of the first three stage loops also turns the heading of the next
+    stage, whose angle it already has (h/2 ω, h/2 ω₂, h ω₃): that turn does not wait for the
+    loop's own rates, so the core runs the two chains side by side, where a stage that turned
+    its own heading first waited for it (6–7 % faster, side by side, with :func:`_turn`'s
+    shorter chain). The stage loops are bound by their loads and stores (two 256-bit a cycle
+    on these cores) about as much as by their multiplications, which is why M_r⁻¹ and D are
+    stored as upper triangles, and why the last turn has a loop of its own: there the
+    compiler keeps the polynomials' coefficients in registers for two vectors at a time.
     """
     hh = 0.5 * h
     h6 = h / 6.0
-    for j in range(CHUNK):  # stage 1, at the state
+    for j in range(CHUNK):  # stage 1, at the state; and the heading of stage 2
         p = _params(pa, sg, j)
         vx, vy, w = _three(st, VX, j)
         c, s = st[C * CHUNK + j], st[S * CHUNK + j]
         ax, ay, aw, pw, el, xd, yd = _rates(vx, vy, w, c, s, p)
         _put_rates(wk, K1, j, ax, ay, aw, pw, el, xd, yd)
-        wk[(VNEXT + 0) * CHUNK + j] = vx + hh * ax
-        wk[(VNEXT + 1) * CHUNK + j] = vy + hh * ay
-        wk[(VNEXT + 2) * CHUNK + j] = w + hh * aw
-    for j in range(CHUNK):  # stage 2, half a step on with the first stage's rates
+        _put_next(wk, j, vx + hh * ax, vy + hh * ay, w + hh * aw)
+        _put_head(wk, HEAD24, j, _turn(c, s, hh * w))
+    for j in range(CHUNK):  # stage 2, half a step on with stage 1's rates; stage 3's heading
         p = _params(pa, sg, j)
         vx, vy, w = _three(st, VX, j)
-        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
         vx2, vy2, w2 = _three(wk, VNEXT, j)
-        c2, s2 = _turn(c, s, hh * w)
+        c2, s2 = wk[HEAD24 * CHUNK + j], wk[(HEAD24 + 1) * CHUNK + j]
         ax, ay, aw, pw, el, xd, yd = _rates(vx2, vy2, w2, c2, s2, p)
         _put_rates(wk, K23, j, ax, ay, aw, pw, el, xd, yd)
         wk[(K23 + 7) * CHUNK + j] = vx2
         wk[(K23 + 8) * CHUNK + j] = vy2
         wk[(K23 + 9) * CHUNK + j] = w2
-        wk[(VNEXT + 0) * CHUNK + j] = vx + hh * ax
-        wk[(VNEXT + 1) * CHUNK + j] = vy + hh * ay
-        wk[(VNEXT + 2) * CHUNK + j] = w + hh * aw
-    for j in range(CHUNK):  # stage 3, half a step on with the second stage's rates
+        _put_next(wk, j, vx + hh * ax, vy + hh * ay, w + hh * aw)
+        _put_head(wk, HEAD3, j, _turn(st[C * CHUNK + j], st[S * CHUNK + j], hh * w2))
+    for j in range(CHUNK):  # stage 3, half a step on with stage 2's rates; stage 4's heading
         p = _params(pa, sg, j)
         vx, vy, w = _three(st, VX, j)
-        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
         vx3, vy3, w3 = _three(wk, VNEXT, j)
-        c3, s3 = _turn(c, s, hh * wk[(K23 + 9) * CHUNK + j])
+        c3, s3 = wk[HEAD3 * CHUNK + j], wk[(HEAD3 + 1) * CHUNK + j]
         ax, ay, aw, pw, el, xd, yd = _rates(vx3, vy3, w3, c3, s3, p)
         wk[(K23 + 0) * CHUNK + j] += ax
         wk[(K23 + 1) * CHUNK + j] += ay
@@ -310,19 +332,16 @@ def _advance(st, pa, sg, wk, h):
         wk[(K23 + 7) * CHUNK + j] += vx3
         wk[(K23 + 8) * CHUNK + j] += vy3
         wk[(K23 + 9) * CHUNK + j] += w3
-        wk[W3 * CHUNK + j] = w3
-        wk[(VNEXT + 0) * CHUNK + j] = vx + h * ax
-        wk[(VNEXT + 1) * CHUNK + j] = vy + h * ay
-        wk[(VNEXT + 2) * CHUNK + j] = w + h * aw
-    for j in range(CHUNK):  # stage 4, a step on with the third stage's rates, and the update
+        _put_next(wk, j, vx + h * ax, vy + h * ay, w + h * aw)
+        _put_head(wk, HEAD24, j, _turn(st[C * CHUNK + j], st[S * CHUNK + j], h * w3))
+    for j in range(CHUNK):  # stage 4, a step on with stage 3's rates, and the update
         p = _params(pa, sg, j)
         vx, vy, w = _three(st, VX, j)
-        c, s = st[C * CHUNK + j], st[S * CHUNK + j]
         vx4, vy4, w4 = _three(wk, VNEXT, j)
-        c4, s4 = _turn(c, s, h * wk[W3 * CHUNK + j])
+        c4, s4 = wk[HEAD24 * CHUNK + j], wk[(HEAD24 + 1) * CHUNK + j]
         ax, ay, aw, pw, el, xd, yd = _rates(vx4, vy4, w4, c4, s4, p)
         dpsi = h6 * (w + 2.0 * wk[(K23 + 9) * CHUNK + j] + w4)
-        wk[W3 * CHUNK + j] = dpsi  # the row of ω₃, read above, now holds Δψ
+        wk[DPSI * CHUNK + j] = dpsi
         k1, k23 = K1 * CHUNK + j, K23 * CHUNK + j
         _update(st, X, j, h6, wk[k1 + 5 * CHUNK], wk[k23 + 5 * CHUNK], xd)
         _update(st, Y, j, h6, wk[k1 + 6 * CHUNK], wk[k23 + 6 * CHUNK], yd)
@@ -335,7 +354,7 @@ def _advance(st, pa, sg, wk, h):
         _update(st, WORK, j, h6, wk[k1 + 3 * CHUNK], wk[k23 + 3 * CHUNK], pw)
         _update(st, ELEC, j, h6, wk[k1 + 4 * CHUNK], wk[k23 + 4 * CHUNK], el)
     for j in range(CHUNK):  # the heading's (cos, sin) after the step, in a loop of its own
-        cn, sn = _turn(st[C * CHUNK + j], st[S * CHUNK + j], wk[W3 * CHUNK + j])
+        cn, sn = _turn(st[C * CHUNK + j], st[S * CHUNK + j], wk[DPSI * CHUNK + j])
         st[C * CHUNK + j] = cn
         st[S * CHUNK + j] = sn
 
