@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import sys
 
 import pytest
@@ -74,6 +75,22 @@ def test_a_missing_peer_gives_its_keys_as_null(monkeypatch):
     assert result.rows == [] and "dask.distributed is not installed" in result.notes[0]
     assert set(REQUIRED["mecanum.benchmarks.sweep"]) <= set(result.metrics)
     assert all(v is None for v in result.metrics.values())
+
+
+@pytest.mark.slow
+def test_the_sweep_clusters_leave_the_environment_as_they_found_it():
+    # distributed's nannies write OMP/MKL/OPENBLAS_NUM_THREADS=1, PYTHONHASHSEED, ... into the
+    # parent's os.environ and leave them: the planning benchmarks' processes, started after
+    # the sweep, would inherit them, and the machine table would report them
+    pytest.importorskip("distributed")
+    from mecanum.benchmarks.sweep import _cluster
+
+    before = dict(os.environ)
+    with _cluster(1) as backend:
+        assert backend.workers == 1
+        inside = dict(os.environ)
+    assert dict(os.environ) == before
+    assert inside != before  # what there was to undo (distributed 2026.x sets these)
 
 
 def test_existing_out_is_refused_before_any_work(tmp_path, capsys):

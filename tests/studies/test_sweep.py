@@ -297,9 +297,12 @@ def test_local_processes_equal_this_process():
 @pytest.mark.slow
 def test_dask_cluster_on_loopback_equals_this_process(tmp_path, capsys):
     distributed = pytest.importorskip("distributed")
+    from mecanum.benchmarks.sweep import environment_kept
+
     spec = load_sweep_spec(EXAMPLE)
     inline = run_sweep(spec)
-    with distributed.LocalCluster(
+    # the nannies' thread variables must not reach the later tests of this worker
+    with environment_kept(), distributed.LocalCluster(
         host="127.0.0.1", n_workers=2, threads_per_worker=1, processes=True,
         dashboard_address=":0",  # any free port: 8787 may be taken on a shared machine
     ) as cluster:  # fmt: skip

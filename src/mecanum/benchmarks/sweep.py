@@ -93,12 +93,33 @@ def _first(pair: tuple[float, object]) -> float:
 
 
 @contextlib.contextmanager
+def environment_kept():
+    """``os.environ`` as it was on entry, again on exit.
+
+    distributed's nannies write their pre-spawn environment into the parent's ``os.environ``
+    and leave it there (``OMP_NUM_THREADS``, ``MKL_NUM_THREADS`` and ``OPENBLAS_NUM_THREADS``
+    = 1, ``MALLOC_TRIM_THRESHOLD_``, ``PYTHONHASHSEED``, …): every process started after the
+    sweep — the planning benchmarks' cold processes — would inherit it, and the machine table
+    of the run would report it as the environment the benchmarks ran in.
+    """
+    saved = dict(os.environ)
+    try:
+        yield
+    finally:
+        os.environ.clear()
+        os.environ.update(saved)
+
+
+@contextlib.contextmanager
 def _cluster(n_workers: int):
-    """A LocalCluster of ``n_workers`` single-threaded processes, connected and warmed up."""
+    """A LocalCluster of ``n_workers`` single-threaded processes, connected and warmed up;
+    the process's environment is kept (:func:`environment_kept`)."""
     from distributed import LocalCluster
 
-    with LocalCluster(host="127.0.0.1", n_workers=n_workers, threads_per_worker=1,
-                      processes=True, dashboard_address=":0") as cluster:  # fmt: skip
+    with environment_kept(), LocalCluster(
+        host="127.0.0.1", n_workers=n_workers, threads_per_worker=1, processes=True,
+        dashboard_address=":0",
+    ) as cluster:  # fmt: skip
         backend = DaskBackend(cluster.scheduler_address)
         backend.open()
         try:
