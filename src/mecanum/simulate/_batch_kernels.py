@@ -23,7 +23,7 @@ keeps the round-off of the products from accumulating. RK4 at |ω| h = 0.5 rad w
 be wrong by ~1e-4 per step; a robot whose |ω| h exceeds :data:`TURN_LIMIT` / 2 at a check is
 stopped (:data:`TOO_COARSE`), so the polynomials are never used outside their range. (Why not
 libm: a cos/sin pair costs about 22 ns here, and the straightforward kernel spends most of its
-step in the eight calls; the polynomials are 33 vectorisable flops.)
+step in the eight calls; the polynomials are 30 vectorisable flops.)
 
 Robots are integrated in blocks of :data:`CHUNK`: their states and parameters are copied
 into block-local arrays (one row per quantity, one column per robot) whose row stride is a
@@ -107,9 +107,9 @@ def _turn(c, s, a):
     """(c, s) turned by the small angle a: (c cos a − s sin a, s cos a + c sin a), |a| ≤ 0.5.
 
     The polynomials in z = a² are evaluated by Estrin's scheme, in pairs (x + y z) combined
-    with z² and z⁴: four dependent operations from z instead of Horner's seven, for two more
-    multiplications (z², z⁴). A turn's chain is the longest of a stage loop, and the shorter
-    one lets the core overlap the turns with the accelerations (:func:`_advance`).
+    with z² and z⁴: at most four dependent operations from z instead of Horner's seven, for
+    two more multiplications (z², z⁴). A turn's chain is the longest of a stage loop, and the
+    shorter one lets the core overlap the turns with the accelerations (:func:`_advance`).
     """
     z = a * a
     z2 = z * z
@@ -288,7 +288,7 @@ def _advance(st, pa, sg, wk, h):
     about 1.4× slower. Each of the first three stage loops also turns the heading of the next
     stage, whose angle it already has (h/2 ω, h/2 ω₂, h ω₃): that turn does not wait for the
     loop's own rates, so the core runs the two chains side by side, where a stage that turned
-    its own heading first waited for it (6–7 % faster, side by side, with :func:`_turn`'s
+    its own heading first waited for it (6–9 % faster, side by side, with :func:`_turn`'s
     shorter chain). The stage loops are bound by their loads and stores (two 256-bit a cycle
     on these cores) about as much as by their multiplications, which is why M_r⁻¹ and D are
     stored as upper triangles, and why the last turn has a loop of its own: there the
