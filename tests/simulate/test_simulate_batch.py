@@ -294,6 +294,7 @@ _HELPERS = (
     "_put_rates",
     "_put_next",
     "_put_head",
+    "_stage_rates",
 )
 
 

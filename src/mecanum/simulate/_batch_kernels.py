@@ -244,6 +244,18 @@ def _three(a, row, j):
 
 
 @njit(cache=True, inline="always")
+def _stage_rates(st, pa, sg, wk, head, j):
+    """Robot ``j``'s state velocity ν, and the rates (:func:`_rates`) of the stage whose velocity
+    is in rows VNEXT and whose turned heading is in rows ``head``, ``head + 1`` of ``wk``:
+    (ν, the stage's ν, its rates)."""
+    p = _params(pa, sg, j)
+    v = _three(st, VX, j)
+    vx, vy, w = _three(wk, VNEXT, j)
+    c, s = wk[head * CHUNK + j], wk[(head + 1) * CHUNK + j]
+    return v, (vx, vy, w), _rates(vx, vy, w, c, s, p)
+
+
+@njit(cache=True, inline="always")
 def _put_rates(wk, row, j, ax, ay, aw, pw, el, xd, yd):
     """Rows ``row`` … ``row + 6`` of robot ``j``'s work block ← a stage's rates (:func:`_rates`)."""
     wk[row * CHUNK + j] = ax
@@ -305,11 +317,8 @@ def _advance(st, pa, sg, wk, h):
         _put_next(wk, j, vx + hh * ax, vy + hh * ay, w + hh * aw)
         _put_head(wk, HEAD24, j, _turn(c, s, hh * w))
     for j in range(CHUNK):  # stage 2, half a step on with stage 1's rates; stage 3's heading
-        p = _params(pa, sg, j)
-        vx, vy, w = _three(st, VX, j)
-        vx2, vy2, w2 = _three(wk, VNEXT, j)
-        c2, s2 = wk[HEAD24 * CHUNK + j], wk[(HEAD24 + 1) * CHUNK + j]
-        ax, ay, aw, pw, el, xd, yd = _rates(vx2, vy2, w2, c2, s2, p)
+        (vx, vy, w), (vx2, vy2, w2), rates = _stage_rates(st, pa, sg, wk, HEAD24, j)
+        ax, ay, aw, pw, el, xd, yd = rates
         _put_rates(wk, K23, j, ax, ay, aw, pw, el, xd, yd)
         wk[(K23 + 7) * CHUNK + j] = vx2
         wk[(K23 + 8) * CHUNK + j] = vy2
@@ -317,11 +326,8 @@ def _advance(st, pa, sg, wk, h):
         _put_next(wk, j, vx + hh * ax, vy + hh * ay, w + hh * aw)
         _put_head(wk, HEAD3, j, _turn(st[C * CHUNK + j], st[S * CHUNK + j], hh * w2))
     for j in range(CHUNK):  # stage 3, half a step on with stage 2's rates; stage 4's heading
-        p = _params(pa, sg, j)
-        vx, vy, w = _three(st, VX, j)
-        vx3, vy3, w3 = _three(wk, VNEXT, j)
-        c3, s3 = wk[HEAD3 * CHUNK + j], wk[(HEAD3 + 1) * CHUNK + j]
-        ax, ay, aw, pw, el, xd, yd = _rates(vx3, vy3, w3, c3, s3, p)
+        (vx, vy, w), (vx3, vy3, w3), rates = _stage_rates(st, pa, sg, wk, HEAD3, j)
+        ax, ay, aw, pw, el, xd, yd = rates
         wk[(K23 + 0) * CHUNK + j] += ax
         wk[(K23 + 1) * CHUNK + j] += ay
         wk[(K23 + 2) * CHUNK + j] += aw
@@ -335,11 +341,8 @@ def _advance(st, pa, sg, wk, h):
         _put_next(wk, j, vx + h * ax, vy + h * ay, w + h * aw)
         _put_head(wk, HEAD24, j, _turn(st[C * CHUNK + j], st[S * CHUNK + j], h * w3))
     for j in range(CHUNK):  # stage 4, a step on with stage 3's rates, and the update
-        p = _params(pa, sg, j)
-        vx, vy, w = _three(st, VX, j)
-        vx4, vy4, w4 = _three(wk, VNEXT, j)
-        c4, s4 = wk[HEAD24 * CHUNK + j], wk[(HEAD24 + 1) * CHUNK + j]
-        ax, ay, aw, pw, el, xd, yd = _rates(vx4, vy4, w4, c4, s4, p)
+        (vx, vy, w), (vx4, vy4, w4), rates = _stage_rates(st, pa, sg, wk, HEAD24, j)
+        ax, ay, aw, pw, el, xd, yd = rates
         dpsi = h6 * (w + 2.0 * wk[(K23 + 9) * CHUNK + j] + w4)
         wk[DPSI * CHUNK + j] = dpsi
         k1, k23 = K1 * CHUNK + j, K23 * CHUNK + j
