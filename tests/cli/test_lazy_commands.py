@@ -75,12 +75,16 @@ def test_simulate_imports_no_other_command_or_job(tmp_path):
         f" '--out', {str(out)!r}])\n"
         "mods = sorted(m for m in sys.modules if m.startswith(('mecanum.cli.', 'mecanum.jobs.')"
         " ) or m in ('numba', 'scipy', 'sympy', 'matplotlib'))\n"
-        "print(json.dumps([code, mods]))\n"
+        "from mecanum.simulate import _kernels_engine\n"
+        "aot = _kernels_engine.compiled() is not None\n"
+        "engines = sorted(m for m in sys.modules if m.startswith('mecanum.integrate.') or m in"
+        " ('mecanum.simulate._plain', 'mecanum.simulate._twist_rk4'))\n"
+        "print(json.dumps([code, mods, aot, engines]))\n"
     )
     proc = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
     )
-    code, modules = json.loads(proc.stdout.strip().splitlines()[-1])
+    code, modules, aot, engines = json.loads(proc.stdout.strip().splitlines()[-1])
     assert code == 0 and out.exists()
     commands = {m.split(".")[2] for m in modules if m.startswith("mecanum.cli.")}
     assert commands - {"_common", "_options", "_parser", "_translate"} == {"dynamics"}
@@ -88,3 +92,7 @@ def test_simulate_imports_no_other_command_or_job(tmp_path):
     assert jobs <= {"_inputs", "base", "bases", "dynamic", "kinematic", "output", "summary"}
     assert "dynamic" in jobs
     assert not {"numba", "scipy", "sympy", "matplotlib"} & set(modules)
+    if aot:  # the kernel built by make kernels: its run needs the integrator's limits only
+        assert engines == ["mecanum.integrate.limits"]
+    else:  # a source tree whose kernel is not built: the Python-float engine ran
+        assert "mecanum.simulate._twist_rk4" in engines

@@ -317,3 +317,59 @@ def test_rk4_from_a_start_equals_the_grid_with_it():
     sol = solve(oscillator, np.array([1.0, 0.0]), t[1:], solver=RK4(0.01), t_start=0.25)
     np.testing.assert_array_equal(sol.y, whole.y[1:])
     assert sol.info == whole.info
+
+
+# --- the layer's names and what loads them ----------------------------------------------------
+
+
+def test_the_layer_lends_ivp_s_names():
+    """mecanum.integrate gives exactly ivp's names, the same objects, loaded on first use."""
+    import mecanum.integrate as layer
+    from mecanum.integrate import ivp, limits
+
+    assert layer.__all__ == ivp.__all__
+    for name in layer.__all__:
+        assert getattr(layer, name) is getattr(ivp, name)
+    assert set(layer.__all__) <= set(dir(layer))
+    with pytest.raises(AttributeError, match="has no attribute 'RK5'"):
+        layer.RK5  # noqa: B018
+    # the limits are one set of numbers, wherever a run reads them
+    for name in limits.__all__:
+        if name != "check_step":
+            assert getattr(ivp, name) is getattr(limits, name)
+
+
+@pytest.mark.parametrize("step", [None, 0.0, -1e-3, math.inf, math.nan])
+def test_the_step_check_is_rk4_s(step):
+    """The compiled runs' check_step refuses what RK4 refuses, with the same message."""
+    from mecanum.integrate.limits import check_step
+
+    with pytest.raises(ConfigError) as by_method:
+        RK4(step)
+    with pytest.raises(ConfigError) as by_check:
+        check_step(step)
+    assert str(by_check.value) == str(by_method.value) == (
+        f"method 'rk4' needs a step > 0 s, got {step}"
+    )
+
+
+def test_the_limits_load_neither_the_driver_nor_the_guards():
+    """In a fresh interpreter: the limits alone load no driver; a name of the layer does."""
+    import json
+    import subprocess
+    import sys
+
+    code = (
+        "import json, sys\n"
+        "import mecanum.integrate.limits\n"
+        "alone = sorted(m for m in sys.modules if m.startswith('mecanum.integrate'))\n"
+        "from mecanum.integrate import solve\n"
+        "used = sorted(m for m in sys.modules if m.startswith('mecanum.integrate'))\n"
+        "print(json.dumps([alone, used]))\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=120
+    )
+    alone, used = json.loads(proc.stdout)
+    assert alone == ["mecanum.integrate", "mecanum.integrate.limits"]
+    assert used == [*alone[:1], "mecanum.integrate.guards", "mecanum.integrate.ivp", alone[1]]

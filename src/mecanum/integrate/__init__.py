@@ -11,9 +11,75 @@ The layer imports numpy, scipy (inside :class:`Adaptive` runs) and :mod:`mecanum
 only, so that every model above the core can use it — the equations of
 :mod:`mecanum.dynamics` as well as the runs of :mod:`mecanum.simulate`, which re-exports it
 as :mod:`mecanum.simulate.ivp`.
+
+The names of :mod:`mecanum.integrate.ivp` are loaded from there on first use, so that
+importing :mod:`mecanum.integrate.limits` (the limits and the step check that a compiled
+fixed-step run needs) loads neither the driver nor the guards.
 """
 
 from __future__ import annotations
 
-from mecanum.integrate.ivp import *  # noqa: F403 (the layer's names: ivp's __all__)
-from mecanum.integrate.ivp import __all__  # noqa: F401
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the names of ivp's __all__, for type checkers and editors
+    from mecanum.integrate.ivp import (
+        CONSTRAINT_DRIFT_LIMIT,
+        DIVERGENCE_RATE,
+        RK4,
+        STALL_EVALUATIONS,
+        STALL_FRACTION,
+        STEP_SLACK,
+        Adaptive,
+        ConstraintDrift,
+        Divergence,
+        Event,
+        EventHit,
+        FiniteDerivative,
+        Guard,
+        InputsAfterStart,
+        Solution,
+        Stall,
+        check_constraint_drift,
+        format_state,
+        guarded,
+        solve,
+        solver_for,
+    )
+
+#: The names of :mod:`mecanum.integrate.ivp` (its ``__all__``; a test keeps them equal).
+__all__ = [
+    "CONSTRAINT_DRIFT_LIMIT",
+    "DIVERGENCE_RATE",
+    "RK4",
+    "STALL_EVALUATIONS",
+    "STALL_FRACTION",
+    "STEP_SLACK",
+    "Adaptive",
+    "ConstraintDrift",
+    "Divergence",
+    "Event",
+    "EventHit",
+    "FiniteDerivative",
+    "Guard",
+    "InputsAfterStart",
+    "Solution",
+    "Stall",
+    "check_constraint_drift",
+    "format_state",
+    "guarded",
+    "solve",
+    "solver_for",
+]
+
+
+def __getattr__(name: str) -> Any:
+    if name not in __all__:
+        raise AttributeError(f"module 'mecanum.integrate' has no attribute {name!r}")
+    value = getattr(import_module("mecanum.integrate.ivp"), name)
+    globals()[name] = value  # found directly from now on
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *__all__})

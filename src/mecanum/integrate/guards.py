@@ -16,6 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 
 from mecanum.errors import ExpressionError, SimulationError
+from mecanum.integrate.limits import (
+    CONSTRAINT_DRIFT_LIMIT,
+    DIVERGENCE_RATE,
+    STALL_EVALUATIONS,
+    STALL_FRACTION,
+)
 
 __all__ = [
     "CONSTRAINT_DRIFT_LIMIT",
@@ -32,19 +38,6 @@ __all__ = [
     "format_state",
     "guarded",
 ]
-
-#: A wheel rate above this [rad/s] (≈ 10⁶ rpm) means the run has diverged.
-DIVERGENCE_RATE = 1e5
-#: The integrator is stuck when this many derivative evaluations advance the time by less
-#: than :data:`STALL_FRACTION` of the run: a smooth run takes a few thousand evaluations in
-#: all; a non-smooth input (|1 − t|^-0.9) or a stiff system makes the adaptive step
-#: collapse, and the run would grind on for hours instead of stopping within seconds.
-STALL_EVALUATIONS = 50_000
-STALL_FRACTION = 1e-8
-#: Largest relative constraint residual |A q̇| / max Σ|A_ij q̇_j| a run may end with. The
-#: speeds come from the null-space basis, so the residual is round-off (~1e-15); a million
-#: times that means the constraints no longer hold and the run is not the model's.
-CONSTRAINT_DRIFT_LIMIT = 1e-9
 
 
 def format_state(y) -> str:

@@ -42,6 +42,7 @@ from mecanum.integrate.guards import (
     format_state,
     guarded,
 )
+from mecanum.integrate.limits import STEP_SLACK, check_step
 
 __all__ = [
     "CONSTRAINT_DRIFT_LIMIT",
@@ -66,11 +67,6 @@ __all__ = [
     "solve",
     "solver_for",
 ]
-
-#: An output interval up to this much (relative) longer than the RK4 step is one step. Output
-#: times k·dt carry a few ulp of t of rounding, which relative to a 1 ms step at t = 10 s
-#: is ~2e-12: a tighter slack cut hundreds of 1 ms intervals into two half steps.
-STEP_SLACK = 1e-9
 
 
 # --- methods ------------------------------------------------------------------------------
@@ -97,9 +93,7 @@ class RK4:
     step: float
 
     def __post_init__(self) -> None:
-        step = self.step
-        if step is None or not math.isfinite(step) or not step > 0:
-            raise ConfigError(f"method 'rk4' needs a step > 0 s, got {step}")
+        check_step(self.step)
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,9 @@
 """The time grid of outputs, the tolerances of a run, and the thin ``integrate`` of older callers.
 
 The integrators themselves (scipy's DOP853 and the thesis' fixed-step RK4), their
-events and their guards live in :mod:`mecanum.simulate.ivp`.
+events and their guards live in :mod:`mecanum.simulate.ivp`, loaded by the functions here
+that integrate: a compiled fixed-step run needs only the limits
+(:mod:`mecanum.integrate.limits`).
 """
 
 from __future__ import annotations
@@ -11,18 +13,11 @@ import math
 import numpy as np
 
 from mecanum.errors import ConfigError, ShapeError
-from mecanum.simulate.ivp import (
+from mecanum.integrate.limits import (
     DIVERGENCE_RATE,
     STALL_EVALUATIONS,
     STALL_FRACTION,
     STEP_SLACK,
-    Divergence,
-    FiniteDerivative,
-    InputsAfterStart,
-    Stall,
-    guarded,
-    solve,
-    solver_for,
 )
 
 __all__ = [
@@ -57,6 +52,8 @@ MAX_RK4_STEPS = 10_000_000
 def run_guards(rates=None) -> tuple:
     """The guards of a simulation run: stalls, inputs after the start, finite y' and rows,
     and (with ``rates``, the components of y' that are wheel rates) divergence."""
+    from mecanum.integrate.guards import Divergence, FiniteDerivative, InputsAfterStart, Stall
+
     guards = (Stall(), InputsAfterStart(), FiniteDerivative())
     return guards if rates is None else (*guards, Divergence(rates))
 
@@ -67,6 +64,8 @@ def guard_inputs(rhs, t0: float, t_end: float | None = None):
     The checks of :class:`~mecanum.simulate.ivp.InputsAfterStart` and
     :class:`~mecanum.simulate.ivp.Stall`, for a driver of its own (the trailer runs').
     """
+    from mecanum.integrate.guards import InputsAfterStart, Stall, guarded
+
     if t_end is None:
         return guarded(rhs, (InputsAfterStart(),), t0, t0)
     return guarded(rhs, (Stall(), InputsAfterStart()), t0, t_end)
@@ -129,6 +128,8 @@ def integrate(
     diverging, instead of letting the adaptive integrator shrink its step towards the
     singularity.
     """
+    from mecanum.integrate.ivp import solve, solver_for
+
     solver = solver_for(method, step=step, rtol=rtol, atol=atol)
     sol = solve(rhs, y0, t, solver=solver, guards=run_guards(rates))
     return sol.y, sol.info

@@ -8,18 +8,20 @@ today's :mod:`mecanum.simulate._kernels`; otherwise (not built, stale, or built 
 without ``pycc``) :func:`compiled` is None and the runs take the numba JIT or its Python-float
 copies. Loading it imports no numba.
 
-The status codes the kernels return are :mod:`mecanum.simulate._plain`'s, which are
-:mod:`mecanum.simulate._kernels`'s values (``tests/simulate/test_kernels_compiled.py``): taken
-from there so that reading them imports no numba either.
+The status codes the kernels return are defined here, with :mod:`mecanum.simulate._kernels`'s
+values (``tests/simulate/test_kernels_compiled.py``), so that reading them imports neither
+numba nor the Python-float engines (:mod:`mecanum.simulate._plain` takes them from here).
 """
 
 from __future__ import annotations
 
 from types import ModuleType
 
-from mecanum.simulate._plain import DIVERGED, NONFINITE, OK
-
 __all__ = ["DIVERGED", "NONFINITE", "OK", "compiled"]
+
+#: The kernels' status: the run ended, a wheel rate passed the divergence rate, the state
+#: became non-finite.
+OK, DIVERGED, NONFINITE = 0, 1, 2
 
 _UNSET = object()
 #: The module found by the first call (None: no current build); a test may set it to None.

@@ -19,14 +19,14 @@ import math
 
 import numpy as np
 
+from mecanum.simulate._kernels_engine import DIVERGED, NONFINITE, OK
+
 __all__ = ["PLAIN_MAX_WORK", "rk4_dynamics"]
 
 #: Substeps × wheels up to which a run takes this path rather than the compiled kernel:
 #: 40,000 stage-wheels ≈ 10 s at 1 kHz of a four-wheel robot ≈ 0.3 s here, about what the
 #: compiled kernel needs to load.
 PLAIN_MAX_WORK = 48_000
-
-OK, DIVERGED, NONFINITE = 0, 1, 2
 
 
 def rk4_dynamics(

@@ -24,26 +24,15 @@ from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, ShapeError, SimulationError
 from mecanum.frames import body_to_world, world_to_body
 from mecanum.geometry import RobotSpec
+from mecanum.integrate.limits import DIVERGENCE_RATE, STEP_SLACK, check_step
 from mecanum.motor import DriveFriction, DriveGains
-from mecanum.simulate import _kernels_engine, _plain, _twist_rk4
+from mecanum.simulate import _kernels_engine
 from mecanum.simulate._equations import drive_rhs
 from mecanum.simulate._integrate import (
     ATOL_FRACTION,
     DEFAULT_RTOL,
     initial_angles,
     output_times,
-)
-from mecanum.simulate.ivp import (
-    DIVERGENCE_RATE,
-    RK4,
-    STEP_SLACK,
-    Divergence,
-    FiniteDerivative,
-    InputsAfterStart,
-    Stall,
-    format_state,
-    solve,
-    solver_for,
 )
 
 __all__ = ["DynamicRun", "simulate_dynamics"]
@@ -275,6 +264,10 @@ def simulate_dynamics(
             motors,
         )
     else:
+        # the driver and its guards, loaded here: a compiled run needs neither
+        from mecanum.integrate.guards import Divergence, FiniteDerivative, InputsAfterStart, Stall
+        from mecanum.integrate.ivp import solve, solver_for
+
         solver = solver_for(method, step=step, rtol=rtol, atol=ATOL_FRACTION * rtol * scale)
         guards = (Stall(), InputsAfterStart(), Divergence(slice(3, 3 + n)), FiniteDerivative())
         sol = solve(rhs, y0, t, solver=solver, guards=guards)
@@ -389,29 +382,33 @@ _PLAIN_RUNS = 0
 
 def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu, cv, motors):
     """Fixed-step RK4 through the compiled kernel; same substeps as the Python RK4."""
-    RK4(step)  # a step > 0 s
+    check_step(step)  # what RK4(step) checks
     global _PLAIN_RUNS
     times, rec = _substep_grid(t, step)
     steps = times.size - 1
-    if voltage_drive:
-        short, plain = steps * J.shape[0] <= _plain.PLAIN_MAX_WORK, _plain
-    else:  # torques: the twist-split RK4, several times quicker than the plain copy
-        short, plain = steps <= _twist_rk4.TWIST_MAX_STEPS, _twist_rk4
     aot = _kernels_engine.compiled()
     if aot is not None:
         # The kernel compiled ahead of time (make install): numba's bits, loaded in about a
-        # millisecond without numba, so every run takes it, the first one too.
+        # millisecond without numba, so every run takes it, the first one too; the engines
+        # below are not even imported.
         kernel, engine = aot, "ahead-of-time"
-    elif short and _PLAIN_RUNS == 0 and "mecanum.simulate._kernels" not in sys.modules:
-        # A one-shot short run (the command line's): the same arithmetic on Python floats
-        # ends before numba would have loaded. A second run in the same process loads the
-        # compiled kernel, so that a loop of runs pays numba's load once.
-        _PLAIN_RUNS += 1
-        kernel, engine = plain, "python"
     else:
-        from mecanum.simulate import _kernels  # numba: loaded only for long compiled runs
+        from mecanum.simulate import _plain, _twist_rk4
 
-        kernel, engine = _kernels, "compiled"
+        if voltage_drive:
+            short, plain = steps * J.shape[0] <= _plain.PLAIN_MAX_WORK, _plain
+        else:  # torques: the twist-split RK4, several times quicker than the plain copy
+            short, plain = steps <= _twist_rk4.TWIST_MAX_STEPS, _twist_rk4
+        if short and _PLAIN_RUNS == 0 and "mecanum.simulate._kernels" not in sys.modules:
+            # A one-shot short run (the command line's): the same arithmetic on Python
+            # floats ends before numba would have loaded. A second run in the same process
+            # loads the compiled kernel, so that a loop of runs pays numba's load once.
+            _PLAIN_RUNS += 1
+            kernel, engine = plain, "python"
+        else:
+            from mecanum.simulate import _kernels  # numba: loaded only for long compiled runs
+
+            kernel, engine = _kernels, "compiled"
     mids = times[:-1] + 0.5 * np.diff(times)
     n = J.shape[0]
     for f in funcs:  # a non-finite input at an output time is invalid input (exit 2)
@@ -457,6 +454,8 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
         float(DIVERGENCE_RATE),
     )
     if status != _kernels_engine.OK:
+        from mecanum.integrate.guards import format_state
+
         at = times[min(reached, times.size - 1)]
         state = rows[-1, :3] if rows.shape[0] else y0[:3]
         when = times[np.flatnonzero(rec)[rows.shape[0] - 1]] if rows.shape[0] else times[0]
@@ -470,6 +469,8 @@ def _rk4_compiled(y0, t, step, funcs, J, Minv, m_tot, bx, by, voltage_drive, cu,
             f"pose {format_state(state)})"
         )
     if stop is not None:
+        from mecanum.integrate.guards import format_state
+
         raise SimulationError(
             f"{failure}, reached while integrating (state at "
             f"t = {times[-1]:.9g} s: {format_state(rows[-1])})"
