@@ -348,8 +348,10 @@ def test_the_step_check_is_rk4_s(step):
         RK4(step)
     with pytest.raises(ConfigError) as by_check:
         check_step(step)
-    assert str(by_check.value) == str(by_method.value) == (
-        f"method 'rk4' needs a step > 0 s, got {step}"
+    assert (
+        str(by_check.value)
+        == str(by_method.value)
+        == (f"method 'rk4' needs a step > 0 s, got {step}")
     )
 
 
