@@ -211,6 +211,13 @@ def simulate_argv(out: Path, t_end: float = T_END) -> list[str]:
     ]
 
 
+def _through_main(argv: list[str]) -> list[str]:
+    """The command ``argv`` (of :func:`simulate_argv`) run by :func:`mecanum.cli.main` rather
+    than the program's :func:`mecanum.cli.console`: the same work, the collector not frozen."""
+    code = "import sys\nfrom mecanum.cli import main\nsys.exit(main())\n"
+    return [sys.executable, "-c", code, *argv[len(_mecanum_command()) :]]
+
+
 def _wall(argv: list[str], env: dict[str, str]) -> float:
     """Wall time [s] of one subprocess, from spawn to exit; it must succeed."""
     return _timed(argv, env)[0]
@@ -322,6 +329,7 @@ def simulate_command(quick: bool) -> Result:
             "python_import_cli_s": [py, "-c", "import mecanum.cli"],
             "python_import_kernels_s": [py, "-c", "import mecanum.simulate._kernels"],
             "simulate_command_short_s": simulate_argv(short, t_end=0.01),
+            "simulate_command_main_s": _through_main(simulate_argv(out)),
             "simulate_command_s": simulate_argv(out),
         }
         cached, uncached = _bytecode_envs(Path(tmp) / "pycache")
@@ -422,6 +430,9 @@ def simulate_command(quick: bool) -> Result:
         Row(f"  median of the {repeat} (import numpy beside it: "
             f"{m['import_numpy_median_s']:.3f} s)", m["simulate_command_median_s"], "s",
             f"{m['simulate_command_over_import_numpy_median']:.1f}× import numpy"),
+        Row("  the same run by mecanum.cli.main, without the program's gc.freeze",
+            m["simulate_command_main_s"], "s",
+            f"{m['simulate_command_main_s'] - total:+.3f} s"),
         Row(f"  CPU time, least of the {repeat} (import numpy: {m['import_numpy_cpu_s']:.3f} s)",
             m["simulate_command_cpu_s"], "s",
             f"{m['simulate_command_over_import_numpy_cpu']:.1f}× import numpy"),

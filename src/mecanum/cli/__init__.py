@@ -39,6 +39,7 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import gc
 import sys
 from collections.abc import Callable, Sequence
 from importlib import import_module
@@ -58,7 +59,7 @@ from mecanum.cli._parser import (
 )
 from mecanum.errors import ComputationError, InputError
 
-__all__ = ["EXIT_COMPUTATION", "EXIT_INPUT", "EXIT_OK", "main"]
+__all__ = ["EXIT_COMPUTATION", "EXIT_INPUT", "EXIT_OK", "console", "main"]
 
 #: The command modules of :mod:`mecanum.cli` by name, in the order of ``mecanum --help``.
 #: Imported only when needed: a run of one command imports its own module only (see
@@ -230,3 +231,30 @@ def main(argv: Sequence[str] | None = None) -> int:
             "traceback, and please report it)"
         )
         return EXIT_COMPUTATION
+
+
+def console() -> int:
+    """The ``mecanum`` program (its console script, ``python -m mecanum``): :func:`main` of
+    ``sys.argv[1:]``, with what start-up loaded kept out of the cyclic garbage collector.
+
+    A command loads some 25,000 objects that live until the process ends (modules, classes,
+    functions, numpy's type objects). The collector traverses them again in each collection
+    of its oldest generation, and the interpreter's exit collects once more, though the
+    process is about to end: 15–25 ms of a one-shot ``mecanum simulate`` on the 2-core
+    machine (``docs/performance.md``). :func:`gc.freeze` moves the objects alive at that
+    moment out of the collector's sight: here once when the program starts (after the
+    imports of its script) and once before it exits. Reference counting still frees
+    everything, and cyclic garbage made while the command runs is still collected.
+    :func:`main` itself does not freeze: the library, and tests that call it in-process,
+    keep the collector as it was.
+
+    Returns
+    -------
+    int
+        The exit code of :func:`main`.
+    """
+    gc.freeze()
+    try:
+        return main()
+    finally:
+        gc.freeze()

@@ -1,10 +1,10 @@
-"""``python -m mecanum.cli``: the command line, as :func:`mecanum.cli.main`."""
+"""``python -m mecanum.cli``: the command line, as :func:`mecanum.cli.console`."""
 
 from __future__ import annotations
 
 if __name__ == "__main__":
     import sys
 
-    from mecanum.cli import main
+    from mecanum.cli import console
 
-    sys.exit(main())
+    sys.exit(console())
