@@ -535,3 +535,23 @@ def test_import_does_not_import_sympy():
 
 def test_expression_is_the_public_type():
     assert isinstance(parse_expression("t"), Expression)
+
+
+def test_a_text_is_parsed_once_and_a_bad_one_fails_every_time():
+    """The checked trees are shared (a command parses each input three times); errors are not
+    cached, and each expression object stays its own, under its own name."""
+    from mecanum._expression.parser import parse_tree
+    from mecanum.errors import ExpressionError
+    from mecanum.expressions import parse_expression
+
+    first, again = (
+        parse_expression("0.5*sin(t) + 1", name="--a"),
+        parse_expression("0.5*sin(t) + 1", name="--a"),
+    )
+    assert first is not again and first._node is again._node
+    assert parse_tree("0.5*sin(t) + 1", "--b") is not first._node  # kept by text and name
+    for _ in range(2):
+        with pytest.raises(ExpressionError, match="--c: unknown name 'tt'"):
+            parse_expression("0.5*tt", name="--c")
+    with pytest.raises(TypeError, match="--d: expression must be a str, got list"):
+        parse_expression(["t"], name="--d")

@@ -9,6 +9,7 @@ arithmetic (never with Python's unbounded integers).
 from __future__ import annotations
 
 import ast
+import functools
 import math
 import sys
 import warnings
@@ -252,6 +253,14 @@ def parse_tree(text: str, name: str) -> _Node:
     """
     if not isinstance(text, str):
         raise TypeError(f"{name}: expression must be a str, got {type(text).__name__}")
+    return _checked_tree(text, name)
+
+
+@functools.lru_cache(maxsize=256)
+def _checked_tree(text: str, name: str) -> _Node:
+    """:func:`parse_tree` of a string, once per process for each (text, name): the trees are
+    immutable, and a command parses each of its expressions three times (its own check, the
+    job's check, the job's run). A text that fails raises again each time (not cached)."""
     if len(text) > MAX_LENGTH:
         raise ExpressionError(
             f"{name}: expression is {len(text)} characters long; "
