@@ -3,9 +3,9 @@ before it integrates, in a module that loads nothing else.
 
 A fixed-step run through the compiled kernel (:mod:`mecanum.simulate.dynamic`) checks its
 step and hands :data:`DIVERGENCE_RATE` to the kernel without loading the driver, its methods
-and its guards (:mod:`mecanum.integrate.ivp`, :mod:`mecanum.integrate.guards`): their eleven
-frozen dataclasses are about 7 ms of the one-shot ``mecanum simulate``'s start-up
-(``docs/performance.md``). Those modules import these names, and they stay importable from
+and its guards (:mod:`mecanum.integrate.ivp`, :mod:`mecanum.integrate.guards`): loading them,
+eleven frozen dataclasses, takes 7 ms of the one-shot ``mecanum simulate``'s start-up on a quiet
+2-core machine, 12 ms in its slow phases (``docs/performance.md``). Those modules import these names, and they stay importable from
 there and from :mod:`mecanum.integrate`.
 """
 
