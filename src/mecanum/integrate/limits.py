@@ -5,8 +5,8 @@ A fixed-step run through the compiled kernel (:mod:`mecanum.simulate.dynamic`) c
 step and hands :data:`DIVERGENCE_RATE` to the kernel without loading the driver, its methods
 and its guards (:mod:`mecanum.integrate.ivp`, :mod:`mecanum.integrate.guards`): loading them,
 eleven frozen dataclasses, takes 7 ms of the one-shot ``mecanum simulate``'s start-up on a quiet
-2-core machine, 12 ms in its slow phases (``docs/performance.md``). Those modules import these names, and they stay importable from
-there and from :mod:`mecanum.integrate`.
+2-core machine, 12 ms in its slow phases (``docs/performance.md``). Those modules import
+these names, and they stay importable from there and from :mod:`mecanum.integrate`.
 """
 
 from __future__ import annotations
