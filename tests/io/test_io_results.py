@@ -300,3 +300,62 @@ def test_read_sidecar_errors(tmp_path):
     (tmp_path / "a.csv.json").write_text("{\n  oops")
     with pytest.raises(DataFormatError, match="line 2: invalid JSON"):
         read_sidecar(tmp_path / "a.csv")
+
+
+# --- the digest of a large CSV, computed beside its writing -----------------------------------
+
+
+def _large_columns(rng) -> dict:
+    """60,000 values (above the size at which the digest is computed in a thread), a float and
+    an integer column among them."""
+    rows = 6_000
+    cols = {"t_s": np.arange(rows) * 1e-3}
+    cols.update({f"x{i}_m": rng.standard_normal(rows) for i in range(8)})
+    cols["slip1"] = rng.integers(0, 2, rows)
+    return cols
+
+
+@pytest.mark.parametrize("kind", ["float", "mixed"])
+def test_the_digest_of_a_large_csv_is_the_sha256_of_its_bytes(tmp_path, monkeypatch, kind):
+    """Beside its writing or inline (a split size above the table), the sidecar's digest is
+    hashlib's SHA-256 of the file, and both ways write the same bytes."""
+    import hashlib
+
+    cols = _large_columns(np.random.default_rng(7))
+    if kind == "float":
+        del cols["slip1"]
+    assert sum(np.size(v) for v in cols.values()) >= results._SPLIT_VALUES
+    beside = write_timeseries_csv(tmp_path / "beside.csv", cols)
+    monkeypatch.setattr(results, "_SPLIT_VALUES", 10**9)
+    inline = write_timeseries_csv(tmp_path / "inline.csv", cols)
+    data = (tmp_path / "beside.csv").read_bytes()
+    assert data == (tmp_path / "inline.csv").read_bytes()
+    digests = [json.loads(p.read_text())["csv_sha256"] for p in (beside, inline)]
+    assert digests == [hashlib.sha256(data).hexdigest()] * 2
+
+
+def test_a_failed_large_write_leaves_no_file_and_no_hashing_thread(tmp_path, monkeypatch):
+    """The CSV is written, then the group fails (a full disk at the sidecar, say): nothing is
+    left behind, and the digest's thread has ended."""
+    import threading
+
+    def fails_after_the_csv(files):
+        csv_writer = next(iter(files.values()))
+        with open(tmp_path / "scratch", "wb") as fh:
+            csv_writer(fh)
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(results, "write_together", fails_after_the_csv)
+    with pytest.raises(OSError, match="No space left"):
+        write_timeseries_csv(tmp_path / "run.csv", _large_columns(np.random.default_rng(8)))
+    assert not (tmp_path / "run.csv").exists()
+    assert not [t for t in threading.enumerate() if t.name == "mecanum-csv-sha256"]
+
+
+def test_a_piece_the_digest_cannot_take_fails_in_the_caller():
+    digest = results._DigestBeside()
+    digest.update(b"t_s\n")
+    digest.update("0.0\n")  # text, not bytes: hashlib refuses it in the thread
+    with pytest.raises(TypeError):
+        digest.hexdigest()
+    digest.close()  # idempotent

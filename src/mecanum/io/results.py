@@ -189,7 +189,9 @@ def write_timeseries_csv(
     # Serialise first: a sidecar JSON cannot hold fails before any file is touched.
     sidecar_bytes()
     all_float = all(a.dtype == np.float64 for a in arrays)
-    digest = hashlib.sha256()
+    # A large table is hashed beside its writing (_DigestBeside), a small one inline.
+    beside = rows * len(names) >= _SPLIT_VALUES and _cpus() >= 2
+    digest = _DigestBeside() if beside else hashlib.sha256()
 
     def write_csv(fh: BinaryIO) -> None:
         def put(data) -> None:
@@ -212,8 +214,55 @@ def write_timeseries_csv(
         fh.write(sidecar_bytes())
 
     side = sidecar_path(p)
-    write_together({p: write_csv, side: write_sidecar})
+    try:
+        write_together({p: write_csv, side: write_sidecar})
+    finally:
+        if beside:
+            digest.close()  # a failed write leaves no thread waiting
     return side
+
+
+class _DigestBeside:
+    """The SHA-256 of the pieces given to :meth:`update`, computed in a thread of its own.
+
+    hashlib releases the GIL while it hashes a large buffer, so the digest of a CSV is
+    computed while the same bytes are written and fsync'ed (the 6.8 MB of a 10 s run at 1 kHz:
+    about 5 ms that no longer add to the write's 20). The pieces are hashed in the order given
+    and must not change until :meth:`hexdigest` returns.
+    """
+
+    def __init__(self) -> None:
+        import queue
+        import threading
+
+        self._sha = hashlib.sha256()
+        self._todo: queue.SimpleQueue = queue.SimpleQueue()
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._work, name="mecanum-csv-sha256", daemon=True)
+        self._thread.start()
+
+    def _work(self) -> None:
+        while (piece := self._todo.get()) is not None:
+            if self._error is None:
+                try:
+                    self._sha.update(piece)
+                except BaseException as exc:  # raised again in the caller, by hexdigest
+                    self._error = exc
+
+    def update(self, piece) -> None:
+        self._todo.put(piece)
+
+    def close(self) -> None:
+        """Let the thread finish the pieces given and end; idempotent."""
+        if self._thread.is_alive():
+            self._todo.put(None)
+            self._thread.join()
+
+    def hexdigest(self) -> str:
+        self.close()
+        if self._error is not None:
+            raise self._error
+        return self._sha.hexdigest()
 
 
 def format_float_rows(block: np.ndarray) -> bytes | memoryview:
