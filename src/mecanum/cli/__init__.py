@@ -240,7 +240,7 @@ def console() -> int:
     A command loads about 23,000 objects that live until the process ends (modules, classes,
     functions, numpy's type objects). The collector traverses them again in each collection
     of its oldest generation, and the interpreter's exit collects once more, though the
-    process is about to end: 15–50 ms of a one-shot ``mecanum simulate`` on the 2-core
+    process is about to end: about 16 ms of a one-shot ``mecanum simulate`` on the 2-core
     machine (``docs/performance.md``). :func:`gc.freeze` moves the objects alive at that
     moment out of the collector's sight: here once when the program starts (after the
     imports of its script) and once before it exits. Reference counting still frees
