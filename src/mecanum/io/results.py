@@ -227,8 +227,8 @@ class _DigestBeside:
 
     hashlib releases the GIL while it hashes a large buffer, so the digest of a CSV is
     computed while the same bytes are written and fsync'ed (the 6.8 MB of a 10 s run at 1 kHz:
-    about 5 ms that no longer add to the write's 20). The pieces are hashed in the order given
-    and must not change until :meth:`hexdigest` returns.
+    about 5 ms that no longer add to the 20 ms of writing them and their fsync). The pieces are
+    hashed in the order given and must not change until :meth:`hexdigest` returns.
     """
 
     def __init__(self) -> None:
