@@ -23,63 +23,21 @@ from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # the names of ivp's __all__, for type checkers and editors
-    from mecanum.integrate.ivp import (
-        CONSTRAINT_DRIFT_LIMIT,
-        DIVERGENCE_RATE,
-        RK4,
-        STALL_EVALUATIONS,
-        STALL_FRACTION,
-        STEP_SLACK,
-        Adaptive,
-        ConstraintDrift,
-        Divergence,
-        Event,
-        EventHit,
-        FiniteDerivative,
-        Guard,
-        InputsAfterStart,
-        Solution,
-        Stall,
-        check_constraint_drift,
-        format_state,
-        guarded,
-        solve,
-        solver_for,
-    )
-
-#: The names of :mod:`mecanum.integrate.ivp` (its ``__all__``; a test keeps them equal).
-__all__ = [
-    "CONSTRAINT_DRIFT_LIMIT",
-    "DIVERGENCE_RATE",
-    "RK4",
-    "STALL_EVALUATIONS",
-    "STALL_FRACTION",
-    "STEP_SLACK",
-    "Adaptive",
-    "ConstraintDrift",
-    "Divergence",
-    "Event",
-    "EventHit",
-    "FiniteDerivative",
-    "Guard",
-    "InputsAfterStart",
-    "Solution",
-    "Stall",
-    "check_constraint_drift",
-    "format_state",
-    "guarded",
-    "solve",
-    "solver_for",
-]
+    from mecanum.integrate.ivp import *  # noqa: F403
 
 
 def __getattr__(name: str) -> Any:
-    if name not in __all__:
+    # ivp's names, and its __all__ as this package's (a star import asks for it): loaded on
+    # first use; a private or dunder name is never ivp's, so asking for it loads nothing.
+    if name.startswith("_") and name != "__all__":
         raise AttributeError(f"module 'mecanum.integrate' has no attribute {name!r}")
-    value = getattr(import_module("mecanum.integrate.ivp"), name)
+    ivp = import_module("mecanum.integrate.ivp")
+    if name != "__all__" and name not in ivp.__all__:
+        raise AttributeError(f"module 'mecanum.integrate' has no attribute {name!r}")
+    value = getattr(ivp, name)
     globals()[name] = value  # found directly from now on
     return value
 
 
 def __dir__() -> list[str]:
-    return sorted({*globals(), *__all__})
+    return sorted({*globals(), *import_module("mecanum.integrate.ivp").__all__})
