@@ -6,8 +6,10 @@ from __future__ import annotations
 import math
 import tracemalloc
 
+import numba
 import numpy as np
 import pytest
+from numba import njit, prange
 
 from mecanum.dynamics.reduced import DynamicModel
 from mecanum.errors import ConfigError, ShapeError, SimulationError
@@ -161,6 +163,45 @@ def test_batch_equals_loop_across_block_boundaries():
                              initial_velocity_world=vel0[b])  # fmt: skip
         np.testing.assert_array_equal(run.pose[b], one.pose[0])
         np.testing.assert_array_equal(run.twist_body[b], one.twist_body[0])
+
+
+@njit(parallel=True)
+def _hand_out_all(counter, seen, calls):
+    for _ in prange(calls):
+        seen[K._hand_out(counter)] += 1
+
+
+def test_the_blocks_are_handed_out_once_each_under_contention():
+    # rk4_batch's threads share one counter; 200,000 fetch-and-adds from every thread at once
+    # must hand out every number once (a plain read-and-increment gives duplicates here)
+    calls = 200_000
+    counter = np.zeros(1, dtype=np.int64)
+    seen = np.zeros(calls, dtype=np.int64)
+    _hand_out_all(counter, seen, calls)
+    assert counter[0] == calls
+    np.testing.assert_array_equal(seen, np.ones(calls, dtype=np.int64))
+
+
+def test_the_bits_do_not_depend_on_the_number_of_threads():
+    # the blocks are handed out in whatever order the threads ask; each block's arithmetic is
+    # its own, so one thread and all of them give the same bits
+    rng = np.random.default_rng(11)
+    count = 5 * K.CHUNK + 7
+    tau = rng.uniform(-0.1, 0.1, (count, 4))
+    vel0 = rng.uniform(-0.5, 0.5, (count, 3))
+    runs = []
+    before = numba.get_num_threads()
+    try:
+        for threads in (1, numba.config.NUMBA_NUM_THREADS):
+            numba.set_num_threads(threads)
+            runs.append(simulate_batch(off_centre_robot(), torques=tau, t_end=0.2, step=STEP,
+                                       initial_velocity_world=vel0, dt=0.05))  # fmt: skip
+    finally:
+        numba.set_num_threads(before)
+    one, every = runs
+    np.testing.assert_array_equal(one.pose_history, every.pose_history)
+    np.testing.assert_array_equal(one.twist_history, every.twist_history)
+    np.testing.assert_array_equal(one.electrical_energy, every.electrical_energy)
 
 
 def test_equal_torques_uniform_acceleration_closed_form():

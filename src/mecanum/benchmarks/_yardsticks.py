@@ -4,6 +4,8 @@
   (``mecanum.simulate._kernels.rk4_dynamics``: the wheel loop and libm cos/sin of ψ at every
   stage) run for B robots with ``prange`` — the kernel one writes first, which the
   heading-free batch kernel is measured against.
+- :func:`evenly_split_batch`: the batch kernel's own blocks, split evenly among the threads
+  up front (``prange``'s schedule), where ``rk4_batch`` hands them out one at a time.
 - :func:`fma_peak`: a floating-point rate as the compiler reaches it: every thread runs
   :data:`LANES` independent chains of fused multiply-adds. The chains live in an array, which
   the compiler holds in registers or not depending on their count; on the AMD guests it
@@ -16,9 +18,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
+from mecanum.simulate._batch_kernels import CHUNK, _integrate_block
 from mecanum.simulate._kernels import rk4_dynamics
 
-__all__ = ["LANES", "fma_peak", "straightforward_batch"]
+__all__ = ["LANES", "evenly_split_batch", "fma_peak", "straightforward_batch"]
 
 #: Independent FMA chains per thread: 16 vectors of 4 doubles, enough to cover the FMA
 #: latency (4 cycles) on both FMA ports (2 per cycle needs 8 chains in flight).
@@ -53,6 +56,20 @@ def straightforward_batch(y0, u, jac, minv, mass, bx, by, voltage_drive, cu, cv,
         if code == 0:
             out[b] = rows[-1]
     return out, status
+
+
+@njit(cache=True, parallel=True, error_model="numpy")
+def evenly_split_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segment,
+                       voltage_drive, has_motor, record_every, records, rate_limit, status,
+                       fail_step):  # fmt: skip
+    """``rk4_batch``, its arguments and its blocks, with the blocks split evenly among the
+    threads before the loop starts, as ``prange`` does: each thread integrates its share
+    whatever the speed of its core, and the call waits for the slowest share."""
+    n_blocks = (state.shape[1] + CHUNK - 1) // CHUNK
+    for b in prange(n_blocks):
+        _integrate_block(b, state, params, u, u_index, jac, motor, n_steps, h,
+                         steps_per_segment, voltage_drive, has_motor, record_every, records,
+                         rate_limit, status, fail_step)  # fmt: skip
 
 
 @njit(cache=True, error_model="numpy", fastmath={"contract"})

@@ -6,7 +6,9 @@ masses and roller angles (:func:`design_study`), under constant motor voltages, 
 RK4 at 1 kHz for :data:`N_STEPS` steps. Three measurements, interleaved repeat by repeat:
 
 - ours: :func:`mecanum.simulate.batch.simulate_batch`'s kernel ``rk4_batch`` (and the whole
-  call, set-up included);
+  call, set-up included), and the same kernel with its blocks split evenly among the threads
+  up front (:func:`mecanum.benchmarks._yardsticks.evenly_split_batch`), where ``rk4_batch``
+  hands them out one at a time;
 - the yardstick: the general model's compiled derivative (libm cos/sin of ψ and the wheel
   loop at every stage) run for every robot with ``prange``
   (:func:`mecanum.benchmarks._yardsticks.straightforward_batch`);
@@ -181,6 +183,16 @@ def batch_dynamics(quick: bool) -> Result:
         fresh = (args[0].copy(), *args[1:])
         K.rk4_batch(*fresh)
 
+    def evenly_split():
+        fresh = (args[0].copy(), *args[1:])
+        Y.evenly_split_batch(*fresh)
+
+    handed, split = args[0].copy(), args[0].copy()
+    K.rk4_batch(handed, *args[1:])
+    Y.evenly_split_batch(split, *args[1:])
+    if not np.array_equal(handed, split):
+        raise AssertionError("the kernel's blocks give other bits when split evenly")
+
     from mecanum.simulate import _kernels
 
     general = _general_kernel_arguments(robots[0], volts[0], n_steps)
@@ -190,6 +202,7 @@ def batch_dynamics(quick: bool) -> Result:
     timed = {
         "general": lambda: _kernels.rk4_dynamics(*general),
         "ours": ours,
+        "even": evenly_split,
         "call": lambda: simulate_batch(robots, voltages=volts, t_end=n_steps * STEP, step=STEP),
         "straightforward": lambda: Y.straightforward_batch(*plain),
         "roof": lambda: Y.fma_peak(threads, 0.999999, 1e-7, roof_repeats),
@@ -203,7 +216,7 @@ def batch_dynamics(quick: bool) -> Result:
             func()
             best[key] = min(best[key], time.perf_counter() - start)
     work = N_ROBOTS * n_steps
-    rate = {k: work / best[k] for k in ("ours", "call", "straightforward")}
+    rate = {k: work / best[k] for k in ("ours", "even", "call", "straightforward")}
     rate["general"] = threads * n_steps / best["general"]  # one robot per thread, ideally
     peak_fma = 2.0 * threads * Y.LANES * roof_repeats / best["roof"]
     peak_gemm = 2.0 * GEMM_SIZE**3 / best["gemm"]
@@ -217,6 +230,7 @@ def batch_dynamics(quick: bool) -> Result:
         "batch_steps": float(n_steps),
         "batch_threads": float(threads),
         "batch_robot_steps_per_s": rate["ours"],
+        "batch_evenly_split_robot_steps_per_s": rate["even"],
         "batch_call_robot_steps_per_s": rate["call"],
         "batch_straightforward_robot_steps_per_s": rate["straightforward"],
         "batch_general_kernel_robot_steps_per_s": rate["general"],
@@ -238,6 +252,8 @@ def batch_dynamics(quick: bool) -> Result:
             rate["general"], unit, f"{rate['general'] / rate['straightforward']:.2f}×"),
         Row("ours: rk4_batch (heading-free, vectorised across robots, prange)", rate["ours"],
             unit, f"{rate['ours'] / rate['straightforward']:.1f}× straightforward"),
+        Row("ours with its blocks split evenly among the threads up front (prange's schedule)",
+            rate["even"], unit, f"ours {rate['ours'] / rate['even']:.2f}× it"),
         Row("ours: the whole simulate_batch call (set-up of 2,000 models included)",
             rate["call"], unit, f"{rate['call'] / rate['straightforward']:.1f}× straightforward"),
         Row(f"roof: peak flop rate / {K.FLOPS_PER_ROBOT_STEP} flops per robot-step", roof, unit,

@@ -28,8 +28,8 @@ step in the eight calls; the polynomials are 30 vectorisable flops.)
 Robots are integrated in blocks of :data:`CHUNK`: their states and parameters are copied
 into block-local arrays (one row per quantity, one column per robot) whose row stride is a
 compile-time constant, so the compiler proves the rows apart and vectorises each RK4 stage
-across the robots of a block (SIMD lanes, one loop a stage: :func:`_advance`); ``prange``
-spreads the blocks over the cores.
+across the robots of a block (SIMD lanes, one loop a stage: :func:`_advance`); the threads
+of ``prange`` take the blocks one at a time until none is left (:func:`_hand_out`).
 
 Imported only when a batch run is asked for, so that importing mecanum does not load numba.
 """
@@ -37,7 +37,9 @@ Imported only when a batch run is asked for, so that importing mecanum does not 
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 __all__ = [
     "CHECK_EVERY",
@@ -432,6 +434,89 @@ def _record(st, records, row, lo, count):
             records[lo + j, row, q] = st[q * CHUNK + j]
 
 
+@intrinsic
+def _hand_out(typingctx, counter):
+    """The next block to integrate: ``counter[0]``, incremented atomically (fetch-and-add).
+
+    :func:`rk4_batch` hands its blocks out one at a time to whichever thread asks. ``prange``
+    alone would give every thread an equal share up front (numba's OpenMP and workqueue
+    layers schedule statically; only its TBB layer balances, and TBB is not among our
+    dependencies), and a call would last as long as the slowest thread's share. On a shared
+    machine one core is often slower than the other for a while; handed out one by one, the
+    faster core takes more blocks. numba offers no atomic operation on the CPU, hence this
+    intrinsic: one LLVM ``atomicrmw add``, with monotonic ordering (each value is handed out
+    once, and each block reads and writes only its own columns).
+    """
+    sig = types.int64(counter)
+
+    def codegen(context, builder, signature, args):
+        array_type = signature.args[0]
+        array = context.make_array(array_type)(context, builder, args[0])
+        first = cgutils.get_item_pointer(context, builder, array_type, array,
+                                         [context.get_constant(types.intp, 0)])  # fmt: skip
+        one = context.get_constant(types.int64, 1)
+        return builder.atomic_rmw("add", first, one, "monotonic")
+
+    if not (isinstance(counter, types.Array) and counter.dtype == types.int64):
+        return None
+    return sig, codegen
+
+
+@njit(cache=True, error_model="numpy")
+def _integrate_block(b, state, params, u, u_index, jac, motor, n_steps, h, steps_per_segment,
+                     voltage_drive, has_motor, record_every, records, rate_limit, status,
+                     fail_step):  # fmt: skip
+    """Block ``b`` of :func:`rk4_batch` (robots b·CHUNK … b·CHUNK + CHUNK − 1), start to end."""
+    B = state.shape[1]
+    lo = b * CHUNK
+    count = min(CHUNK, B - lo)
+    st = np.empty(N_STATE * CHUNK)
+    pa = np.empty(N_PARAM * CHUNK)
+    sg = np.empty(N_SEGMENT * CHUNK)
+    wk = np.empty(N_WORK * CHUNK)
+    for j in range(CHUNK):
+        r = lo + min(j, count - 1)  # the padding columns repeat the block's last robot
+        for q in range(N_STATE):
+            st[q * CHUNK + j] = state[q, r]
+        for q in range(N_PARAM):
+            pa[q * CHUNK + j] = params[q, r]
+    row = 0
+    step = 0
+    while step < n_steps:
+        if step % CHECK_EVERY == 0:
+            _check(st, jac, lo, count, h, rate_limit, status, fail_step, step)
+        if step % steps_per_segment == 0:
+            _segment_inputs(
+                sg,
+                u,
+                u_index,
+                step // steps_per_segment,
+                jac,
+                motor,
+                lo,
+                count,
+                voltage_drive,
+                has_motor,
+            )
+        if record_every > 0 and step % record_every == 0:
+            _record(st, records, row, lo, count)
+            row += 1
+        # the steps up to the next check, segment or record need none of them
+        stop = min(n_steps, (step // CHECK_EVERY + 1) * CHECK_EVERY,
+                   (step // steps_per_segment + 1) * steps_per_segment)  # fmt: skip
+        if record_every > 0:
+            stop = min(stop, (step // record_every + 1) * record_every)
+        for _ in range(step, stop):
+            _advance(st, pa, sg, wk, h)
+        step = stop
+    _check(st, jac, lo, count, h, rate_limit, status, fail_step, n_steps)
+    if record_every > 0:
+        _record(st, records, row, lo, count)
+    for j in range(count):
+        for q in range(N_STATE):
+            state[q, lo + j] = st[q * CHUNK + j]
+
+
 @njit(cache=True, parallel=True, error_model="numpy")
 def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segment, voltage_drive,
               has_motor, record_every, records, rate_limit, status, fail_step):  # fmt: skip
@@ -462,51 +547,14 @@ def rk4_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segme
     """
     B = state.shape[1]
     n_blocks = (B + CHUNK - 1) // CHUNK
-    for b in prange(n_blocks):
-        lo = b * CHUNK
-        count = min(CHUNK, B - lo)
-        st = np.empty(N_STATE * CHUNK)
-        pa = np.empty(N_PARAM * CHUNK)
-        sg = np.empty(N_SEGMENT * CHUNK)
-        wk = np.empty(N_WORK * CHUNK)
-        for j in range(CHUNK):
-            r = lo + min(j, count - 1)  # the padding columns repeat the block's last robot
-            for q in range(N_STATE):
-                st[q * CHUNK + j] = state[q, r]
-            for q in range(N_PARAM):
-                pa[q * CHUNK + j] = params[q, r]
-        row = 0
-        step = 0
-        while step < n_steps:
-            if step % CHECK_EVERY == 0:
-                _check(st, jac, lo, count, h, rate_limit, status, fail_step, step)
-            if step % steps_per_segment == 0:
-                _segment_inputs(
-                    sg,
-                    u,
-                    u_index,
-                    step // steps_per_segment,
-                    jac,
-                    motor,
-                    lo,
-                    count,
-                    voltage_drive,
-                    has_motor,
-                )
-            if record_every > 0 and step % record_every == 0:
-                _record(st, records, row, lo, count)
-                row += 1
-            # the steps up to the next check, segment or record need none of them
-            stop = min(n_steps, (step // CHECK_EVERY + 1) * CHECK_EVERY,
-                       (step // steps_per_segment + 1) * steps_per_segment)  # fmt: skip
-            if record_every > 0:
-                stop = min(stop, (step // record_every + 1) * record_every)
-            for _ in range(step, stop):
-                _advance(st, pa, sg, wk, h)
-            step = stop
-        _check(st, jac, lo, count, h, rate_limit, status, fail_step, n_steps)
-        if record_every > 0:
-            _record(st, records, row, lo, count)
-        for j in range(count):
-            for q in range(N_STATE):
-                state[q, lo + j] = st[q * CHUNK + j]
+    handed = np.zeros(1, dtype=np.int64)
+    # As many loop iterations as blocks, so that every thread enters the loop whatever their
+    # number; the first iteration of each thread integrates blocks until none is left, the
+    # others find none left.
+    for _ in prange(n_blocks):
+        b = _hand_out(handed)
+        while b < n_blocks:
+            _integrate_block(b, state, params, u, u_index, jac, motor, n_steps, h,
+                             steps_per_segment, voltage_drive, has_motor, record_every, records,
+                             rate_limit, status, fail_step)  # fmt: skip
+            b = _hand_out(handed)
