@@ -324,19 +324,12 @@ class CountingFloat:
         return self._op(o, lambda a, b: a / b)
 
 
-_HELPERS = (
-    "_accel",
-    "_rates",
-    "_turn",
-    "_combine",
-    "_params",
-    "_three",
-    "_update",
-    "_put_rates",
-    "_put_next",
-    "_put_head",
-    "_stage_rates",
-)
+#: The kernel's inlined helpers, all of them (one left compiled would count nothing and fuse
+#: its multiply-adds), but rk4_step, which the tests call through its py_func.
+_HELPERS = tuple(
+    name for name, value in vars(K).items()
+    if getattr(value, "targetoptions", {}).get("inline") == "always" and name != "rk4_step"
+)  # fmt: skip
 
 
 def python_kernel(monkeypatch):
