@@ -48,9 +48,13 @@ __all__ = [
 #: A known set whose scaled Jacobian has a condition number above this is singular:
 #: the solution would lose more than ~10 of the 16 significant digits of float64.
 SINGULAR_CONDITION = 1e10
-#: Rows per matmul in the batched inverse kinematics: 32,768 twists (768 KiB in, 1 MiB out
-#: for four wheels) stay in the L2 cache of common CPUs.
-_CHUNK = 32_768
+#: Rows per matmul in the batched inverse kinematics. OpenBLAS runs a product of 32,768 rows
+#: or fewer (by 3 × 4) on one thread and splits larger ones among its threads: on the 2-core
+#: AMD machine chunks of 32,768 rows ran at 1.5-2.0× the memory-copy floor (one thread,
+#: compute-bound), chunks of 49,152 or more at 0.94-1.06× (docs/performance.md). 65,536 rows
+#: split in two are the blocks of 32,768 rows (768 KiB in, 1 MiB out) whose output stayed in
+#: the 2 MiB L2 of the Intel machine, where one unchunked product ran at 1.7-2.5×.
+_CHUNK = 65_536
 
 
 def wheel_jacobian(robot: RobotSpec) -> np.ndarray:
@@ -199,8 +203,8 @@ class KinematicModel:
                 f"got {out.dtype} {out.shape}"
             )
         flat, res = nu.reshape(-1, 3), out.reshape(-1, n)
-        # A matmul over chunks that stay in cache runs at the memory-copy floor; one
-        # unchunked matmul or broadcast multiply-adds run 2-10x slower (docs/performance.md).
+        # A matmul over chunks of _CHUNK rows runs at about the memory-copy floor; broadcast
+        # multiply-adds run 10x slower, and on some machines one unchunked matmul 2x.
         for start in range(0, flat.shape[0], _CHUNK):
             np.matmul(
                 flat[start : start + _CHUNK], self._jacobian_t, out=res[start : start + _CHUNK]

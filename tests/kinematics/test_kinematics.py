@@ -374,6 +374,22 @@ def test_batch_equals_loop(shape):
         assert_allclose(model.rates_of(*map(float, nu[idx])), inv[idx], **EXACT)
 
 
+def test_inverse_over_several_chunks_is_every_row_once(thesis_model):
+    # the batched inverse runs one matmul per _CHUNK rows: two chunks and a short tail (also
+    # as (2, m, 3)), each row against its own three-term sum (another order: round-off only)
+    from mecanum import kinematics
+
+    count = 2 * kinematics._CHUNK + 6
+    nu = np.random.default_rng(9).uniform(-1, 1, (count, 3))
+    jac = np.asarray(thesis_model.jacobian)
+    expected = nu[:, 0:1] * jac[:, 0] + nu[:, 1:2] * jac[:, 1] + nu[:, 2:3] * jac[:, 2]
+    out = np.full((count, jac.shape[0]), np.nan)
+    assert thesis_model.inverse(nu, out=out) is out
+    assert_allclose(out, expected, **EXACT)
+    assert_allclose(thesis_model.inverse(nu.reshape(2, -1, 3)).reshape(count, -1), expected,
+                    **EXACT)  # fmt: skip
+
+
 def test_inverse_world_broadcasts_one_heading(thesis_model):
     nu = np.random.default_rng(5).uniform(-1, 1, (6, 3))
     assert_allclose(

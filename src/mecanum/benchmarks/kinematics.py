@@ -17,6 +17,8 @@ from mecanum.kinematics import KinematicModel
 
 N_BATCH = 1_000_000
 TARGET_FLOOR_RATIO = 1.5
+#: KinematicModel.inverse's chunk before 2026-12-25, measured beside the present one.
+FORMER_CHUNK = 32_768
 #: The forward run: ``mecanum forward --robot competition --method rk4 --step 1e-3
 #: --t-end 10 --dt 1e-3`` with three known wheels driven by sin, cos and exp.
 FORWARD_RATES = ("2*sin(t)", "cos(t) + 1", "exp(-t)")
@@ -65,6 +67,11 @@ def batch_inverse(quick: bool) -> Result:
         np.multiply(nu[:, 2, None], J[:, 2], out=tmp)
         np.add(out, tmp, out=out)
 
+    def chunked_out(nu, JT, out, rows):
+        # KinematicModel.inverse's loop with another chunk size
+        for start in range(0, nu.shape[0], rows):
+            np.matmul(nu[start : start + rows], JT, out=out[start : start + rows])
+
     kernel = _numba_kernel()
     kernel(nu[:10], J, out[:10])  # compile outside the timing
 
@@ -75,6 +82,7 @@ def batch_inverse(quick: bool) -> Result:
         "matmul": lambda: np.matmul(nu[:100_000], JT, out=out[:100_000]),
         "inverse_out": lambda: model.inverse(nu[:100_000], out=out[:100_000]),
         "numba": lambda: kernel(nu[:100_000], J, out[:100_000]),
+        "chunks": lambda: chunked_out(nu[:100_000], JT, out[:100_000], FORMER_CHUNK),
     }
     for name, fill in checks.items():
         out.fill(np.nan)
@@ -93,6 +101,7 @@ def batch_inverse(quick: bool) -> Result:
         JT=JT,
         np=np,
         fused_out=fused_out,
+        chunked_out=chunked_out,
         kernel=kernel,
     )
     variants = {  # key: (statement, label)
@@ -108,6 +117,10 @@ def batch_inverse(quick: bool) -> Result:
         ),
         "ik_matmul": ("nu @ JT", "single unchunked matmul nu @ J.T, allocating"),
         "ik_out_matmul": ("np.matmul(nu, JT, out=out)", "single unchunked matmul into out="),
+        "ik_out_former_chunks": (
+            f"chunked_out(nu, JT, out, {FORMER_CHUNK})",
+            f"matmuls of {FORMER_CHUNK:,} rows into out= (the chunks until 2026-12-25)",
+        ),
         "ik_out_numba": ("kernel(nu, J, out)", "numba loop into out= (bench only)"),
     }
     per_sample = 1e9 / N_BATCH
@@ -134,7 +147,8 @@ def batch_inverse(quick: bool) -> Result:
         f"KinematicModel.inverse {verdict} the target of ≤ {TARGET_FLOOR_RATIO}× the floor "
         f"({ik / floor:.2f}× allocating, {ns['ik_out'] / floor:.2f}× into out=); the former "
         f"broadcast multiply-adds take {ns['ik_out_fused'] / floor:.2f}×, a single unchunked "
-        f"matmul {ns['ik_out_matmul'] / floor:.2f}× into out=.",
+        f"matmul {ns['ik_out_matmul'] / floor:.2f}× into out=, the former chunks of "
+        f"{FORMER_CHUNK:,} rows {ns['ik_out_former_chunks'] / floor:.2f}×.",
     ]
     return Result(
         "kinematics.batch_inverse",
