@@ -112,6 +112,9 @@ def test_what_runs_write(formatter):
 
 
 def _write(path, columns, monkeypatch, compiled):
+    # the sidecar's created_utc is taken from SOURCE_DATE_EPOCH when it is set: two writes that
+    # straddle a second must still give the same sidecar
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1766620800")
     monkeypatch.setattr(results, "_FORMATTER", False if compiled else None)
     monkeypatch.setattr(results, "_CHUNK_ROWS", 7)  # several chunks, the last one short
     write_timeseries_csv(path, columns, {"command": "test"})
