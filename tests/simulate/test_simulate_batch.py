@@ -185,6 +185,8 @@ def test_the_blocks_are_handed_out_once_each_under_contention():
 def test_the_bits_do_not_depend_on_the_number_of_threads():
     # the blocks are handed out in whatever order the threads ask; each block's arithmetic is
     # its own, so one thread and all of them give the same bits
+    if numba.config.NUMBA_NUM_THREADS < 2:
+        pytest.skip("one thread only: nothing to compare it with")
     rng = np.random.default_rng(11)
     count = 5 * K.CHUNK + 7
     tau = rng.uniform(-0.1, 0.1, (count, 4))

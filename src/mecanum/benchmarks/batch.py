@@ -179,18 +179,13 @@ def batch_dynamics(quick: bool) -> Result:
     roof_repeats = ROOF_REPEATS[quick]
     Y.fma_peak(threads, 0.999999, 1e-7, 10)  # compiled (or loaded) outside the timing
 
-    def ours():
-        fresh = (args[0].copy(), *args[1:])
-        K.rk4_batch(*fresh)
+    def from_start(kernel):
+        """The final states of ``kernel`` (rk4_batch's arguments) run on a fresh start."""
+        state = args[0].copy()
+        kernel(state, *args[1:])
+        return state
 
-    def evenly_split():
-        fresh = (args[0].copy(), *args[1:])
-        Y.evenly_split_batch(*fresh)
-
-    handed, split = args[0].copy(), args[0].copy()
-    K.rk4_batch(handed, *args[1:])
-    Y.evenly_split_batch(split, *args[1:])
-    if not np.array_equal(handed, split):
+    if not np.array_equal(from_start(K.rk4_batch), from_start(Y.evenly_split_batch)):
         raise AssertionError("the kernel's blocks give other bits when split evenly")
 
     from mecanum.simulate import _kernels
@@ -201,8 +196,8 @@ def batch_dynamics(quick: bool) -> Result:
     product = np.empty_like(ma)
     timed = {
         "general": lambda: _kernels.rk4_dynamics(*general),
-        "ours": ours,
-        "even": evenly_split,
+        "ours": lambda: from_start(K.rk4_batch),
+        "even": lambda: from_start(Y.evenly_split_batch),
         "call": lambda: simulate_batch(robots, voltages=volts, t_end=n_steps * STEP, step=STEP),
         "straightforward": lambda: Y.straightforward_batch(*plain),
         "roof": lambda: Y.fma_peak(threads, 0.999999, 1e-7, roof_repeats),
