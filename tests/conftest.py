@@ -112,11 +112,32 @@ def shared_directory(
 #: a second worker idling on the build's lock (``make test`` runs ``--dist loadgroup``).
 SHARED_BUILDS = {"demo_build", "example_runs"}
 
+#: Test files whose tests share a cost that every process pays once: a kernel compiled by
+#: numba's JIT on a cold cache (a fresh clone has none), a module-scoped fixture. Each file is
+#: a pytest-xdist group of its own, so that one worker pays it instead of each worker that
+#: runs one of its tests. The costs, measured on the 2-core machine from a fresh clone
+#: (2026-12-25), paid by both workers before: the batch kernel's compile (``rk4_batch``,
+#: parallel) 10 s; the JIT of the dynamic RK4 kernel, to compare with the compiled-ahead one,
+#: 4 s; the JIT of the time-law kernels 3.5 s; the refined plan of the transcription tests
+#: 3 s; the symbolic derivations of the dynamics tests 3.5 s.
+ONE_WORKER_FILES = {
+    "tests/simulate/test_simulate_batch.py",
+    "tests/simulate/test_kernels_compiled.py",
+    "tests/planning/test_topp_compiled.py",
+    "tests/planning/test_transcription.py",
+    "tests/dynamics/test_dynamics_symbolic.py",
+}
+
 
 def pytest_collection_modifyitems(config, items):
+    root = Path(__file__).resolve().parents[1]
     for item in items:
         if SHARED_BUILDS & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.xdist_group("shared-builds"))
+            continue
+        path = Path(item.path).resolve()
+        if path.is_relative_to(root) and path.relative_to(root).as_posix() in ONE_WORKER_FILES:
+            item.add_marker(pytest.mark.xdist_group(path.relative_to(root).as_posix()))
 
 
 @pytest.fixture(scope="session")

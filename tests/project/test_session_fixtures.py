@@ -94,3 +94,31 @@ def test_a_property_execnet_cannot_send_fails_the_test():
     _call([("p50_ms", 1.5), ("n", 3), ("name", "x"), ("ok", True), ("none", None)])
     with pytest.raises(TypeError, match=r"record_property values .* \[\('p50_ms', 'float64'\)\]"):
         _call([("p50_ms", np.float64(1.5))])
+
+
+def test_every_one_worker_file_exists():
+    # A renamed or moved file would silently lose its group (and its worker again pay the cost).
+    root = Path(__file__).parents[2]
+    missing = sorted(f for f in _ROOT.ONE_WORKER_FILES if not (root / f).is_file())
+    assert missing == []
+
+
+class _Collected:
+    """The part of a collected test item that ``pytest_collection_modifyitems`` reads."""
+
+    def __init__(self, path, fixturenames=()):
+        self.path, self.fixturenames, self.markers = path, fixturenames, []
+
+    def add_marker(self, marker):
+        self.markers.append(marker)
+
+
+def test_the_tests_of_a_one_worker_file_form_one_group_and_the_others_none():
+    root = Path(__file__).parents[2]
+    name = sorted(_ROOT.ONE_WORKER_FILES)[0]
+    items = [_Collected(root / name), _Collected(root / name), _Collected(Path(__file__)),
+             _Collected(root / name, ("demo_build",))]  # fmt: skip
+    _ROOT.pytest_collection_modifyitems(None, items)
+    groups = [[m.kwargs.get("name", m.args[0] if m.args else None) for m in i.markers]
+              for i in items]  # fmt: skip
+    assert groups == [[name], [name], [], ["shared-builds"]]
