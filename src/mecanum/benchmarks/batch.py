@@ -278,12 +278,12 @@ def batch_dynamics(quick: bool) -> Result:
         "source in the tests), against the higher of two flop rates measured beside it: "
         f"{threads} threads each running {Y.LANES} independent FMA chains (numba), and "
         f"OpenBLAS's matrix product of two {GEMM_SIZE} × {GEMM_SIZE} matrices (2n³ flops), "
-        "whose kernels are hand-written for the peak. Up to the run of 2026-12-25 04:34 the "
+        "whose kernels are hand-written for the peak. Up to the run of 2026-12-25 05:49 the "
         "roof was the FMA loop alone, which on the AMD guests reaches about half of the matrix "
         "product's rate (its chains live in memory, not in registers): the fractions of the "
-        "roof recorded before were about twice too high. Up to 07:47 the product was of order "
-        "1000 (25 ms), which reached 80 GFLOP/s where order 2000 reaches 87–91: fractions "
-        "against it read about 10 points high.",
+        "roof recorded before were about twice too high. Up to the run of 07:49 the product "
+        "was of order 1000 (25 ms), which reached 80 GFLOP/s where order 2000 reaches 87–91: "
+        "fractions against it read about 10 points high.",
         f"Ours {'meets' if rate['ours'] / roof >= TARGET_FRACTION_OF_ROOF else 'misses'} the "
         f"target of ≥ {TARGET_FRACTION_OF_ROOF:.0%} of the roof measured in this run "
         f"({rate['ours'] / roof:.0%}).",
