@@ -13,7 +13,8 @@ beside it import from any ``tests/<area>/`` as ``from robots import ...``,
 Expensive outputs (``mecanum demo``, the example scenarios) are built once per test run,
 not once per pytest-xdist worker: :func:`shared_directory` is xdist's documented recipe,
 a file lock and a cache in the directory all workers share
-(``tmp_path_factory.getbasetemp().parent``).
+(``tmp_path_factory.getbasetemp().parent``). The tests that read them form one pytest-xdist
+group, and so do the tests of each file that pays a per-process cost (``ONE_WORKER_FILES``).
 """
 
 from __future__ import annotations

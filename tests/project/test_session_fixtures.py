@@ -1,9 +1,11 @@
-"""The test run's own machinery (tests/conftest.py): shared builds and recorded properties.
+"""The test run's own machinery (tests/conftest.py): shared builds, the groups of tests that
+one worker runs, and recorded properties.
 
 :func:`conftest.shared_directory` builds an expensive output once per test run even under
-pytest-xdist, and builds it again after a failed attempt; the ``pytest_runtest_call``
-wrapper fails a test that records a property pytest-xdist cannot send to its controller
-(a ``numpy.float64`` once crashed a worker, and the run with it).
+pytest-xdist, and builds it again after a failed attempt; the tests that read such a build,
+and those of each file in ``ONE_WORKER_FILES``, form a group that one worker runs; the
+``pytest_runtest_call`` wrapper fails a test that records a property pytest-xdist cannot send
+to its controller (a ``numpy.float64`` once crashed a worker, and the run with it).
 """
 
 from __future__ import annotations
@@ -119,6 +121,6 @@ def test_the_tests_of_a_one_worker_file_form_one_group_and_the_others_none():
     items = [_Collected(root / name), _Collected(root / name), _Collected(Path(__file__)),
              _Collected(root / name, ("demo_build",))]  # fmt: skip
     _ROOT.pytest_collection_modifyitems(None, items)
-    groups = [[m.kwargs.get("name", m.args[0] if m.args else None) for m in i.markers]
-              for i in items]  # fmt: skip
-    assert groups == [[name], [name], [], ["shared-builds"]]
+    marks = [[(m.name, *m.args) for m in i.markers] for i in items]
+    group, shared = ("xdist_group", name), ("xdist_group", "shared-builds")
+    assert marks == [[group], [group], [], [shared]]
