@@ -1071,7 +1071,7 @@ def test_a_failed_write_leaves_no_report(tmp_path, monkeypatch, kinematics_only)
 
     monkeypatch.setattr(demo_module, "write_together", fail)
     with pytest.raises(OSError, match="disk full"):
-        build_demo(tmp_path / "new", dt=1.0, dpi=20)
+        build_demo(tmp_path / "new", dt=1.0, dpi=20, workers=1)
     assert not (tmp_path / "new" / "report.html").exists()
     assert not [p for p in (tmp_path / "new").iterdir() if p.suffix in (".png", ".tmp")]
 
@@ -1082,7 +1082,7 @@ def test_a_failed_computation_writes_nothing(tmp_path, monkeypatch):
 
     monkeypatch.setattr(kinematics_sections, "simulate_forward", fail)
     with pytest.raises(RuntimeError):
-        build_demo(tmp_path / "new", dt=1.0, dpi=20)
+        build_demo(tmp_path / "new", dt=1.0, dpi=20, workers=1)
     assert not (tmp_path / "new").exists()
 
 
@@ -1091,7 +1091,8 @@ def test_rebuilding_replaces_the_files(tmp_path, out, kinematics_only):
     shutil.copytree(out, target)
     before = (target / "fig2_4.csv").read_bytes()
     stages: list[str] = []
-    assert build_demo(target, dt=1.0, dpi=20, progress=stages.append) == target / "report.html"
+    built = build_demo(target, dt=1.0, dpi=20, progress=stages.append, workers=1)
+    assert built == target / "report.html"
     assert tuple(stages) == STAGES  # each stage announced once, in order
     assert (target / "fig2_4.csv").read_bytes() != before  # dt = 1 s: other rows
     assert read_timeseries_csv(target / "fig2_4.csv")["t_s"].size == 11
@@ -1103,6 +1104,44 @@ def test_rebuilding_replaces_the_files(tmp_path, out, kinematics_only):
         + [f"{k}.csv.json" for k in KEYS]
     )
     json.loads((target / "fig2_4.csv.json").read_text(encoding="utf-8"))
+
+
+def _stub_stages(monkeypatch, *calls):
+    """Let build_demo's stages be ``calls`` (of tests/report/demo_stubs.py)."""
+    monkeypatch.setattr(demo_module, "_stage_calls", lambda robot, dt, dpi: calls)
+
+
+def test_the_stages_run_in_other_processes_and_come_back_in_order(monkeypatch):
+    import os
+
+    import demo_stubs
+
+    names = [f"s{k}" for k in range(len(STAGES) - 1)]
+    _stub_stages(monkeypatch, *[(demo_stubs.stage, (n,)) for n in names])
+    stages: list[str] = []
+    robot, pieces = demo_module._compute(1.0, 20, stages.append, 2)
+    assert robot == preset("thesis")
+    assert [name for name, _ in pieces] == names  # submitted longest first, returned in order
+    assert tuple(stages) == STAGES[:-1]
+    processes = {pid for _, pid in pieces}
+    assert os.getpid() not in processes and 1 <= len(processes) <= 2
+
+
+def test_a_stage_that_fails_in_its_process_fails_the_build(monkeypatch, tmp_path):
+    import demo_stubs
+
+    calls = [(demo_stubs.stage, (f"s{k}",)) for k in range(len(STAGES) - 1)]
+    calls[2] = (demo_stubs.failing, ("s2",))
+    _stub_stages(monkeypatch, *calls)
+    with pytest.raises(RuntimeError, match="stage s2 failed"):
+        build_demo(tmp_path / "new", dt=1.0, dpi=20, workers=2)
+    assert not (tmp_path / "new").exists()
+
+
+def test_workers_below_one_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="workers must be >= 1, got 0"):
+        build_demo(tmp_path / "new", workers=0)
+    assert not (tmp_path / "new").exists()
 
 
 # -- the page builder ------------------------------------------------------------------------

@@ -381,20 +381,67 @@ STAGES = (
 )
 
 
-def _compute(dt: float, dpi: int, progress) -> tuple[RobotSpec, list[Piece]]:
-    robot = preset("thesis")
-    steps = (
-        lambda: kinematics.pieces(robot, dt, dpi),
-        lambda: dynamics.pieces(dt, dpi),
-        lambda: allocation.pieces(dt, dpi),
-        lambda: trailers.pieces(robot, dt, dpi),
-        lambda: towing.pieces(robot, dpi),
-        lambda: planning.pieces(dpi),
+#: Seconds each stage of :data:`STAGES` (but the report) took in one process on the 2-core
+#: machine (2026-12-25, the default ``dt`` and ``dpi``): the processes start the longest first.
+_STAGE_SECONDS = (4.9, 3.3, 8.1, 6.2, 2.7, 0.8)
+
+
+def _cpus() -> int:
+    """The CPUs this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        return os.cpu_count() or 1
+
+
+def _stage_calls(robot: RobotSpec, dt: float, dpi: int) -> tuple:
+    """(function, arguments) of each stage of :data:`STAGES` but the report, in its order."""
+    return (
+        (kinematics.pieces, (robot, dt, dpi)),
+        (dynamics.pieces, (dt, dpi)),
+        (allocation.pieces, (dt, dpi)),
+        (trailers.pieces, (robot, dt, dpi)),
+        (towing.pieces, (robot, dpi)),
+        (planning.pieces, (dpi,)),
     )
+
+
+def _compute(dt: float, dpi: int, progress, workers: int | None) -> tuple[RobotSpec, list[Piece]]:
+    """The robot and every section's pieces, in the order of :data:`STAGES`.
+
+    The stages do not depend on one another, so with more than one worker they run in a pool
+    of processes (``forkserver`` where it exists, else ``spawn``: fresh interpreters, not forks
+    of a process that may hold threads), the longest first; each stage computes the same
+    numbers in any process (its inputs are its arguments). ``progress`` is called as each
+    stage's pieces are awaited, in order. A stage that raises stops the others that have not
+    started, and its error is raised here.
+    """
+    if workers is not None and workers < 1:
+        raise ValueError(f"workers must be >= 1, got {workers}")
+    robot = preset("thesis")
+    calls = _stage_calls(robot, dt, dpi)
+    workers = min(len(calls), _cpus() if workers is None else workers)
     pieces: list[Piece] = []
-    for stage, step in zip(STAGES, steps, strict=False):
-        progress(stage)
-        pieces.extend(step())
+    if workers <= 1:
+        for stage, (func, args) in zip(STAGES, calls, strict=False):
+            progress(stage)
+            pieces.extend(func(*args))
+        return robot, pieces
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    try:
+        futures = {}
+        for k in sorted(range(len(calls)), key=lambda k: -_STAGE_SECONDS[k]):
+            futures[k] = pool.submit(calls[k][0], *calls[k][1])
+        for k, stage in enumerate(STAGES[: len(calls)]):
+            progress(stage)
+            pieces.extend(futures[k].result())
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
     return robot, pieces
 
 
@@ -405,6 +452,7 @@ def build_demo(
     dpi: int = DEFAULT_DPI,
     progress: Callable[[str], None] | None = None,
     embed_png: bool = False,
+    workers: int | None = None,
 ) -> Path:
     """Reproduce thesis chapter 2 (§2.2–2.6) with the corrected model into ``out_dir``.
 
@@ -433,12 +481,16 @@ def build_demo(
     dpi : int
         Resolution of the PNGs.
     progress : callable, optional
-        Called with the name of each stage (:data:`STAGES`) as it starts (the command line
-        shows a progress bar with it).
+        Called with the name of each stage (:data:`STAGES`), in order, as the build waits for
+        it (the command line shows a progress bar with it).
     embed_png : bool
         Also inline the PNGs in the page (``mecanum demo --embed-png``); by default the
         page links them beside it, as it draws every figure interactively (the page stays
         under 5 MB; with the PNGs ~10 MB).
+    workers : int, optional
+        Processes that compute the sections side by side (default: the CPUs this process may
+        use, at most one a stage; 1 computes them in this process). The files are the same
+        bytes for any number.
 
     Returns
     -------
@@ -447,13 +499,15 @@ def build_demo(
 
     Raises
     ------
+    ValueError
+        If ``workers`` is below 1.
     OSError
         If the files cannot be written (no report is left half-written).
     """
     start = time.perf_counter()
     out = Path(out_dir)
     progress = progress or (lambda stage: None)
-    robot, pieces = _compute(dt, dpi, progress)
+    robot, pieces = _compute(dt, dpi, progress, workers)
     progress(STAGES[-1])
     report = Report(
         "mecanum demo: thesis chapter 2 reproduced with the corrected model",
