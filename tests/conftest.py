@@ -156,7 +156,8 @@ def thesis_model(thesis) -> KinematicModel:
 def demo_build(tmp_path_factory) -> Path:
     """``mecanum demo --out PARENT/report`` run once for the test run: the report directory.
 
-    The demo takes about 20 s; the tests that read its report (its sections, the browser,
+    The demo takes about 17 s (its sections computed side by side in a pool of processes, 26 s
+    in one); the tests that read its report (its sections, the browser,
     the files it writes) share this build, across the xdist workers too, and must not
     change it. PARENT holds nothing else.
     """
