@@ -157,9 +157,9 @@ def demo_build(tmp_path_factory) -> Path:
     """``mecanum demo --out PARENT/report`` run once for the test run: the report directory.
 
     The demo takes about 17 s (its sections computed side by side in a pool of processes, 26 s
-    in one); the tests that read its report (its sections, the browser,
-    the files it writes) share this build, across the xdist workers too, and must not
-    change it. PARENT holds nothing else.
+    in one); the tests that read its report (its sections, the browser, the files it writes)
+    share this build, across the xdist workers too, and must not change it. PARENT holds
+    nothing else.
     """
     from mecanum.cli import main
 
