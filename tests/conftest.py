@@ -132,13 +132,12 @@ ONE_WORKER_FILES = {
 
 def pytest_collection_modifyitems(config, items):
     root = Path(__file__).resolve().parents[1]
+    one_worker = {root / name: name for name in ONE_WORKER_FILES}
     for item in items:
         if SHARED_BUILDS & set(getattr(item, "fixturenames", ())):
             item.add_marker(pytest.mark.xdist_group("shared-builds"))
-            continue
-        path = Path(item.path).resolve()
-        if path.is_relative_to(root) and path.relative_to(root).as_posix() in ONE_WORKER_FILES:
-            item.add_marker(pytest.mark.xdist_group(path.relative_to(root).as_posix()))
+        elif (name := one_worker.get(Path(item.path).resolve())) is not None:
+            item.add_marker(pytest.mark.xdist_group(name))
 
 
 @pytest.fixture(scope="session")

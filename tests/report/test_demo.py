@@ -1117,7 +1117,7 @@ def test_the_stages_run_in_other_processes_and_come_back_in_order(monkeypatch):
     import demo_stubs
 
     names = [f"s{k}" for k in range(len(STAGES) - 1)]
-    _stub_stages(monkeypatch, *[(demo_stubs.stage, (n,)) for n in names])
+    _stub_stages(monkeypatch, *[(demo_stubs.stage, (n,), k) for k, n in enumerate(names)])
     stages: list[str] = []
     robot, pieces = demo_module._compute(1.0, 20, stages.append, 2)
     assert robot == preset("thesis")
@@ -1130,8 +1130,8 @@ def test_the_stages_run_in_other_processes_and_come_back_in_order(monkeypatch):
 def test_a_stage_that_fails_in_its_process_fails_the_build(monkeypatch, tmp_path):
     import demo_stubs
 
-    calls = [(demo_stubs.stage, (f"s{k}",)) for k in range(len(STAGES) - 1)]
-    calls[2] = (demo_stubs.failing, ("s2",))
+    calls = [(demo_stubs.stage, (f"s{k}",), 1.0) for k in range(len(STAGES) - 1)]
+    calls[2] = (demo_stubs.failing, ("s2",), 1.0)
     _stub_stages(monkeypatch, *calls)
     with pytest.raises(RuntimeError, match="stage s2 failed"):
         build_demo(tmp_path / "new", dt=1.0, dpi=20, workers=2)

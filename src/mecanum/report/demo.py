@@ -46,7 +46,7 @@ from pathlib import Path
 from mecanum import __version__
 from mecanum.geometry import RobotSpec, preset
 from mecanum.io.atomic import write_together
-from mecanum.io.results import write_timeseries_csv
+from mecanum.io.results import _cpus, write_timeseries_csv
 from mecanum.plotting import DEFAULT_DPI
 from mecanum.report.html import Report, ReportFigure, ReportTable
 from mecanum.report.interactive import (
@@ -381,28 +381,18 @@ STAGES = (
 )
 
 
-#: Seconds each stage of :data:`STAGES` (but the report) took in one process on the 2-core
-#: machine (2026-12-25, the default ``dt`` and ``dpi``): the processes start the longest first.
-_STAGE_SECONDS = (4.9, 3.3, 8.1, 6.2, 2.7, 0.8)
-
-
-def _cpus() -> int:
-    """The CPUs this process may run on."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        return os.cpu_count() or 1
-
-
 def _stage_calls(robot: RobotSpec, dt: float, dpi: int) -> tuple:
-    """(function, arguments) of each stage of :data:`STAGES` but the report, in its order."""
+    """(function, arguments, seconds) of each stage of :data:`STAGES` but the report, in its
+    order; the seconds are what the stage took in one process on the 2-core machine
+    (2026-12-25, the default ``dt`` and ``dpi``), so that the processes start the longest first.
+    """
     return (
-        (kinematics.pieces, (robot, dt, dpi)),
-        (dynamics.pieces, (dt, dpi)),
-        (allocation.pieces, (dt, dpi)),
-        (trailers.pieces, (robot, dt, dpi)),
-        (towing.pieces, (robot, dpi)),
-        (planning.pieces, (dpi,)),
+        (kinematics.pieces, (robot, dt, dpi), 4.9),
+        (dynamics.pieces, (dt, dpi), 3.3),
+        (allocation.pieces, (dt, dpi), 8.1),
+        (trailers.pieces, (robot, dt, dpi), 6.2),
+        (towing.pieces, (robot, dpi), 2.7),
+        (planning.pieces, (dpi,), 0.8),
     )
 
 
@@ -423,7 +413,7 @@ def _compute(dt: float, dpi: int, progress, workers: int | None) -> tuple[RobotS
     workers = min(len(calls), _cpus() if workers is None else workers)
     pieces: list[Piece] = []
     if workers <= 1:
-        for stage, (func, args) in zip(STAGES, calls, strict=False):
+        for stage, (func, args, _) in zip(STAGES, calls, strict=False):
             progress(stage)
             pieces.extend(func(*args))
         return robot, pieces
@@ -435,7 +425,7 @@ def _compute(dt: float, dpi: int, progress, workers: int | None) -> tuple[RobotS
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
     try:
         futures = {}
-        for k in sorted(range(len(calls)), key=lambda k: -_STAGE_SECONDS[k]):
+        for k in sorted(range(len(calls)), key=lambda k: -calls[k][2]):
             futures[k] = pool.submit(calls[k][0], *calls[k][1])
         for k, stage in enumerate(STAGES[: len(calls)]):
             progress(stage)
