@@ -11,6 +11,9 @@ with τ_u the torques (or C_u U under a voltage U; D = 0 under torque drive) and
 electrical power's constant and linear parts (:func:`_segment_inputs`). The wheel angles are
 φ = φ₀ + J_B Θ with Θ = ∫ ν dt, since φ̇ = J_B ν with J_B constant: the kernel integrates
 (Θx, Θy) and ψ (Θω = ψ − ψ₀) instead of n angles, so its inner loop has no wheel loop.
+Their RK4 update needs no stage velocities: with ν₂ = ν + h/2 k₁, ν₃ = ν + h/2 k₂ and
+ν₄ = ν + h k₃, the step's h/6 (ν + 2ν₂ + 2ν₃ + ν₄) is h ν + h²/6 (k₁ + k₂ + k₃), the same
+in exact arithmetic, from the accelerations the velocity update sums anyway (:func:`rk4_step`).
 
 The heading enters only through (ẋ, ẏ) = R(ψ) (vx, vy). The kernel carries (c, s) =
 (cos ψ, sin ψ) and turns it at every RK4 stage by the stage's small angle a (h/2 ω₁, h/2 ω₂,
@@ -50,8 +53,8 @@ __all__ = [
     "rk4_step",
 ]
 
-#: Robots integrated together in one block: their 48 × (12 + 15 + 7 + 25) doubles (state,
-#: parameters, inputs, stage rates) = 23 KB stay in L1 (32 KB); 64 fills it.
+#: Robots integrated together in one block: their 48 × (12 + 15 + 7 + 22) doubles (state,
+#: parameters, inputs, stage rates) = 22 KB stay in L1 (32 KB); 64 fills it.
 CHUNK = 48
 #: Steps between the checks of divergence and turn rate (and the reset of (c, s) from ψ).
 CHECK_EVERY = 128
@@ -77,12 +80,12 @@ N_PARAM = 15
 SYMMETRIC = (0, 1, 2, 1, 3, 4, 2, 4, 5)
 # rows of the input block, per segment: g (3), e₀, e (3)
 N_SEGMENT = 7
-# rows of the work block of _advance: the first stage's rates (x, y, ν̇, τ·φ̇, P_el), the sums
-# of the second and third stages' rates (x, y, ν̇, Θ, τ·φ̇, P_el, ψ), the velocity of the
-# next stage, the step's Δψ, and the turned (cos, sin) of the next stage: of stages 2 and 4 in
+# rows of the work block of _advance: the first stage's rates (ν̇, τ·φ̇, P_el, ẋ, ẏ), the
+# sums of the second and third stages' rates (the same seven), the velocity of the next
+# stage, the step's Δψ, and the turned (cos, sin) of the next stage: of stages 2 and 4 in
 # rows HEAD24, of stage 3 in rows HEAD3 (a stage loop reads one pair and writes the other)
-K1, K23, VNEXT, DPSI, HEAD24, HEAD3 = 0, 7, 17, 20, 21, 23
-N_WORK = 25
+K1, K23, VNEXT, DPSI, HEAD24, HEAD3 = 0, 7, 14, 17, 18, 20
+N_WORK = 22
 
 #: Let the compiler fuse a·b + c into one FMA instruction (one rounding instead of two);
 #: no other fast-math licence: no reassociation, and NaN/inf keep their meaning.
@@ -97,11 +100,12 @@ _C2, _C4, _C6, _C8, _C10, _C12, _C14 = (-1 / 2, 1 / 24, -1 / 720, 1 / 40320, -1 
 #: Floating-point operations of one robot's step in :func:`_advance` (additions, subtractions,
 #: multiplications; a fused multiply-add counts two): 4 accelerations :func:`_accel` of 59
 #: (g − Dν 18, τ·φ̇ 5, c(ν) 15, M_r⁻¹ r 15, P_el 6), 4 turns :func:`_turn` of 36 (a², a⁴,
-#: a⁸ 3, sin a 13, cos a 14, the rotation 6), 45 for the stage states and headings and 60 for the
-#: update; h/2 and h/6 are taken once a block (:func:`rk4_step`, one robot, takes them too).
+#: a⁸ 3, sin a 13, cos a 14, the rotation 6), 45 for the stage states and headings and 57 for the
+#: update (x, y, ν, W, E_el 6 each; Θx, Θy, ψ by h ν + h²/6 Σk, 5 each); h/2, h/6 and h²/6 are
+#: taken once a block (:func:`rk4_step`, one robot, takes them too).
 #: ``tests/simulate/test_simulate_batch.py`` counts them by running the Python source of
 #: :func:`_advance` on numbers that count their operations.
-FLOPS_PER_ROBOT_STEP = 485
+FLOPS_PER_ROBOT_STEP = 482
 
 
 @njit(cache=True, inline="always")
@@ -157,7 +161,8 @@ def rk4_step(state, h, p):
     """One classical RK4 step of (x, y, ψ, ν, Θ, W, E_el) with (c, s) = (cos ψ, sin ψ).
 
     The stages of the general model's RK4 of the state (x, y, ψ, φ, ν, W, E_el), with the
-    stage headings ψ + h/2 ω₁, ψ + h/2 ω₂, ψ + h ω₃ reached by :func:`_turn` from (c, s).
+    stage headings ψ + h/2 ω₁, ψ + h/2 ω₂, ψ + h ω₃ reached by :func:`_turn` from (c, s), and
+    Θ and ψ advanced by h ν + h²/6 (k₁ + k₂ + k₃) (the module docstring).
     :func:`_advance` computes the same operations, stage by stage over a block of robots;
     this is the step of one robot (and the source whose operations the tests count).
 
@@ -195,16 +200,18 @@ def rk4_step(state, h, p):
     c4, s4 = _turn(c, s, h * w3)
     a4x, a4y, a4w, p4, q4, x4, y4 = _rates(vx4, vy4, w4, c4, s4, p)
     h6 = h / 6.0
-    dpsi = h6 * (w + 2.0 * (w2 + w3) + w4)
+    h26 = h * h6
+    k23x, k23y, k23w = a2x + a3x, a2y + a3y, a2w + a3w
+    dpsi = h * w + h26 * (a1w + k23w)
     cn, sn = _turn(c, s, dpsi)
     return (_combine(x, h6, x1, x2 + x3, x4),
             _combine(y, h6, y1, y2 + y3, y4),
             psi + dpsi,
-            _combine(vx, h6, a1x, a2x + a3x, a4x),
-            _combine(vy, h6, a1y, a2y + a3y, a4y),
-            _combine(w, h6, a1w, a2w + a3w, a4w),
-            _combine(tx, h6, vx, vx2 + vx3, vx4),
-            _combine(ty, h6, vy, vy2 + vy3, vy4),
+            _combine(vx, h6, a1x, k23x, a4x),
+            _combine(vy, h6, a1y, k23y, a4y),
+            _combine(w, h6, a1w, k23w, a4w),
+            tx + (h * vx + h26 * (a1x + k23x)),
+            ty + (h * vy + h26 * (a1y + k23y)),
             _combine(work, h6, p1, p2 + p3, p4),
             _combine(elec, h6, q1, q2 + q3, q4),
             cn, sn)  # fmt: skip
@@ -310,6 +317,7 @@ def _advance(st, pa, sg, wk, h):
     """
     hh = 0.5 * h
     h6 = h / 6.0
+    h26 = h * h6
     for j in range(CHUNK):  # stage 1, at the state; and the heading of stage 2
         p = _params(pa, sg, j)
         vx, vy, w = _three(st, VX, j)
@@ -319,16 +327,13 @@ def _advance(st, pa, sg, wk, h):
         _put_next(wk, j, vx + hh * ax, vy + hh * ay, w + hh * aw)
         _put_head(wk, HEAD24, j, _turn(c, s, hh * w))
     for j in range(CHUNK):  # stage 2, half a step on with stage 1's rates; stage 3's heading
-        (vx, vy, w), (vx2, vy2, w2), rates = _stage_rates(st, pa, sg, wk, HEAD24, j)
+        (vx, vy, w), (_, _, w2), rates = _stage_rates(st, pa, sg, wk, HEAD24, j)
         ax, ay, aw, pw, el, xd, yd = rates
         _put_rates(wk, K23, j, ax, ay, aw, pw, el, xd, yd)
-        wk[(K23 + 7) * CHUNK + j] = vx2
-        wk[(K23 + 8) * CHUNK + j] = vy2
-        wk[(K23 + 9) * CHUNK + j] = w2
         _put_next(wk, j, vx + hh * ax, vy + hh * ay, w + hh * aw)
         _put_head(wk, HEAD3, j, _turn(st[C * CHUNK + j], st[S * CHUNK + j], hh * w2))
     for j in range(CHUNK):  # stage 3, half a step on with stage 2's rates; stage 4's heading
-        (vx, vy, w), (vx3, vy3, w3), rates = _stage_rates(st, pa, sg, wk, HEAD3, j)
+        (vx, vy, w), (_, _, w3), rates = _stage_rates(st, pa, sg, wk, HEAD3, j)
         ax, ay, aw, pw, el, xd, yd = rates
         wk[(K23 + 0) * CHUNK + j] += ax
         wk[(K23 + 1) * CHUNK + j] += ay
@@ -337,27 +342,28 @@ def _advance(st, pa, sg, wk, h):
         wk[(K23 + 4) * CHUNK + j] += el
         wk[(K23 + 5) * CHUNK + j] += xd
         wk[(K23 + 6) * CHUNK + j] += yd
-        wk[(K23 + 7) * CHUNK + j] += vx3
-        wk[(K23 + 8) * CHUNK + j] += vy3
-        wk[(K23 + 9) * CHUNK + j] += w3
         _put_next(wk, j, vx + h * ax, vy + h * ay, w + h * aw)
         _put_head(wk, HEAD24, j, _turn(st[C * CHUNK + j], st[S * CHUNK + j], h * w3))
     for j in range(CHUNK):  # stage 4, a step on with stage 3's rates, and the update
-        (vx, vy, w), (vx4, vy4, w4), rates = _stage_rates(st, pa, sg, wk, HEAD24, j)
+        (vx, vy, w), _, rates = _stage_rates(st, pa, sg, wk, HEAD24, j)
         ax, ay, aw, pw, el, xd, yd = rates
-        dpsi = h6 * (w + 2.0 * wk[(K23 + 9) * CHUNK + j] + w4)
-        wk[DPSI * CHUNK + j] = dpsi
         k1, k23 = K1 * CHUNK + j, K23 * CHUNK + j
         _update(st, X, j, h6, wk[k1 + 5 * CHUNK], wk[k23 + 5 * CHUNK], xd)
         _update(st, Y, j, h6, wk[k1 + 6 * CHUNK], wk[k23 + 6 * CHUNK], yd)
-        st[PSI * CHUNK + j] += dpsi
-        _update(st, VX, j, h6, wk[k1], wk[k23], ax)
-        _update(st, VY, j, h6, wk[k1 + CHUNK], wk[k23 + CHUNK], ay)
-        _update(st, W, j, h6, wk[k1 + 2 * CHUNK], wk[k23 + 2 * CHUNK], aw)
-        _update(st, TX, j, h6, vx, wk[k23 + 7 * CHUNK], vx4)
-        _update(st, TY, j, h6, vy, wk[k23 + 8 * CHUNK], vy4)
         _update(st, WORK, j, h6, wk[k1 + 3 * CHUNK], wk[k23 + 3 * CHUNK], pw)
         _update(st, ELEC, j, h6, wk[k1 + 4 * CHUNK], wk[k23 + 4 * CHUNK], el)
+        # each component of ν beside its Θ (ψ for ω): the two accelerations die at once
+        a, b = wk[k1], wk[k23]
+        st[TX * CHUNK + j] += h * vx + h26 * (a + b)
+        st[VX * CHUNK + j] = _combine(vx, h6, a, b, ax)
+        a, b = wk[k1 + CHUNK], wk[k23 + CHUNK]
+        st[TY * CHUNK + j] += h * vy + h26 * (a + b)
+        st[VY * CHUNK + j] = _combine(vy, h6, a, b, ay)
+        a, b = wk[k1 + 2 * CHUNK], wk[k23 + 2 * CHUNK]
+        dpsi = h * w + h26 * (a + b)
+        wk[DPSI * CHUNK + j] = dpsi
+        st[PSI * CHUNK + j] += dpsi
+        st[W * CHUNK + j] = _combine(w, h6, a, b, aw)
     for j in range(CHUNK):  # the heading's (cos, sin) after the step, in a loop of its own
         cn, sn = _turn(st[C * CHUNK + j], st[S * CHUNK + j], wk[DPSI * CHUNK + j])
         st[C * CHUNK + j] = cn
