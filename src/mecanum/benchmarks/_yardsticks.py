@@ -27,8 +27,14 @@ __all__ = ["LANES", "evenly_split_batch", "fma_peak", "straightforward_batch"]
 #: latency (4 cycles) on both FMA ports (2 per cycle needs 8 chains in flight).
 LANES = 64
 
+# The two yardsticks that run another module's kernel are compiled afresh in every run, not
+# cached: numba keys a cached function on the file that defines it, not on the functions it
+# calls, so after an edit of ``_batch_kernels`` or ``_kernels`` a cached copy here would
+# still run the former kernel, and the benchmark would compare the kernel with its own past.
+# Compiling them costs a few seconds of a benchmark run, outside the timed calls.
 
-@njit(cache=True, parallel=True)
+
+@njit(cache=False, parallel=True)
 def straightforward_batch(y0, u, jac, minv, mass, bx, by, voltage_drive, cu, cv, has_motor, ra,
                           ken, kteff, n_steps, h, limit):  # fmt: skip
     """RK4 of B robots, state (x, y, ψ, φ, ν, W, E_el) (B, 8 + n), inputs constant (B, n).
@@ -58,7 +64,7 @@ def straightforward_batch(y0, u, jac, minv, mass, bx, by, voltage_drive, cu, cv,
     return out, status
 
 
-@njit(cache=True, parallel=True, error_model="numpy")
+@njit(cache=False, parallel=True, error_model="numpy")
 def evenly_split_batch(state, params, u, u_index, jac, motor, n_steps, h, steps_per_segment,
                        voltage_drive, has_motor, record_every, records, rate_limit, status,
                        fail_step):  # fmt: skip
