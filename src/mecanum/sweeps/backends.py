@@ -10,10 +10,10 @@ writes no file.
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Iterator, Mapping, Sequence
 
 from mecanum.errors import InputError
+from mecanum.io.results import _cpus
 from mecanum.studies.sweep.results import ChunkResult, SweepResult, assemble
 from mecanum.studies.sweep.spec import SweepSpec
 from mecanum.sweeps.points import run_chunk
@@ -48,7 +48,7 @@ class ProcessBackend:
     name = "processes"
 
     def __init__(self, workers: int | None = None) -> None:
-        self.workers = workers or _cpu_count()
+        self.workers = workers or _cpus()
         if self.workers < 1:
             raise InputError(f"workers must be >= 1, got {self.workers}")
 
@@ -190,13 +190,6 @@ def _versions() -> dict[str, str]:
 
 def _show_versions(v: Mapping[str, str]) -> str:
     return ", ".join(f"{k} {v[k]}" for k in sorted(v))
-
-
-def _cpu_count() -> int:
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not on every platform
-        return os.cpu_count() or 1
 
 
 def run_sweep(
