@@ -17,6 +17,7 @@ import math
 import re
 import shutil
 from html.parser import HTMLParser
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -1136,6 +1137,58 @@ def test_a_stage_that_fails_in_its_process_fails_the_build(monkeypatch, tmp_path
     with pytest.raises(RuntimeError, match="stage s2 failed"):
         build_demo(tmp_path / "new", dt=1.0, dpi=20, workers=2)
     assert not (tmp_path / "new").exists()
+
+
+#: Machines where no pool of processes can start, each made real in a fresh interpreter
+#: before the demo runs there: a Python built without named semaphores (its _multiprocessing
+#: has no SemLock, so concurrent.futures refuses the pool with NotImplementedError), and a
+#: process with no file descriptors to spare (the pool's pipes fail with EMFILE).
+_NO_POOL = {
+    "no sem_open": """
+import _multiprocessing, types
+built = types.ModuleType("_multiprocessing")
+built.__dict__.update({k: v for k, v in vars(_multiprocessing).items()
+                       if k not in ("SemLock", "sem_unlink")})
+sys.modules["_multiprocessing"] = built
+""",
+    "no file descriptors": """
+import resource
+spare = len(os.listdir("/proc/self/fd"))  # those open now, and one for the stand-in stages
+resource.setrlimit(resource.RLIMIT_NOFILE, (spare, resource.getrlimit(resource.RLIMIT_NOFILE)[1]))
+""",
+}
+
+
+@pytest.mark.parametrize("machine", sorted(_NO_POOL))
+def test_the_stages_run_here_where_no_pool_can_start(machine):
+    import os
+    import subprocess
+    import sys
+
+    if machine == "no file descriptors" and not os.path.isdir("/proc/self/fd"):
+        pytest.skip("counts the open descriptors in /proc")
+    before, after = (_NO_POOL[machine], "") if machine == "no sem_open" else ("", _NO_POOL[machine])
+    script = f"""
+import json, os, sys
+{before}
+sys.path.insert(0, {str(Path(__file__).parent)!r})
+import demo_stubs
+from mecanum.report import demo
+calls = [(demo_stubs.stage, (f"s{{k}}",), float(k)) for k in range(len(demo.STAGES) - 1)]
+demo._stage_calls = lambda robot, dt, dpi: calls
+{after}
+refused = demo._submitted(calls, 2) is None
+robot, pieces = demo._compute(1.0, 20, lambda stage: None, 2)
+print(json.dumps({{"refused": refused, "names": [n for n, _ in pieces],
+                  "processes": sorted({{p for _, p in pieces}}), "here": os.getpid()}}))
+"""
+    proc = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=120, check=False)  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    out = json.loads(proc.stdout)
+    assert out["refused"]  # the pool could not start there
+    assert out["names"] == [f"s{k}" for k in range(len(STAGES) - 1)]
+    assert out["processes"] == [out["here"]]
 
 
 def test_workers_below_one_are_refused(tmp_path):

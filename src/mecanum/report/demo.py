@@ -404,35 +404,56 @@ def _compute(dt: float, dpi: int, progress, workers: int | None) -> tuple[RobotS
     of a process that may hold threads), the longest first; each stage computes the same
     numbers in any process (its inputs are its arguments). ``progress`` is called as each
     stage's pieces are awaited, in order. A stage that raises stops the others that have not
-    started, and its error is raised here.
+    started, and its error is raised here. Where no pool of processes can be started (some
+    containers have no POSIX semaphores or no /dev/shm, and CPython then raises at the pool's
+    creation or its first processes' start), the stages run in this process, as with one
+    worker: the same bytes, in the time of one process.
     """
     if workers is not None and workers < 1:
         raise ValueError(f"workers must be >= 1, got {workers}")
     robot = preset("thesis")
     calls = _stage_calls(robot, dt, dpi)
     workers = min(len(calls), _cpus() if workers is None else workers)
+    submitted = _submitted(calls, workers) if workers > 1 else None
     pieces: list[Piece] = []
-    if workers <= 1:
+    if submitted is None:
         for stage, (func, args, _) in zip(STAGES, calls, strict=False):
             progress(stage)
             pieces.extend(func(*args))
         return robot, pieces
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor
-
-    methods = multiprocessing.get_all_start_methods()
-    context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    pool, futures = submitted
     try:
-        futures = {}
-        for k in sorted(range(len(calls)), key=lambda k: -calls[k][2]):
-            futures[k] = pool.submit(calls[k][0], *calls[k][1])
         for k, stage in enumerate(STAGES[: len(calls)]):
             progress(stage)
             pieces.extend(futures[k].result())
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
     return robot, pieces
+
+
+def _submitted(calls, workers: int):
+    """A pool of ``workers`` processes with every call submitted to it, the longest first, and
+    the futures by the calls' indices; None where the pool cannot start here."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
+    methods = multiprocessing.get_all_start_methods()
+    context = multiprocessing.get_context("forkserver" if "forkserver" in methods else "spawn")
+    try:
+        # NotImplementedError: a Python without named semaphores (no sem_open), which
+        # concurrent.futures checks first; OSError: semaphores or pipes refused (ENOSYS where
+        # /dev/shm is missing, EMFILE without file descriptors to spare)
+        pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
+    except (NotImplementedError, OSError):
+        return None
+    try:
+        futures = {}
+        for k in sorted(range(len(calls)), key=lambda k: -calls[k][2]):
+            futures[k] = pool.submit(calls[k][0], *calls[k][1])  # starts the processes
+    except OSError:
+        pool.shutdown(wait=True, cancel_futures=True)
+        return None
+    return pool, futures
 
 
 def build_demo(
