@@ -450,9 +450,11 @@ def _submitted(calls, workers: int):
         futures = {}
         for k in sorted(range(len(calls)), key=lambda k: -calls[k][2]):
             futures[k] = pool.submit(calls[k][0], *calls[k][1])  # starts the processes
-    except OSError:
+    except BaseException as exc:  # Ctrl-C too: no process is left behind
         pool.shutdown(wait=True, cancel_futures=True)
-        return None
+        if isinstance(exc, OSError):
+            return None
+        raise
     return pool, futures
 
 
