@@ -1153,7 +1153,7 @@ sys.modules["_multiprocessing"] = built
 """,
     "no file descriptors": """
 import resource
-spare = len(os.listdir("/proc/self/fd"))  # those open now, and one for the stand-in stages
+spare = len(os.listdir("/proc/self/fd"))  # those open now, and the listing's own: one spare
 resource.setrlimit(resource.RLIMIT_NOFILE, (spare, resource.getrlimit(resource.RLIMIT_NOFILE)[1]))
 """,
 }

@@ -397,7 +397,8 @@ def test_the_symmetric_rows_are_the_matrices():
 def test_flop_count_of_the_step_is_the_documented_one(monkeypatch):
     # The roof of `mecanum bench` divides the peak flop rate by FLOPS_PER_ROBOT_STEP: count
     # the operations of the kernel's block step by running its Python source on counting
-    # numbers. h/2, h/6 and h²/6 are taken once a block; rk4_step, one robot's step, takes them too.
+    # numbers. h/2, h/6 and h²/6 are taken once a block; rk4_step, one robot's step, takes
+    # them too.
     python_kernel(monkeypatch)
     (st, pa, sg), robots = block(CountingFloat)
     wk = [CountingFloat(0.0)] * (K.N_WORK * K.CHUNK)
