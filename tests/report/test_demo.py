@@ -1140,23 +1140,24 @@ def test_a_stage_that_fails_in_its_process_fails_the_build(monkeypatch, tmp_path
 
 
 #: Machines where no pool of processes can start, each made real in a fresh interpreter
-#: before the demo runs there: a Python built without named semaphores (its _multiprocessing
-#: has no SemLock, so concurrent.futures refuses the pool with NotImplementedError), and a
-#: process with no file descriptors to spare (the pool's pipes fail with EMFILE).
+#: before the demo runs there, as (code run before mecanum is imported, code run after): a
+#: Python built without named semaphores (its _multiprocessing has no SemLock, so
+#: concurrent.futures refuses the pool with NotImplementedError), and a process with no file
+#: descriptors to spare (the pool's pipes fail with EMFILE).
 _NO_POOL = {
-    "no sem_open": """
+    "no sem_open": ("""
 import _multiprocessing, types
 built = types.ModuleType("_multiprocessing")
 built.__dict__.update({k: v for k, v in vars(_multiprocessing).items()
                        if k not in ("SemLock", "sem_unlink")})
 sys.modules["_multiprocessing"] = built
-""",
-    "no file descriptors": """
+""", ""),
+    "no file descriptors": ("", """
 import resource
 spare = len(os.listdir("/proc/self/fd"))  # those open now, and the listing's own: one spare
 resource.setrlimit(resource.RLIMIT_NOFILE, (spare, resource.getrlimit(resource.RLIMIT_NOFILE)[1]))
-""",
-}
+"""),
+}  # fmt: skip
 
 
 @pytest.mark.parametrize("machine", sorted(_NO_POOL))
@@ -1167,7 +1168,7 @@ def test_the_stages_run_here_where_no_pool_can_start(machine):
 
     if machine == "no file descriptors" and not os.path.isdir("/proc/self/fd"):
         pytest.skip("counts the open descriptors in /proc")
-    before, after = (_NO_POOL[machine], "") if machine == "no sem_open" else ("", _NO_POOL[machine])
+    before, after = _NO_POOL[machine]
     script = f"""
 import json, os, sys
 {before}
